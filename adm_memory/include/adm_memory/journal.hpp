@@ -1,0 +1,98 @@
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "adm_memory/static_memory.hpp"
+#include "adm_memory/types.hpp"
+
+namespace adm::memory {
+
+/// The planner marks (or releases) a target.
+struct Assignment {
+  EntityId entity = 0;
+  bool assigned = true;
+  bool operator==(const Assignment& o) const { return entity == o.entity && assigned == o.assigned; }
+};
+
+/// The memory was cleared.
+struct ResetRequest {
+  bool operator==(const ResetRequest&) const { return true; }
+};
+
+/// Input that the ROS layer refused before the core saw it (bad frame, missing TF, ...).
+struct ExternalRejection {
+  Rejection reason = Rejection::kTransformUnavailable;
+  std::string detail;
+  bool operator==(const ExternalRejection& o) const {
+    return reason == o.reason && detail == o.detail;
+  }
+};
+
+using JournalInput =
+    std::variant<Observation, SkillOutcome, Assignment, ResetRequest, StaticMemory, ExternalRejection>;
+
+/// One line of the append-only audit journal: an input, when it was applied, and its result.
+struct JournalEntry {
+  std::uint64_t seq = 0;
+  Time now = 0.0;
+  JournalInput input;
+  bool accepted = false;
+  std::string reason;  ///< rejection name, empty when accepted
+  EntityId entity = 0;  ///< the entity the input touched, 0 if none
+};
+
+/// Receives every journal entry the memory produces, in order.
+class JournalSink {
+ public:
+  virtual ~JournalSink() = default;
+  virtual void append(const JournalEntry& entry) = 0;
+};
+
+/// Keeps the journal in memory (tests, benchmarks of replay).
+class VectorJournal : public JournalSink {
+ public:
+  void append(const JournalEntry& entry) override { entries_.push_back(entry); }
+  const std::vector<JournalEntry>& entries() const { return entries_; }
+
+ private:
+  std::vector<JournalEntry> entries_;
+};
+
+/// One JSON object per line; doubles round-trip exactly.
+std::string toJsonLine(const JournalEntry& entry);
+/// Throws MemoryError on a malformed line.
+JournalEntry fromJsonLine(const std::string& line);
+
+/// Result of reading a journal file.
+struct JournalFile {
+  std::vector<JournalEntry> entries;
+  /// A torn last line (the writer was killed mid-write) is dropped and counted here.
+  std::size_t dropped_tail_lines = 0;
+  /// Length of the intact prefix of the file, in bytes.
+  std::uintmax_t valid_bytes = 0;
+};
+
+/// Read a journal file; a missing file is an empty journal. Throws MemoryError on corruption
+/// before the last line.
+JournalFile readJournalFile(const std::string& path);
+
+/// Appends entries to a file and flushes each one, so a killed process loses nothing it
+/// applied. The journal is never rewritten; a reset is an entry like any other.
+class FileJournal : public JournalSink {
+ public:
+  /// Opens path for appending after cutting it to `valid_bytes` (from readJournalFile), which
+  /// removes a torn tail left by a crash. Throws MemoryError if the file cannot be written.
+  FileJournal(const std::string& path, std::uintmax_t valid_bytes);
+  void append(const JournalEntry& entry) override;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+};
+
+}  // namespace adm::memory

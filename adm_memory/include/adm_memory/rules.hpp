@@ -1,0 +1,79 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "adm_memory/belief.hpp"
+#include "adm_memory/config.hpp"
+#include "adm_memory/types.hpp"
+
+namespace adm::memory {
+
+class StaticMemory;
+
+/// Rule 4 and input hygiene: why an observation must not touch memory, or nullopt.
+/// Checks finiteness, class, source, confidence range, stamp window and, for remote
+/// sources, the acceptance threshold. Verified absence must come from a local source.
+std::optional<Rejection> screenObservation(const Observation& obs, const MemoryConfig& config,
+                                           const StaticMemory& statics, Time now);
+
+/// Rule 4: a local observation at or above the verified threshold resets the belief.
+bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config);
+
+/// The kinds of evidence that status arbitration (rule 5) distinguishes.
+enum class Evidence {
+  kObservation,         ///< any accepted positive observation
+  kAbsence,             ///< verified absence
+  kAssign,              ///< the planner selected the entity as a target
+  kRelease,             ///< the planner dropped the selection
+  kGraspVerified,       ///< verified successful grasp
+  kDeliverVerified,     ///< verified successful delivery
+  kOtherSkillVerified,  ///< verified success of a skill that does not change status
+  kSkillUnverified,     ///< success reported without verification
+  kSkillFailed,         ///< the skill failed
+};
+
+const char* toString(Evidence evidence);
+
+struct StatusDecision {
+  Status next;
+  std::optional<Rejection> rejection;  ///< set when the evidence may not touch this status
+};
+
+/// Rule 5: the status after `evidence` arrives for an entity in `current`. Observations
+/// never change status; only verified outcomes advance it; failures keep completed work.
+StatusDecision arbitrateStatus(Status current, Evidence evidence);
+
+/// Rule 5: perception may revise pose and confidence only of entities not yet grasped or
+/// delivered; for those the executor's verified outcome owns the pose.
+bool perceptionMayRevise(Status status);
+
+/// Map a skill outcome to the evidence it carries.
+Evidence classifyOutcome(const SkillOutcome& outcome, const MemoryConfig& config);
+
+/// Rule 7 (Eq. 5): the planner's view of a belief at time t.
+struct PlannerEstimate {
+  Position position = Position::Zero();  ///< p-hat = argmax of the decayed belief
+  double confidence = 0.0;               ///< sigma-bar = min(1, max decayed support)
+};
+PlannerEstimate plannerEstimate(const Belief& belief, Time t, double beta);
+
+/// The fields of a record that change sets compare (rule 6).
+struct ReportedFields {
+  std::string class_name;
+  Position position = Position::Zero();
+  Status status = Status::kObserved;
+  double confidence = 0.0;
+  std::string source;
+  bool operator==(const ReportedFields& other) const;
+};
+
+/// Rule 6: the fields that changed from `before` to `after`, after pose- and
+/// confidence-tolerance filtering. A confirming observation yields an empty set.
+ChangeSet diffFields(EntityId id, const ReportedFields& before, const ReportedFields& after,
+                     const MemoryConfig& config);
+
+/// Rule 6: every field of an entity that just entered memory.
+ChangeSet allFields(EntityId id);
+
+}  // namespace adm::memory

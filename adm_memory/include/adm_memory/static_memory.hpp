@@ -1,0 +1,57 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "adm_memory/types.hpp"
+
+namespace adm::memory {
+
+/// A collection station of the static memory M^s.
+struct Station {
+  std::string id;
+  Position position = Position::Zero();
+  double yaw = 0.0;
+  std::vector<std::string> accepts;  ///< entity classes this station takes
+  bool operator==(const Station& other) const;
+};
+
+/// A named semantic region, a polygon in the map's (x, y) plane.
+struct Region {
+  std::string name;
+  std::vector<Eigen::Vector2d> polygon;
+  bool operator==(const Region& other) const;
+};
+
+/// Static memory M^s: entity classes, stations, semantic regions and task rules.
+class StaticMemory {
+ public:
+  StaticMemory() = default;
+  StaticMemory(std::vector<std::string> classes, std::vector<Station> stations,
+               std::vector<Region> regions = {}, std::vector<std::string> rules = {});
+
+  bool knowsClass(const std::string& class_name) const;
+  /// The station with this id, or nullptr.
+  const Station* station(const std::string& id) const;
+
+  const std::vector<std::string>& classes() const { return classes_; }
+  const std::vector<Station>& stations() const { return stations_; }
+  const std::vector<Region>& regions() const { return regions_; }
+  const std::vector<std::string>& rules() const { return rules_; }
+
+  bool operator==(const StaticMemory& other) const;
+
+ private:
+  std::vector<std::string> classes_;
+  std::vector<Station> stations_;
+  std::vector<Region> regions_;
+  std::vector<std::string> rules_;
+};
+
+/// Parse static memory YAML text (see config/static_memory.yaml). Throws MemoryError that
+/// names the offending key.
+StaticMemory parseStaticMemory(const std::string& yaml_text);
+/// Read and parse a static memory YAML file. Throws MemoryError.
+StaticMemory loadStaticMemory(const std::string& path);
+
+}  // namespace adm::memory

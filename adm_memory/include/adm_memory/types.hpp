@@ -1,0 +1,96 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace adm::memory {
+
+/// Time is always an argument: ROS time in seconds, or simulator steps. Never a wall clock.
+using Time = double;
+/// Entity identifier z. Ids start at 1; 0 means "no entity".
+using EntityId = std::uint32_t;
+using Position = Eigen::Vector3d;
+
+/// Task status q of an entity (paper, Eq. 1).
+enum class Status { kObserved, kAssigned, kGrasped, kDelivered, kFailed };
+
+const char* toString(Status status);
+std::optional<Status> statusFromString(const std::string& name);
+
+/// A normalized observation d_k = (c, p, sigma, tau, o) already in the map frame.
+struct Observation {
+  std::string class_name;
+  Position position = Position::Zero();
+  double confidence = 0.0;
+  std::string source;
+  std::string sensor_id;
+  bool absent = false;  ///< verified absence of class_name at position
+  Time stamp = 0.0;
+};
+
+/// The outcome y_t of one executed skill.
+struct SkillOutcome {
+  std::string skill;
+  EntityId entity = 0;
+  std::string station_id;
+  bool success = false;
+  bool verified = false;
+  std::string reason;
+  Time stamp = 0.0;
+};
+
+/// Thrown when a caller violates an invariant of the memory (bad config, corrupt journal).
+class MemoryError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Why an input was not applied. Every rejection is counted by its name and journaled.
+enum class Rejection {
+  kNonFinitePose,
+  kUnknownClass,
+  kUnknownSource,
+  kConfidenceOutOfRange,
+  kStampInFuture,
+  kStampTooOld,
+  kBelowAcceptanceThreshold,
+  kAbsenceFromRemoteSource,
+  kAbsenceWithoutCandidate,
+  kUnknownEntity,
+  kUnverifiedOutcome,
+  kStatusConflict,
+  // Detected by the ROS node before the core sees the input.
+  kEmptyFrame,
+  kUnknownFrame,
+  kTransformUnavailable,
+  kOversizedArray,
+};
+
+/// Stable snake_case name of a rejection, used in counters, diagnostics and the journal.
+const char* toString(Rejection reason);
+std::optional<Rejection> rejectionFromString(const std::string& name);
+
+/// A mutable record field h in C_t = {(z, h)}. The update time tau is not one: it advances
+/// with every confirming observation, which would defeat the filter of rule 6. A change set
+/// carries the stamp of the evidence that caused it instead.
+enum class Field { kClass, kPose, kStatus, kConfidence, kSource };
+
+const char* toString(Field field);
+
+struct FieldChange {
+  EntityId entity = 0;
+  Field field = Field::kPose;
+  bool operator==(const FieldChange& other) const {
+    return entity == other.entity && field == other.field;
+  }
+};
+
+/// The change set C_t of one update, ordered by (entity, field).
+using ChangeSet = std::vector<FieldChange>;
+
+}  // namespace adm::memory

@@ -1,0 +1,211 @@
+#include "adm_memory/journal.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace adm::memory {
+namespace {
+
+using nlohmann::json;
+
+// JSON has no NaN or infinity, and rejected input may hold them: spell those as strings.
+json number(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return "nan";
+  return v > 0 ? "inf" : "-inf";
+}
+
+double numberFrom(const json& j) {
+  if (!j.is_string()) return j.get<double>();
+  const auto text = j.get<std::string>();
+  if (text == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (text == "inf") return std::numeric_limits<double>::infinity();
+  if (text == "-inf") return -std::numeric_limits<double>::infinity();
+  throw MemoryError("journal: not a number: " + text);
+}
+
+json positionJson(const Position& p) { return json::array({number(p.x()), number(p.y()), number(p.z())}); }
+
+Position positionFrom(const json& j) {
+  return Position(numberFrom(j.at(0)), numberFrom(j.at(1)), numberFrom(j.at(2)));
+}
+
+json encode(const Observation& o) {
+  return {{"class", o.class_name}, {"position", positionJson(o.position)},
+          {"confidence", number(o.confidence)}, {"source", o.source}, {"sensor", o.sensor_id},
+          {"absent", o.absent}, {"stamp", number(o.stamp)}};
+}
+
+json encode(const SkillOutcome& o) {
+  return {{"skill", o.skill},     {"entity", o.entity},     {"station", o.station_id},
+          {"success", o.success}, {"verified", o.verified}, {"reason", o.reason},
+          {"stamp", number(o.stamp)}};
+}
+
+json encode(const Assignment& a) { return {{"entity", a.entity}, {"assigned", a.assigned}}; }
+
+json encode(const ResetRequest&) { return json::object(); }
+
+json encode(const StaticMemory& s) {
+  json stations = json::array();
+  for (const auto& st : s.stations()) {
+    stations.push_back({{"id", st.id}, {"position", positionJson(st.position)}, {"yaw", st.yaw},
+                        {"accepts", st.accepts}});
+  }
+  json regions = json::array();
+  for (const auto& r : s.regions()) {
+    json polygon = json::array();
+    for (const auto& p : r.polygon) polygon.push_back({p.x(), p.y()});
+    regions.push_back({{"name", r.name}, {"polygon", polygon}});
+  }
+  return {{"classes", s.classes()}, {"stations", stations}, {"regions", regions},
+          {"rules", s.rules()}};
+}
+
+json encode(const ExternalRejection& r) {
+  return {{"reason", toString(r.reason)}, {"detail", r.detail}};
+}
+
+template <typename T>
+constexpr const char* kindOf();
+template <> constexpr const char* kindOf<Observation>() { return "observation"; }
+template <> constexpr const char* kindOf<SkillOutcome>() { return "outcome"; }
+template <> constexpr const char* kindOf<Assignment>() { return "assignment"; }
+template <> constexpr const char* kindOf<ResetRequest>() { return "reset"; }
+template <> constexpr const char* kindOf<StaticMemory>() { return "static_memory"; }
+template <> constexpr const char* kindOf<ExternalRejection>() { return "external_rejection"; }
+
+JournalInput decodeInput(const std::string& kind, const json& j) {
+  if (kind == "observation") {
+    Observation o;
+    o.class_name = j.at("class").get<std::string>();
+    o.position = positionFrom(j.at("position"));
+    o.confidence = numberFrom(j.at("confidence"));
+    o.source = j.at("source").get<std::string>();
+    o.sensor_id = j.at("sensor").get<std::string>();
+    o.absent = j.at("absent").get<bool>();
+    o.stamp = numberFrom(j.at("stamp"));
+    return o;
+  }
+  if (kind == "outcome") {
+    SkillOutcome o;
+    o.skill = j.at("skill").get<std::string>();
+    o.entity = j.at("entity").get<EntityId>();
+    o.station_id = j.at("station").get<std::string>();
+    o.success = j.at("success").get<bool>();
+    o.verified = j.at("verified").get<bool>();
+    o.reason = j.at("reason").get<std::string>();
+    o.stamp = numberFrom(j.at("stamp"));
+    return o;
+  }
+  if (kind == "assignment") {
+    return Assignment{j.at("entity").get<EntityId>(), j.at("assigned").get<bool>()};
+  }
+  if (kind == "reset") return ResetRequest{};
+  if (kind == "static_memory") {
+    std::vector<Station> stations;
+    for (const auto& st : j.at("stations")) {
+      stations.push_back({st.at("id").get<std::string>(), positionFrom(st.at("position")),
+                          st.at("yaw").get<double>(),
+                          st.at("accepts").get<std::vector<std::string>>()});
+    }
+    std::vector<Region> regions;
+    for (const auto& r : j.at("regions")) {
+      Region region{r.at("name").get<std::string>(), {}};
+      for (const auto& p : r.at("polygon")) {
+        region.polygon.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+      }
+      regions.push_back(region);
+    }
+    return StaticMemory(j.at("classes").get<std::vector<std::string>>(), stations, regions,
+                        j.at("rules").get<std::vector<std::string>>());
+  }
+  if (kind == "external_rejection") {
+    const auto reason = rejectionFromString(j.at("reason").get<std::string>());
+    if (!reason) throw MemoryError("journal: unknown rejection " + j.at("reason").dump());
+    return ExternalRejection{*reason, j.at("detail").get<std::string>()};
+  }
+  throw MemoryError("journal: unknown entry kind '" + kind + "'");
+}
+
+}  // namespace
+
+std::string toJsonLine(const JournalEntry& entry) {
+  json j;
+  j["seq"] = entry.seq;
+  j["now"] = entry.now;
+  std::visit(
+      [&j](const auto& input) {
+        j["kind"] = kindOf<std::decay_t<decltype(input)>>();
+        j["input"] = encode(input);
+      },
+      entry.input);
+  j["accepted"] = entry.accepted;
+  j["reason"] = entry.reason;
+  j["entity"] = entry.entity;
+  return j.dump();
+}
+
+JournalEntry fromJsonLine(const std::string& line) {
+  try {
+    const json j = json::parse(line);
+    JournalEntry entry;
+    entry.seq = j.at("seq").get<std::uint64_t>();
+    entry.now = j.at("now").get<double>();
+    entry.input = decodeInput(j.at("kind").get<std::string>(), j.at("input"));
+    entry.accepted = j.at("accepted").get<bool>();
+    entry.reason = j.at("reason").get<std::string>();
+    entry.entity = j.at("entity").get<EntityId>();
+    return entry;
+  } catch (const json::exception& e) {
+    throw MemoryError(std::string("journal: malformed entry: ") + e.what());
+  }
+}
+
+JournalFile readJournalFile(const std::string& path) {
+  JournalFile file;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return file;  // no journal yet
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::size_t begin = 0;
+  std::size_t line_number = 0;
+  for (std::size_t end = text.find('\n'); end != std::string::npos;
+       begin = end + 1, end = text.find('\n', begin)) {
+    ++line_number;
+    try {
+      file.entries.push_back(fromJsonLine(text.substr(begin, end - begin)));
+    } catch (const MemoryError& e) {
+      throw MemoryError(path + ":" + std::to_string(line_number) + ": " + e.what());
+    }
+  }
+  // Entries are written with their newline last, so a line without one is a torn write.
+  if (begin < text.size()) file.dropped_tail_lines = 1;
+  file.valid_bytes = begin;
+  return file;
+}
+
+FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes) : path_(path) {
+  std::error_code error;
+  if (std::filesystem::exists(path, error)) {
+    std::filesystem::resize_file(path, valid_bytes, error);
+    if (error) throw MemoryError("journal: cannot trim " + path + ": " + error.message());
+  } else if (std::filesystem::path(path).has_parent_path()) {
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), error);
+  }
+  out_.open(path, std::ios::app | std::ios::binary);
+  if (!out_) throw MemoryError("journal: cannot open " + path + " for writing");
+}
+
+void FileJournal::append(const JournalEntry& entry) {
+  out_ << toJsonLine(entry) << '\n';
+  out_.flush();
+  if (!out_) throw MemoryError("journal: write to " + path_ + " failed");
+}
+
+}  // namespace adm::memory

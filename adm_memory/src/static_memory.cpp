@@ -1,0 +1,149 @@
+#include "adm_memory/static_memory.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace adm::memory {
+namespace {
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw MemoryError("static memory: " + where + ": " + what);
+}
+
+std::vector<std::string> stringList(const YAML::Node& node, const std::string& where) {
+  if (!node) return {};
+  if (!node.IsSequence()) fail(where, "must be a list of strings");
+  std::vector<std::string> out;
+  for (const auto& item : node) {
+    if (!item.IsScalar() || item.as<std::string>().empty()) fail(where, "holds an empty entry");
+    out.push_back(item.as<std::string>());
+  }
+  return out;
+}
+
+double number(const YAML::Node& node, const std::string& where) {
+  try {
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    fail(where, "must be a number");
+  }
+}
+
+Station parseStation(const YAML::Node& node, std::size_t index,
+                     const std::set<std::string>& classes) {
+  const std::string where = "stations[" + std::to_string(index) + "]";
+  if (!node.IsMap()) fail(where, "must be a map");
+  Station station;
+  if (!node["id"] || node["id"].as<std::string>().empty()) fail(where, "needs an id");
+  station.id = node["id"].as<std::string>();
+  const YAML::Node position = node["position"];
+  if (!position || !position.IsSequence() || position.size() < 2 || position.size() > 3) {
+    fail(where + ".position", "must be [x, y] or [x, y, z]");
+  }
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    station.position[static_cast<Eigen::Index>(i)] = number(position[i], where + ".position");
+  }
+  if (node["yaw"]) station.yaw = number(node["yaw"], where + ".yaw");
+  station.accepts = stringList(node["accepts"], where + ".accepts");
+  for (const auto& accepted : station.accepts) {
+    if (!classes.count(accepted)) fail(where + ".accepts", "unknown class '" + accepted + "'");
+  }
+  return station;
+}
+
+Region parseRegion(const YAML::Node& node, std::size_t index) {
+  const std::string where = "regions[" + std::to_string(index) + "]";
+  if (!node.IsMap() || !node["name"]) fail(where, "needs a name");
+  Region region;
+  region.name = node["name"].as<std::string>();
+  const YAML::Node polygon = node["polygon"];
+  if (!polygon || !polygon.IsSequence() || polygon.size() < 3) {
+    fail(where + ".polygon", "needs at least three [x, y] points");
+  }
+  for (const auto& point : polygon) {
+    if (!point.IsSequence() || point.size() != 2) fail(where + ".polygon", "points are [x, y]");
+    region.polygon.emplace_back(number(point[0], where + ".polygon"),
+                                number(point[1], where + ".polygon"));
+  }
+  return region;
+}
+
+}  // namespace
+
+bool Station::operator==(const Station& other) const {
+  return id == other.id && position == other.position && yaw == other.yaw &&
+         accepts == other.accepts;
+}
+
+bool Region::operator==(const Region& other) const {
+  return name == other.name && polygon == other.polygon;
+}
+
+StaticMemory::StaticMemory(std::vector<std::string> classes, std::vector<Station> stations,
+                           std::vector<Region> regions, std::vector<std::string> rules)
+    : classes_(std::move(classes)),
+      stations_(std::move(stations)),
+      regions_(std::move(regions)),
+      rules_(std::move(rules)) {}
+
+bool StaticMemory::knowsClass(const std::string& class_name) const {
+  return std::find(classes_.begin(), classes_.end(), class_name) != classes_.end();
+}
+
+const Station* StaticMemory::station(const std::string& id) const {
+  for (const auto& station : stations_) {
+    if (station.id == id) return &station;
+  }
+  return nullptr;
+}
+
+bool StaticMemory::operator==(const StaticMemory& other) const {
+  return classes_ == other.classes_ && stations_ == other.stations_ &&
+         regions_ == other.regions_ && rules_ == other.rules_;
+}
+
+StaticMemory parseStaticMemory(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    fail("YAML", e.what());
+  }
+  if (!root.IsMap()) fail("document", "must be a map with classes and stations");
+  std::vector<std::string> classes = stringList(root["classes"], "classes");
+  if (classes.empty()) fail("classes", "must list at least one class");
+  const std::set<std::string> class_set(classes.begin(), classes.end());
+  if (class_set.size() != classes.size()) fail("classes", "holds a duplicate");
+
+  std::vector<Station> stations;
+  if (const YAML::Node node = root["stations"]) {
+    if (!node.IsSequence()) fail("stations", "must be a list");
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      stations.push_back(parseStation(node[i], i, class_set));
+      for (std::size_t j = 0; j + 1 < stations.size(); ++j) {
+        if (stations[j].id == stations.back().id) fail("stations", "duplicate id " + stations[j].id);
+      }
+    }
+  }
+  std::vector<Region> regions;
+  if (const YAML::Node node = root["regions"]) {
+    if (!node.IsSequence()) fail("regions", "must be a list");
+    for (std::size_t i = 0; i < node.size(); ++i) regions.push_back(parseRegion(node[i], i));
+  }
+  return StaticMemory(std::move(classes), std::move(stations), std::move(regions),
+                      stringList(root["rules"], "rules"));
+}
+
+StaticMemory loadStaticMemory(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MemoryError("static memory: cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseStaticMemory(text.str());
+}
+
+}  // namespace adm::memory

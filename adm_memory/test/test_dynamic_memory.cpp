@@ -1,0 +1,222 @@
+// Rules 1-6 through the DynamicMemory facade.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adm_memory/dynamic_memory.hpp"
+
+namespace adm::memory {
+namespace {
+
+StaticMemory statics() {
+  return StaticMemory({"can", "bottle"}, {{"bin_a", Position(5, 0, 0), 0.0, {"can"}}});
+}
+
+Observation seen(const std::string& cls, double x, double y, double confidence, Time t,
+                 const std::string& source = "aerial") {
+  Observation obs;
+  obs.class_name = cls;
+  obs.position = Position(x, y, 0);
+  obs.confidence = confidence;
+  obs.source = source;
+  obs.stamp = t;
+  return obs;
+}
+
+Observation absentAt(double x, double y, Time t) {
+  Observation obs = seen("can", x, y, 0.9, t, "onboard");
+  obs.absent = true;
+  return obs;
+}
+
+SkillOutcome outcome(const std::string& skill, EntityId id, bool success, bool verified,
+                     Time t, const std::string& station = "") {
+  SkillOutcome o;
+  o.skill = skill;
+  o.entity = id;
+  o.success = success;
+  o.verified = verified;
+  o.station_id = station;
+  o.stamp = t;
+  return o;
+}
+
+class MemoryTest : public ::testing::Test {
+ protected:
+  DynamicMemory memory{MemoryConfig{}, statics()};
+};
+
+TEST_F(MemoryTest, NewObservationAllocatesARecordWithEveryField) {
+  const UpdateResult r = memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_TRUE(r.created);
+  EXPECT_EQ(r.entity, 1u);
+  EXPECT_EQ(r.changes, allFields(1));
+  const EntityRecord* record = memory.record(1);
+  ASSERT_NE(record, nullptr);
+  EXPECT_EQ(record->status, Status::kObserved);
+  EXPECT_NEAR(record->belief.best()->support, 0.72, 1e-12);  // w(aerial) 0.8 * 0.9
+}
+
+TEST_F(MemoryTest, AssociationTakesTheNearestClassCompatibleRecordWithinRadius) {
+  memory.observe(seen("can", 0, 0, 0.9, 0.0), 0.0);    // id 1
+  memory.observe(seen("can", 0.8, 0, 0.9, 0.0), 0.0);  // 0.8 > r_assoc 0.5: id 2
+  memory.observe(seen("bottle", 0, 0, 0.9, 0.0), 0.0); // other class: id 3
+  // 0.35 from id 1 and 0.45 from id 2: nearest wins.
+  const UpdateResult r = memory.observe(seen("can", 0.35, 0, 0.9, 1.0), 1.0);
+  EXPECT_FALSE(r.created);
+  EXPECT_EQ(r.entity, 1u);
+  EXPECT_EQ(memory.records().size(), 3u);
+}
+
+TEST_F(MemoryTest, AssociationWorksAcrossIndexCellBorders) {
+  memory.observe(seen("can", 0.49, 0.49, 0.9, 0.0), 0.0);
+  const UpdateResult r = memory.observe(seen("can", 0.51, 0.52, 0.9, 1.0), 1.0);
+  EXPECT_EQ(r.entity, 1u);
+  EXPECT_FALSE(r.created);
+}
+
+TEST_F(MemoryTest, BeliefFollowsEquationFour) {
+  memory.observe(seen("can", 2, 2, 0.9, 0.0), 0.0);
+  memory.observe(seen("can", 2, 2, 0.7, 5.0), 5.0);
+  // exp(-5/18) * 0.8 * 0.9 + 0.8 * 0.7
+  EXPECT_NEAR(memory.record(1)->belief.best()->support, 1.105375, 1e-6);
+}
+
+TEST_F(MemoryTest, RemoteEvidenceBelowThresholdIsRejectedAndCounted) {
+  const UpdateResult r = memory.observe(seen("can", 1, 1, 0.5, 0.0), 0.0);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.rejection, Rejection::kBelowAcceptanceThreshold);
+  EXPECT_TRUE(memory.records().empty());
+  EXPECT_EQ(memory.counters().rejected_by_reason.at("below_acceptance_threshold"), 1u);
+}
+
+TEST_F(MemoryTest, VerifiedOnboardObservationResetsTheBelief) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  memory.observe(seen("can", 1.3, 1, 0.9, 1.0), 1.0);  // second candidate
+  ASSERT_EQ(memory.record(1)->belief.candidates().size(), 2u);
+  memory.observe(seen("can", 1.2, 1.1, 0.95, 2.0, "onboard"), 2.0);
+  const Belief& belief = memory.record(1)->belief;
+  ASSERT_EQ(belief.candidates().size(), 1u);
+  EXPECT_EQ(belief.best()->position, Position(1.2, 1.1, 0));
+  EXPECT_DOUBLE_EQ(belief.best()->support, 0.95);  // w(onboard) = 1
+}
+
+TEST_F(MemoryTest, VerifiedAbsenceDeletesThatCandidate) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  const UpdateResult r = memory.observe(absentAt(1.05, 1, 1.0), 1.0);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_TRUE(memory.record(1)->belief.empty());
+  EXPECT_EQ(r.changes, (ChangeSet{{1, Field::kConfidence}, {1, Field::kSource}}));
+  // Nothing left to delete there.
+  EXPECT_EQ(memory.observe(absentAt(1.05, 1, 2.0), 2.0).rejection,
+            Rejection::kAbsenceWithoutCandidate);
+  EXPECT_EQ(memory.observe(absentAt(9, 9, 2.0), 2.0).rejection,
+            Rejection::kAbsenceWithoutCandidate);
+}
+
+TEST_F(MemoryTest, CandidatesBelowSupportThresholdArePruned) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  // 0.72 * exp(-60/18) = 0.0257 < 0.05 when the next report arrives elsewhere nearby.
+  memory.observe(seen("can", 1.3, 1, 0.9, 60.0), 60.0);
+  ASSERT_EQ(memory.record(1)->belief.candidates().size(), 1u);
+  EXPECT_EQ(memory.record(1)->position, Position(1.3, 1, 0));
+}
+
+TEST_F(MemoryTest, ObservationsNeverDemoteGraspedOrDelivered) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  ASSERT_TRUE(memory.applyOutcome(outcome("grasp", 1, true, true, 1.0), 1.0).accepted);
+  EXPECT_EQ(memory.record(1)->status, Status::kGrasped);
+  const Position held_at = memory.record(1)->position;
+  EXPECT_TRUE(memory.observe(seen("can", 1.2, 1, 0.9, 2.0), 2.0).changes.empty());
+  EXPECT_TRUE(memory.observe(absentAt(1, 1, 2.5), 2.5).changes.empty());
+  EXPECT_EQ(memory.record(1)->status, Status::kGrasped);
+  EXPECT_EQ(memory.record(1)->position, held_at);
+
+  const UpdateResult delivered =
+      memory.applyOutcome(outcome("deliver", 1, true, true, 3.0, "bin_a"), 3.0);
+  EXPECT_EQ(delivered.changes, (ChangeSet{{1, Field::kPose}, {1, Field::kStatus},
+                                          {1, Field::kConfidence}}));
+  EXPECT_EQ(memory.record(1)->status, Status::kDelivered);
+  EXPECT_EQ(memory.record(1)->position, Position(5, 0, 0));  // the station
+  EXPECT_EQ(memory.record(1)->station_id, "bin_a");
+  memory.observe(seen("can", 5, 0, 0.9, 4.0), 4.0);  // seen at the station: absorbed
+  EXPECT_EQ(memory.records().size(), 1u);
+  EXPECT_EQ(memory.record(1)->status, Status::kDelivered);
+}
+
+TEST_F(MemoryTest, FailedSkillMarksForReconsiderationAndKeepsCompletedWork) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  memory.observe(seen("can", 3, 3, 0.9, 0.0), 0.0);
+  memory.applyOutcome(outcome("grasp", 1, false, true, 1.0), 1.0);
+  EXPECT_EQ(memory.record(1)->status, Status::kFailed);
+  memory.applyOutcome(outcome("grasp", 2, true, true, 1.0), 1.0);
+  const UpdateResult r = memory.applyOutcome(outcome("deliver", 2, false, true, 2.0), 2.0);
+  EXPECT_TRUE(r.accepted);
+  EXPECT_TRUE(r.changes.empty());
+  EXPECT_EQ(memory.record(2)->status, Status::kGrasped);
+}
+
+TEST_F(MemoryTest, UnverifiedOrUnknownOutcomesAreRejected) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  EXPECT_EQ(memory.applyOutcome(outcome("grasp", 1, true, false, 1.0), 1.0).rejection,
+            Rejection::kUnverifiedOutcome);
+  EXPECT_EQ(memory.applyOutcome(outcome("grasp", 42, true, true, 1.0), 1.0).rejection,
+            Rejection::kUnknownEntity);
+  EXPECT_EQ(memory.record(1)->status, Status::kObserved);
+}
+
+TEST_F(MemoryTest, AssignmentFollowsArbitration) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  const UpdateResult r = memory.assign({1, true}, 1.0);
+  EXPECT_EQ(r.changes, (ChangeSet{{1, Field::kStatus}}));
+  EXPECT_EQ(memory.record(1)->status, Status::kAssigned);
+  memory.assign({1, false}, 1.5);
+  EXPECT_EQ(memory.record(1)->status, Status::kObserved);
+  memory.applyOutcome(outcome("grasp", 1, true, true, 2.0), 2.0);
+  EXPECT_EQ(memory.assign({1, true}, 3.0).rejection, Rejection::kStatusConflict);
+  EXPECT_EQ(memory.assign({9, true}, 3.0).rejection, Rejection::kUnknownEntity);
+}
+
+TEST_F(MemoryTest, ChangeSetIsEmptyWhenNothingChanged) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0, "onboard"), 0.0);
+  EXPECT_TRUE(memory.observe(seen("can", 1, 1, 0.9, 1.0, "onboard"), 1.0).changes.empty());
+}
+
+TEST_F(MemoryTest, ChangeSetIsEmptyForPoseJitterBelowTolerance) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0, "onboard"), 0.0);
+  EXPECT_TRUE(memory.observe(seen("can", 1.04, 0.97, 0.9, 1.0, "onboard"), 1.0).changes.empty());
+  EXPECT_TRUE(memory.observe(seen("can", 0.97, 1.03, 0.9, 2.0, "onboard"), 2.0).changes.empty());
+}
+
+TEST_F(MemoryTest, SlowDriftIsAnnouncedOnceItExceedsTheTolerance) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0, "onboard"), 0.0);
+  EXPECT_TRUE(memory.observe(seen("can", 1.06, 1, 0.9, 1.0, "onboard"), 1.0).changes.empty());
+  // 0.12 from the announced pose, though only 0.06 from the previous one.
+  EXPECT_EQ(memory.observe(seen("can", 1.12, 1, 0.9, 2.0, "onboard"), 2.0).changes,
+            (ChangeSet{{1, Field::kPose}}));
+}
+
+TEST_F(MemoryTest, ARevisedTargetPoseNamesExactlyEntityAndPose) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0, "onboard"), 0.0);
+  memory.observe(seen("can", 3, 3, 0.9, 0.0, "onboard"), 0.0);
+  const UpdateResult r = memory.observe(seen("can", 1.3, 1.1, 0.9, 1.0, "onboard"), 1.0);
+  EXPECT_EQ(r.changes, (ChangeSet{{1, Field::kPose}}));
+}
+
+TEST_F(MemoryTest, ResetForgetsEntitiesButNeverReusesIds) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  memory.reset(1.0);
+  EXPECT_TRUE(memory.records().empty());
+  EXPECT_EQ(memory.record(1), nullptr);
+  EXPECT_EQ(memory.observe(seen("can", 1, 1, 0.9, 2.0), 2.0).entity, 2u);
+}
+
+TEST(DynamicMemory, RejectsAnInconsistentConfig) {
+  MemoryConfig config;
+  config.decay_horizon = -1.0;
+  EXPECT_THROW(DynamicMemory memory(config), MemoryError);
+}
+
+}  // namespace
+}  // namespace adm::memory

@@ -1,0 +1,184 @@
+// The audit journal: every accepted update and every rejection is recorded, and replaying
+// the journal (in memory, through JSON and through a file) rebuilds identical memory.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "adm_memory/dynamic_memory.hpp"
+
+namespace adm::memory {
+namespace {
+
+StaticMemory statics() {
+  return StaticMemory({"can", "bottle"}, {{"bin_a", Position(5, 0, 0), 0.0, {"can"}},
+                                          {"bin_b", Position(0, 5, 0), 1.57, {"bottle"}}});
+}
+
+/// A deterministic mixed stream: observations from both sources, absences, rejections of
+/// every kind, outcomes, assignments, a reset and a static-memory reload.
+void driveMixedStream(DynamicMemory& memory) {
+  std::uint32_t state = 12345;
+  auto next = [&state]() {
+    state = state * 1664525u + 1013904223u;
+    return (state >> 8) / static_cast<double>(1u << 24);
+  };
+  for (int step = 0; step < 400; ++step) {
+    const Time t = step * 0.5;
+    Observation obs;
+    obs.class_name = next() < 0.8 ? "can" : "bottle";
+    obs.position = Position(std::floor(next() * 6), std::floor(next() * 6), 0) +
+                   Position(next() * 0.08, next() * 0.08, 0);
+    obs.confidence = next();
+    obs.source = next() < 0.6 ? "aerial" : "onboard";
+    obs.sensor_id = obs.source == "aerial" ? "tello0" : "d435i";
+    obs.absent = obs.source == "onboard" && next() < 0.15;
+    obs.stamp = t - next() * 3.0;
+    if (step % 37 == 0) obs.class_name = "cup";
+    if (step % 41 == 0) obs.position.x() = std::nan("");
+    memory.observe(obs, t);
+    if (step % 9 == 0 && !memory.records().empty()) {
+      const EntityId id = memory.records()[step % memory.records().size()].id;
+      SkillOutcome outcome;
+      outcome.skill = step % 2 ? "grasp" : "deliver";
+      outcome.entity = id;
+      outcome.station_id = "bin_a";
+      outcome.success = next() < 0.8;
+      outcome.verified = next() < 0.9;
+      outcome.stamp = t;
+      memory.applyOutcome(outcome, t);
+      memory.assign({id + 1, next() < 0.7}, t);
+    }
+    if (step == 150) memory.reset(t);
+    if (step == 200) memory.setStaticMemory(statics(), t);
+    if (step % 53 == 0) memory.recordExternalRejection({Rejection::kUnknownFrame, "frame cam9"}, t);
+  }
+}
+
+DynamicMemory replayed(const std::vector<JournalEntry>& entries) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  for (const auto& entry : entries) memory.replay(entry);
+  return memory;
+}
+
+TEST(Journal, RecordsEveryAcceptedUpdateAndEveryRejectionWithItsReason) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  VectorJournal journal;
+  memory.setJournal(&journal);
+  driveMixedStream(memory);
+  ASSERT_EQ(journal.entries().size(), memory.seq());
+  std::size_t rejected = 0;
+  for (const auto& entry : journal.entries()) {
+    EXPECT_EQ(entry.accepted, entry.reason.empty());
+    rejected += entry.accepted ? 0 : 1;
+  }
+  EXPECT_EQ(rejected, memory.counters().rejected);
+  EXPECT_GT(memory.counters().rejected_by_reason.at("unknown_class"), 0u);
+  EXPECT_GT(memory.counters().rejected_by_reason.at("non_finite_pose"), 0u);
+  EXPECT_GT(memory.counters().rejected_by_reason.at("below_acceptance_threshold"), 0u);
+  EXPECT_GT(memory.counters().rejected_by_reason.at("unknown_frame"), 0u);
+}
+
+TEST(Journal, ReplayRebuildsIdenticalMemory) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  VectorJournal journal;
+  memory.setJournal(&journal);
+  driveMixedStream(memory);
+  ASSERT_GT(memory.records().size(), 5u);
+  EXPECT_TRUE(replayed(journal.entries()).sameStateAs(memory));
+}
+
+TEST(Journal, JsonRoundTripIsExact) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  VectorJournal journal;
+  memory.setJournal(&journal);
+  driveMixedStream(memory);
+  std::vector<JournalEntry> decoded;
+  for (const auto& entry : journal.entries()) decoded.push_back(fromJsonLine(toJsonLine(entry)));
+  EXPECT_TRUE(replayed(decoded).sameStateAs(memory));
+}
+
+TEST(Journal, ReplayDetectsATamperedResult) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  VectorJournal journal;
+  memory.setJournal(&journal);
+  Observation obs;
+  obs.class_name = "can";
+  obs.confidence = 0.9;
+  obs.source = "aerial";
+  memory.observe(obs, 0.0);
+  auto entries = journal.entries();
+  entries[0].accepted = false;
+  entries[0].reason = "unknown_class";
+  EXPECT_THROW(replayed(entries), MemoryError);
+}
+
+class FileJournalTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (std::filesystem::temp_directory_path() /
+             ("adm_journal_" + std::to_string(::getpid()) + ".jsonl")).string();
+    std::filesystem::remove(path_);
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+  std::string path_;
+};
+
+TEST_F(FileJournalTest, FileReplayRebuildsIdenticalMemory) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  {
+    FileJournal file(path_, 0);
+    memory.setJournal(&file);
+    driveMixedStream(memory);
+    memory.setJournal(nullptr);
+  }
+  const JournalFile read = readJournalFile(path_);
+  EXPECT_EQ(read.dropped_tail_lines, 0u);
+  EXPECT_EQ(read.entries.size(), memory.seq());
+  EXPECT_TRUE(replayed(read.entries).sameStateAs(memory));
+}
+
+TEST_F(FileJournalTest, ATornLastLineIsDroppedAndTrimmed) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  {
+    FileJournal file(path_, 0);
+    memory.setJournal(&file);
+    driveMixedStream(memory);
+    memory.setJournal(nullptr);
+  }
+  {
+    std::ofstream out(path_, std::ios::app);
+    out << R"({"seq":99999,"now":1.0,"kind":"obs)";  // killed mid-write
+  }
+  JournalFile read = readJournalFile(path_);
+  EXPECT_EQ(read.dropped_tail_lines, 1u);
+  EXPECT_TRUE(replayed(read.entries).sameStateAs(memory));
+  // Reopening trims the torn tail, so new entries start on a clean line.
+  {
+    FileJournal file(path_, read.valid_bytes);
+    DynamicMemory restored = replayed(read.entries);
+    restored.setJournal(&file);
+    restored.reset(500.0);
+  }
+  read = readJournalFile(path_);
+  EXPECT_EQ(read.dropped_tail_lines, 0u);
+  EXPECT_EQ(read.entries.size(), memory.seq() + 1);
+}
+
+TEST_F(FileJournalTest, CorruptionBeforeTheLastLineIsAnError) {
+  {
+    std::ofstream out(path_);
+    out << "not json\n{}\n";
+  }
+  EXPECT_THROW(readJournalFile(path_), MemoryError);
+}
+
+TEST_F(FileJournalTest, AMissingFileIsAnEmptyJournal) {
+  const JournalFile read = readJournalFile(path_);
+  EXPECT_TRUE(read.entries.empty());
+  EXPECT_EQ(read.valid_bytes, 0u);
+}
+
+}  // namespace
+}  // namespace adm::memory
