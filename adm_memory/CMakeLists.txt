@@ -36,3 +36,16 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_memory_core PRIVATE
     ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
+
+add_executable(memory_server
+  src/ros/conversions.cpp
+  src/ros/marker_builder.cpp
+  src/ros/memory_server.cpp
+  src/ros/memory_server_node.cpp
+)
+add_dependencies(memory_server ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_include_directories(memory_server SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(memory_server adm_memory_core ${catkin_LIBRARIES})
+install(TARGETS memory_server
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)

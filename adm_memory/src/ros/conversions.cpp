@@ -1,0 +1,111 @@
+#include "conversions.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+namespace adm::memory::ros_conversions {
+
+Observation fromMessage(const adm::Observation& msg, const geometry_msgs::Point& map_position) {
+  Observation obs;
+  obs.class_name = msg.class_name;
+  obs.position = Position(map_position.x, map_position.y, map_position.z);
+  obs.confidence = msg.confidence;
+  obs.source = msg.source;
+  obs.sensor_id = msg.sensor_id;
+  obs.absent = msg.absent;
+  obs.stamp = msg.pose.header.stamp.toSec();
+  return obs;
+}
+
+SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp) {
+  SkillOutcome outcome;
+  outcome.skill = msg.skill;
+  outcome.entity = msg.entity_id;
+  outcome.station_id = msg.station_id;
+  outcome.success = msg.success;
+  outcome.verified = msg.verified;
+  outcome.reason = msg.reason;
+  outcome.stamp = stamp;
+  return outcome;
+}
+
+std::uint8_t statusToMessage(Status status) {
+  switch (status) {
+    case Status::kObserved: return adm::EntityRecord::OBSERVED;
+    case Status::kAssigned: return adm::EntityRecord::ASSIGNED;
+    case Status::kGrasped: return adm::EntityRecord::GRASPED;
+    case Status::kDelivered: return adm::EntityRecord::DELIVERED;
+    case Status::kFailed: return adm::EntityRecord::FAILED;
+  }
+  return adm::EntityRecord::OBSERVED;
+}
+
+namespace {
+geometry_msgs::Point pointOf(const Position& p) {
+  geometry_msgs::Point point;
+  point.x = p.x();
+  point.y = p.y();
+  point.z = p.z();
+  return point;
+}
+}  // namespace
+
+adm::EntityRecord toMessage(const EntityRecord& record) {
+  adm::EntityRecord msg;
+  msg.id = record.id;
+  msg.class_name = record.class_name;
+  msg.pose.position = pointOf(record.position);
+  msg.pose.orientation.w = 1.0;
+  msg.status = statusToMessage(record.status);
+  const Candidate* best = record.belief.best();
+  msg.support = best == nullptr ? 0.0F : static_cast<float>(best->support);
+  msg.confidence = std::min(1.0F, msg.support);
+  msg.stamp = ros::Time(std::max(0.0, record.stamp));
+  msg.source = record.source;
+  msg.station_id = record.station_id;
+  msg.num_candidates = static_cast<std::uint32_t>(record.belief.candidates().size());
+  for (const auto& candidate : record.belief.candidates()) {
+    adm::Candidate c;
+    c.position = pointOf(candidate.position);
+    c.support = static_cast<float>(candidate.support);
+    msg.candidates.push_back(c);
+  }
+  return msg;
+}
+
+adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& frame,
+                              const ros::Time& stamp) {
+  adm::MemorySnapshot msg;
+  msg.header.frame_id = frame;
+  msg.header.stamp = stamp;
+  msg.seq = memory.seq();
+  msg.records.reserve(memory.records().size());
+  for (const auto& record : memory.records()) msg.records.push_back(toMessage(record));
+  return msg;
+}
+
+adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
+                            const ros::Time& evidence_stamp, const ros::Time& stamp) {
+  adm::MemoryChange msg;
+  msg.header.stamp = stamp;
+  msg.seq = seq;
+  msg.evidence_stamp = evidence_stamp;
+  msg.changes.reserve(changes.size());
+  for (const auto& change : changes) {
+    adm::FieldChange field;
+    field.entity_id = change.entity;
+    field.field = toString(change.field);
+    msg.changes.push_back(field);
+  }
+  return msg;
+}
+
+std::string describe(const adm::Observation& msg) {
+  std::ostringstream out;
+  out << "class '" << msg.class_name << "' source '" << msg.source << "' sensor '"
+      << msg.sensor_id << "' frame '" << msg.pose.header.frame_id << "' stamp "
+      << msg.pose.header.stamp.toSec();
+  return out.str();
+}
+
+}  // namespace adm::memory::ros_conversions

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <string>
+
+#include <adm/EntityRecord.h>
+#include <adm/MemoryChange.h>
+#include <adm/MemorySnapshot.h>
+#include <adm/Observation.h>
+#include <adm/SkillOutcome.h>
+#include <ros/time.h>
+
+#include "adm_memory/dynamic_memory.hpp"
+
+namespace adm::memory::ros_conversions {
+
+/// A map-frame observation message to the core type (position only: containers are upright).
+Observation fromMessage(const adm::Observation& msg, const geometry_msgs::Point& map_position);
+SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp);
+
+adm::EntityRecord toMessage(const EntityRecord& record);
+adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& frame,
+                              const ros::Time& stamp);
+adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
+                            const ros::Time& evidence_stamp, const ros::Time& stamp);
+
+/// The message constant of a core status.
+std::uint8_t statusToMessage(Status status);
+
+/// A short human-readable description of an observation, for the journal and logs.
+std::string describe(const adm::Observation& msg);
+
+}  // namespace adm::memory::ros_conversions

@@ -1,0 +1,360 @@
+#include "memory_server.hpp"
+
+#include <adm/MemoryChange.h>
+#include <adm/MemorySnapshot.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "conversions.hpp"
+
+namespace adm::memory {
+namespace conv = ros_conversions;
+
+void MemoryServer::JournalGuard::append(const JournalEntry& entry) {
+  try {
+    file_.append(entry);
+  } catch (const MemoryError& e) {
+    // Memory stays usable; diagnostics turn to ERROR so the operator sees persistence is off.
+    error_ = e.what();
+    ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, "memory", e.what());
+  }
+}
+
+MemoryServer::MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  if (!readParameters()) throw MemoryError("memory_server: invalid parameters (see log)");
+  memory_ = std::make_unique<DynamicMemory>(config_);
+  restoreJournal();
+  if (!settings_.static_memory_path.empty()) {
+    StaticMemory statics = loadStaticMemory(settings_.static_memory_path);
+    if (!(statics == memory_->staticMemory())) {
+      memory_->setStaticMemory(std::move(statics), ros::Time::now().toSec());
+    }
+  }
+  if (memory_->staticMemory().classes().empty()) {
+    ROS_WARN_NAMED("memory", "No static memory loaded: every observation is rejected as "
+                             "unknown_class until ~load_static_memory is called.");
+  }
+
+  records_pub_ = nh_.advertise<adm::MemorySnapshot>("memory/records", 1, true);
+  changes_pub_ = nh_.advertise<adm::MemoryChange>("memory/changes", 100);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("memory/markers", 1, true);
+  for (const auto& topic : settings_.observation_topics) {
+    observation_subs_.push_back(
+        nh_.subscribe(topic, 100, &MemoryServer::onObservations, this,
+                      ros::TransportHints().tcpNoDelay()));
+  }
+  outcome_sub_ = nh_.subscribe(settings_.outcome_topic, 100, &MemoryServer::onOutcome, this);
+  services_.push_back(pnh_.advertiseService("snapshot", &MemoryServer::onSnapshot, this));
+  services_.push_back(pnh_.advertiseService("reset", &MemoryServer::onReset, this));
+  services_.push_back(pnh_.advertiseService("mark_assigned", &MemoryServer::onMarkAssigned, this));
+  services_.push_back(
+      pnh_.advertiseService("load_static_memory", &MemoryServer::onLoadStaticMemory, this));
+
+  records_timer_ = nh_.createTimer(ros::Duration(1.0 / settings_.records_max_rate),
+                                   &MemoryServer::publishRecordsIfDirty, this);
+  markers_timer_ = nh_.createTimer(ros::Duration(1.0 / settings_.marker_rate),
+                                   &MemoryServer::publishMarkersIfDirty, this);
+  diagnostics_.setHardwareID("adm_memory");
+  diagnostics_.add("memory", this, &MemoryServer::fillDiagnostics);
+  diagnostics_timer_ =
+      nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+  ROS_INFO_STREAM_NAMED("memory", "memory_server ready: " << memory_->records().size()
+                                                          << " records, listening on "
+                                                          << settings_.observation_topics.size()
+                                                          << " observation topics");
+}
+
+bool MemoryServer::readParameters() {
+  pnh_.param("association_radius", config_.association_radius, config_.association_radius);
+  pnh_.param("decay_horizon", config_.decay_horizon, config_.decay_horizon);
+  pnh_.param("acceptance_threshold", config_.acceptance_threshold, config_.acceptance_threshold);
+  pnh_.param("verified_threshold", config_.verified_threshold, config_.verified_threshold);
+  pnh_.param("pose_tolerance", config_.pose_tolerance, config_.pose_tolerance);
+  pnh_.param("confidence_tolerance", config_.confidence_tolerance, config_.confidence_tolerance);
+  pnh_.param("prune_threshold", config_.prune_threshold, config_.prune_threshold);
+  int max_candidates = static_cast<int>(config_.max_candidates);
+  pnh_.param("max_candidates", max_candidates, max_candidates);
+  config_.max_candidates = static_cast<std::size_t>(std::max(0, max_candidates));
+  pnh_.param("max_stamp_future", config_.max_stamp_future, config_.max_stamp_future);
+  pnh_.param("max_stamp_age", config_.max_stamp_age, config_.max_stamp_age);
+
+  bool ok = true;
+  XmlRpc::XmlRpcValue sources;
+  if (pnh_.getParam("sources", sources)) {
+    if (sources.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+      ROS_ERROR_NAMED("memory", "Parameter `sources` must map source names to {weight, remote}.");
+      return false;
+    }
+    config_.sources.clear();
+    for (auto& [name, value] : sources) {
+      SourceConfig source;
+      if (value.getType() != XmlRpc::XmlRpcValue::TypeStruct || !value.hasMember("weight")) {
+        ROS_ERROR_STREAM_NAMED("memory", "Source `" << name << "` needs a weight.");
+        ok = false;
+        continue;
+      }
+      source.weight = static_cast<double>(value["weight"]);
+      source.remote = value.hasMember("remote") ? static_cast<bool>(value["remote"]) : true;
+      config_.sources[name] = source;
+    }
+  }
+  XmlRpc::XmlRpcValue skills;
+  if (pnh_.getParam("status_skills", skills)) {
+    if (skills.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
+      ROS_ERROR_NAMED("memory", "Parameter `status_skills` must map skill names to statuses.");
+      return false;
+    }
+    config_.status_skills.clear();
+    for (auto& [skill, value] : skills) {
+      const auto status = value.getType() == XmlRpc::XmlRpcValue::TypeString
+                              ? statusFromString(static_cast<std::string>(value))
+                              : std::nullopt;
+      if (!status || (*status != Status::kGrasped && *status != Status::kDelivered)) {
+        ROS_ERROR_STREAM_NAMED("memory", "status_skills/" << skill
+                                                          << " must be grasped or delivered.");
+        ok = false;
+        continue;
+      }
+      config_.status_skills[skill] = *status;
+    }
+  }
+
+  pnh_.param("map_frame", settings_.map_frame, settings_.map_frame);
+  pnh_.param("tf_timeout", settings_.tf_timeout, settings_.tf_timeout);
+  int max_array = static_cast<int>(settings_.max_array_size);
+  pnh_.param("max_array_size", max_array, max_array);
+  settings_.max_array_size = static_cast<std::size_t>(std::max(1, max_array));
+  if (!pnh_.getParam("observation_topics", settings_.observation_topics) ||
+      settings_.observation_topics.empty()) {
+    ROS_ERROR_NAMED("memory", "Could not read parameter `observation_topics` (a list of topics).");
+    ok = false;
+  }
+  pnh_.param("outcome_topic", settings_.outcome_topic, settings_.outcome_topic);
+  pnh_.param("records_max_rate", settings_.records_max_rate, settings_.records_max_rate);
+  pnh_.param("marker_rate", settings_.marker_rate, settings_.marker_rate);
+  pnh_.param("journal_path", settings_.journal_path, settings_.journal_path);
+  pnh_.param("static_memory", settings_.static_memory_path, settings_.static_memory_path);
+
+  if (settings_.map_frame.empty()) {
+    ROS_ERROR_NAMED("memory", "Parameter `map_frame` must not be empty.");
+    ok = false;
+  }
+  if (!(settings_.tf_timeout >= 0.0 && settings_.records_max_rate > 0.0 &&
+        settings_.marker_rate > 0.0)) {
+    ROS_ERROR_NAMED("memory", "tf_timeout must be >= 0 and records_max_rate, marker_rate > 0.");
+    ok = false;
+  }
+  for (const auto& problem : config_.problems()) {
+    ROS_ERROR_STREAM_NAMED("memory", "Memory parameter problem: " << problem);
+    ok = false;
+  }
+  return ok;
+}
+
+void MemoryServer::restoreJournal() {
+  if (settings_.journal_path.empty()) return;
+  const JournalFile file = readJournalFile(settings_.journal_path);
+  if (file.dropped_tail_lines > 0) {
+    ROS_WARN_STREAM_NAMED("memory", "Journal " << settings_.journal_path
+                                               << ": dropped a torn last line from a crash.");
+  }
+  for (const auto& entry : file.entries) memory_->replay(entry);
+  file_journal_ = std::make_unique<FileJournal>(settings_.journal_path, file.valid_bytes);
+  journal_guard_ = std::make_unique<JournalGuard>(*file_journal_, journal_error_);
+  memory_->setJournal(journal_guard_.get());
+  ROS_INFO_STREAM_NAMED("memory", "Restored " << file.entries.size() << " journal entries ("
+                                              << memory_->records().size() << " records) from "
+                                              << settings_.journal_path);
+}
+
+std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs,
+                                             geometry_msgs::Point& out,
+                                             std::string& detail) const {
+  const std::string& frame = obs.pose.header.frame_id;
+  if (frame.empty()) return Rejection::kEmptyFrame;
+  if (frame == settings_.map_frame) {
+    out = obs.pose.pose.position;
+    return std::nullopt;
+  }
+  if (!tf_buffer_._frameExists(frame)) return Rejection::kUnknownFrame;
+  if (!tf_buffer_.canTransform(settings_.map_frame, frame, obs.pose.header.stamp,
+                               ros::Duration(settings_.tf_timeout), &detail)) {
+    return Rejection::kTransformUnavailable;
+  }
+  try {
+    geometry_msgs::PoseStamped in_map;
+    tf_buffer_.transform(obs.pose, in_map, settings_.map_frame);
+    out = in_map.pose.position;
+  } catch (const tf2::TransformException& e) {
+    detail = e.what();
+    return Rejection::kTransformUnavailable;
+  }
+  return std::nullopt;
+}
+
+void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
+  const ros::Time evidence_stamp = msg->header.stamp;
+  if (msg->observations.size() > settings_.max_array_size) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    memory_->recordExternalRejection(
+        {Rejection::kOversizedArray, std::to_string(msg->observations.size()) +
+                                         " observations, limit " +
+                                         std::to_string(settings_.max_array_size)},
+        ros::Time::now().toSec());
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory", "Rejected an ObservationArray of "
+                                                      << msg->observations.size()
+                                                      << " (max_array_size "
+                                                      << settings_.max_array_size << ")");
+    return;
+  }
+  // Transforms may wait for TF; do them before taking the lock.
+  struct Converted {
+    std::optional<Rejection> rejection;
+    geometry_msgs::Point position;
+    std::string detail;
+  };
+  std::vector<Converted> converted(msg->observations.size());
+  for (std::size_t i = 0; i < msg->observations.size(); ++i) {
+    converted[i].rejection = toMap(msg->observations[i], converted[i].position, converted[i].detail);
+  }
+
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = ros::Time::now().toSec();
+  ChangeSet changes;
+  for (std::size_t i = 0; i < msg->observations.size(); ++i) {
+    const adm::Observation& obs = msg->observations[i];
+    if (converted[i].rejection) {
+      std::string detail = conv::describe(obs);
+      if (!converted[i].detail.empty()) detail += ": " + converted[i].detail;
+      memory_->recordExternalRejection({*converted[i].rejection, detail}, now);
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory", "Rejected observation ("
+                                                        << toString(*converted[i].rejection)
+                                                        << "): " << detail);
+      continue;
+    }
+    const UpdateResult result = memory_->observe(conv::fromMessage(obs, converted[i].position), now);
+    if (!result.accepted) {
+      ROS_DEBUG_STREAM_NAMED("memory", "Rejected observation (" << toString(*result.rejection)
+                                                                << "): " << conv::describe(obs));
+    }
+    changes.insert(changes.end(), result.changes.begin(), result.changes.end());
+  }
+  publishChanges(changes, evidence_stamp);
+}
+
+void MemoryServer::onOutcome(const adm::SkillOutcome::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ros::Time now = ros::Time::now();
+  const ros::Time stamp = msg->stamp.isZero() ? now : msg->stamp;
+  const UpdateResult result = memory_->applyOutcome(conv::fromMessage(*msg, stamp.toSec()), now.toSec());
+  if (!result.accepted) {
+    ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg->skill << " for entity "
+                                                           << msg->entity_id << ": "
+                                                           << toString(*result.rejection));
+  }
+  publishChanges(result.changes, stamp);
+}
+
+void MemoryServer::publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp) {
+  if (changes.empty()) return;
+  changes_pub_.publish(conv::toMessage(changes, ++change_seq_, evidence_stamp, ros::Time::now()));
+  records_dirty_ = markers_dirty_ = true;
+}
+
+bool MemoryServer::onSnapshot(adm::GetSnapshot::Request&, adm::GetSnapshot::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.snapshot = conv::toMessage(*memory_, settings_.map_frame, ros::Time::now());
+  return true;
+}
+
+bool MemoryServer::onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::size_t forgotten = memory_->records().size();
+  memory_->reset(ros::Time::now().toSec());
+  records_dirty_ = markers_dirty_ = true;
+  res.success = true;
+  res.message = "forgot " + std::to_string(forgotten) + " entities";
+  ROS_INFO_STREAM_NAMED("memory", "Reset: " << res.message);
+  return true;
+}
+
+bool MemoryServer::onMarkAssigned(adm::MarkAssigned::Request& req,
+                                  adm::MarkAssigned::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const ros::Time now = ros::Time::now();
+  ChangeSet changes;
+  std::ostringstream reasons;
+  for (const EntityId id : req.entity_ids) {
+    const UpdateResult result = memory_->assign({id, static_cast<bool>(req.assigned)}, now.toSec());
+    if (!result.accepted) {
+      res.rejected_ids.push_back(id);
+      reasons << " #" << id << ": " << toString(*result.rejection) << ';';
+    }
+    changes.insert(changes.end(), result.changes.begin(), result.changes.end());
+  }
+  publishChanges(changes, now);
+  res.success = res.rejected_ids.empty();
+  res.message = res.success ? "ok" : "rejected" + reasons.str();
+  return true;
+}
+
+bool MemoryServer::onLoadStaticMemory(adm::LoadStaticMemory::Request& req,
+                                      adm::LoadStaticMemory::Response& res) {
+  StaticMemory statics;
+  try {
+    statics = loadStaticMemory(req.path);
+  } catch (const MemoryError& e) {
+    res.success = false;
+    res.message = e.what();
+    ROS_ERROR_STREAM_NAMED("memory", "load_static_memory refused: " << e.what());
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  res.num_classes = static_cast<std::uint32_t>(statics.classes().size());
+  res.num_stations = static_cast<std::uint32_t>(statics.stations().size());
+  memory_->setStaticMemory(std::move(statics), ros::Time::now().toSec());
+  markers_dirty_ = true;
+  res.success = true;
+  res.message = "loaded " + req.path;
+  return true;
+}
+
+void MemoryServer::publishRecordsIfDirty(const ros::TimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!records_dirty_) return;
+  records_pub_.publish(conv::toMessage(*memory_, settings_.map_frame, ros::Time::now()));
+  records_dirty_ = false;
+}
+
+void MemoryServer::publishMarkersIfDirty(const ros::TimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!markers_dirty_) return;
+  markers_pub_.publish(markers_.build(*memory_, settings_.map_frame, ros::Time::now()));
+  markers_dirty_ = false;
+}
+
+void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Counters& counters = memory_->counters();
+  if (!journal_error_.empty()) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "journal failed: " + journal_error_);
+  } else if (memory_->staticMemory().classes().empty()) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no static memory loaded");
+  } else {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::OK, "%zu entities",
+                    memory_->records().size());
+  }
+  status.add("entities", memory_->records().size());
+  status.add("accepted", counters.accepted);
+  status.add("rejected", counters.rejected);
+  for (const auto& [reason, count] : counters.rejected_by_reason) {
+    status.add("rejected/" + reason, count);
+  }
+  status.add("journal entries", memory_->seq());
+  status.add("journal path", settings_.journal_path.empty() ? "(none)" : settings_.journal_path);
+  status.add("change sets published", change_seq_);
+}
+
+}  // namespace adm::memory

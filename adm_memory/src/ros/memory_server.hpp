@@ -1,0 +1,107 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <adm/GetSnapshot.h>
+#include <adm/LoadStaticMemory.h>
+#include <adm/MarkAssigned.h>
+#include <adm/ObservationArray.h>
+#include <adm/SkillOutcome.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "adm_memory/dynamic_memory.hpp"
+#include "marker_builder.hpp"
+
+namespace adm::memory {
+
+/// ROS front of the dynamic memory: takes observation arrays and skill outcomes, brings
+/// observations to the map frame with tf2, and publishes records, change sets, markers and
+/// diagnostics. All memory access goes through one mutex.
+class MemoryServer {
+ public:
+  /// Reads parameters, restores the journal and starts all interfaces. Throws MemoryError
+  /// when a parameter or the journal is unusable.
+  MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  struct Settings {
+    std::string map_frame = "map";
+    double tf_timeout = 0.05;
+    std::size_t max_array_size = 256;
+    std::vector<std::string> observation_topics;
+    std::string outcome_topic = "skill_outcomes";
+    double records_max_rate = 20.0;
+    double marker_rate = 2.0;
+    std::string journal_path;
+    std::string static_memory_path;
+  };
+
+  /// Writes to the file journal; a failed write is reported, never thrown into a callback.
+  class JournalGuard : public JournalSink {
+   public:
+    JournalGuard(FileJournal& file, std::string& error) : file_(file), error_(error) {}
+    void append(const JournalEntry& entry) override;
+
+   private:
+    FileJournal& file_;
+    std::string& error_;
+  };
+
+  bool readParameters();
+  void restoreJournal();
+  void onObservations(const adm::ObservationArray::ConstPtr& msg);
+  void onOutcome(const adm::SkillOutcome::ConstPtr& msg);
+  bool onSnapshot(adm::GetSnapshot::Request& req, adm::GetSnapshot::Response& res);
+  bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  bool onMarkAssigned(adm::MarkAssigned::Request& req, adm::MarkAssigned::Response& res);
+  bool onLoadStaticMemory(adm::LoadStaticMemory::Request& req,
+                          adm::LoadStaticMemory::Response& res);
+  void publishRecordsIfDirty(const ros::TimerEvent& event);
+  void publishMarkersIfDirty(const ros::TimerEvent& event);
+  void fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+
+  /// Bring one observation to the map frame, or say why not. Takes no lock.
+  std::optional<Rejection> toMap(const adm::Observation& obs, geometry_msgs::Point& out,
+                                 std::string& detail) const;
+  /// Publish a change set (caller holds the mutex).
+  void publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  Settings settings_;
+  MemoryConfig config_;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+
+  std::mutex mutex_;  // guards everything below
+  std::unique_ptr<DynamicMemory> memory_;
+  std::unique_ptr<FileJournal> file_journal_;
+  std::unique_ptr<JournalGuard> journal_guard_;
+  std::string journal_error_;
+  std::uint64_t change_seq_ = 0;
+  bool records_dirty_ = true;
+  bool markers_dirty_ = true;
+  MarkerBuilder markers_;
+
+  std::vector<ros::Subscriber> observation_subs_;
+  ros::Subscriber outcome_sub_;
+  ros::Publisher records_pub_;
+  ros::Publisher changes_pub_;
+  ros::Publisher markers_pub_;
+  std::vector<ros::ServiceServer> services_;
+  ros::Timer records_timer_;
+  ros::Timer markers_timer_;
+  ros::Timer diagnostics_timer_;
+  diagnostic_updater::Updater diagnostics_;
+};
+
+}  // namespace adm::memory
