@@ -75,3 +75,8 @@ add_subdirectory(adm_memory)
 install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
+
+catkin_install_python(PROGRAMS
+  scripts/scripted_observations.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)

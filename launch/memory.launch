@@ -1,0 +1,14 @@
+<launch>
+  <!-- The dynamic memory alone. Include it from the mission launch files. -->
+  <arg name="journal_path" default="" doc="File for the audit journal; empty: no persistence."/>
+  <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
+  <arg name="respawn" default="false"/>
+  <arg name="output" default="screen"/>
+
+  <node pkg="adm" type="memory_server" name="memory_server" output="$(arg output)"
+        respawn="$(arg respawn)" respawn_delay="0.5">
+    <rosparam command="load" file="$(find adm)/config/memory.yaml"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
+    <param name="journal_path" value="$(arg journal_path)"/>
+  </node>
+</launch>
