@@ -80,3 +80,9 @@ catkin_install_python(PROGRAMS
   scripts/scripted_observations.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/memory_server_inputs.test)
+  add_rostest(test/memory_server_restart.test)
+endif()

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Feed memory_server a scripted observation stream and print the memory it ends with.
 
 The script plays a small recycling scene: five containers (two known at the start, three

@@ -1,0 +1,74 @@
+"""Shared helpers of the memory_server rostests."""
+from __future__ import annotations
+
+import time
+from typing import Callable, Dict, List, Optional
+
+import rospy
+from adm.msg import MemoryChange, Observation, ObservationArray
+from adm.srv import GetSnapshot
+from diagnostic_msgs.msg import DiagnosticArray
+
+
+def observation(cls: str = "red_can", x: float = 0.0, y: float = 0.0, z: float = 0.0,
+                confidence: float = 0.9, source: str = "aerial", frame: str = "map",
+                stamp: Optional[rospy.Time] = None, absent: bool = False) -> Observation:
+    obs = Observation()
+    obs.class_name = cls
+    obs.pose.header.frame_id = frame
+    obs.pose.header.stamp = rospy.Time.now() if stamp is None else stamp
+    obs.pose.pose.position.x = x
+    obs.pose.pose.position.y = y
+    obs.pose.pose.position.z = z
+    obs.pose.pose.orientation.w = 1.0
+    obs.confidence = confidence
+    obs.source = source
+    obs.sensor_id = "test"
+    obs.absent = absent
+    return obs
+
+
+def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float = 0.05) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not rospy.is_shutdown():
+        if predicate():
+            return True
+        time.sleep(period)
+    return predicate()
+
+
+class MemoryClient:
+    """Publishes observations and watches change sets and memory diagnostics."""
+
+    def __init__(self) -> None:
+        self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=100)
+        self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=100)
+        self.changes: List[MemoryChange] = []
+        self.counters: Dict[str, int] = {}
+        rospy.Subscriber("memory/changes", MemoryChange, self.changes.append)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self._on_diagnostics)
+        rospy.wait_for_service("memory_server/snapshot", timeout=30.0)
+        self.snapshot_proxy = rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)
+        wait_for(lambda: self.aerial.get_num_connections() > 0 and
+                 self.onboard.get_num_connections() > 0, timeout=10.0)
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name.endswith("memory"):
+                counters = {}
+                for kv in status.values:
+                    if kv.key.startswith(("accepted", "rejected")):
+                        counters[kv.key] = int(kv.value)
+                self.counters = counters
+
+    def publish(self, observations: List[Observation], onboard: bool = False) -> None:
+        msg = ObservationArray()
+        msg.header.stamp = rospy.Time.now()
+        msg.observations = observations
+        (self.onboard if onboard else self.aerial).publish(msg)
+
+    def rejected(self, reason: str) -> int:
+        return self.counters.get("rejected/" + reason, 0)
+
+    def snapshot(self):
+        return self.snapshot_proxy().snapshot
