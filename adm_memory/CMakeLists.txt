@@ -49,3 +49,20 @@ target_link_libraries(memory_server adm_memory_core ${catkin_LIBRARIES})
 install(TARGETS memory_server
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
+
+# Google Benchmark (libbenchmark-dev): figures are printed, never asserted.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(adm_memory_bench bench/memory_update_bench.cpp)
+  target_link_libraries(adm_memory_bench adm_memory_core benchmark::benchmark)
+else()
+  message(STATUS "libbenchmark-dev not found: adm_memory_bench is not built")
+endif()
+
+add_executable(memory_latency_bench bench/memory_latency_bench.cpp)
+add_dependencies(memory_latency_bench ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_include_directories(memory_latency_bench SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(memory_latency_bench ${catkin_LIBRARIES})
+install(TARGETS memory_latency_bench
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
