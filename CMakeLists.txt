@@ -29,7 +29,9 @@ find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-add_message_files(DIRECTORY adm_msgs/msg FILES
+# The contracts of the whole graph live in adm_msgs/; their namespace is adm/.
+set(ADM_MSGS_DIR ${PROJECT_NAME}_msgs)
+add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
   Candidate.msg
   EntityRecord.msg
   FieldChange.msg
@@ -41,44 +43,46 @@ add_message_files(DIRECTORY adm_msgs/msg FILES
   PlanStep.msg
   SkillOutcome.msg
 )
-add_service_files(DIRECTORY adm_msgs/srv FILES
+add_service_files(DIRECTORY ${ADM_MSGS_DIR}/srv FILES
   GetSnapshot.srv
   LoadStaticMemory.srv
   MarkAssigned.srv
   RequestPlan.srv
 )
-add_action_files(DIRECTORY adm_msgs/action FILES
+add_action_files(DIRECTORY ${ADM_MSGS_DIR}/action FILES
   ExecuteSkill.action
 )
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
 
 catkin_package(
-  INCLUDE_DIRS adm_memory/include
-  LIBRARIES adm_memory_core
+  INCLUDE_DIRS ${PROJECT_NAME}_memory/include
+  LIBRARIES ${PROJECT_NAME}_memory_core
   CATKIN_DEPENDS
     actionlib actionlib_msgs diagnostic_msgs diagnostic_updater geometry_msgs message_runtime
     roscpp rospy std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
 
-# rosmsg and rossrv look for definitions in <package>/msg, <package>/srv and
-# <package>/action; ours live under adm_msgs/, so publish copies in share/ of devel and
-# install space.
+include_directories(${PROJECT_NAME}_memory/include ${catkin_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
+
+# rosmsg and rossrv look for definitions in <package>/msg, /srv and /action; ours live under
+# adm_msgs/, so publish copies in share/ of devel and install space.
 foreach(kind msg srv action)
-  file(GLOB definitions "${CMAKE_CURRENT_SOURCE_DIR}/adm_msgs/${kind}/*")
-  file(COPY ${definitions} DESTINATION "${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/${kind}")
-  install(DIRECTORY adm_msgs/${kind}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${kind})
+  file(GLOB definitions "${CMAKE_CURRENT_SOURCE_DIR}/${ADM_MSGS_DIR}/${kind}/*")
+  file(COPY ${definitions}
+    DESTINATION "${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/${kind}")
+  install(DIRECTORY ${ADM_MSGS_DIR}/${kind}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${kind})
 endforeach()
 
-add_subdirectory(adm_memory)
-
-install(DIRECTORY config launch
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
-)
+add_subdirectory(${PROJECT_NAME}_memory)
 
 catkin_install_python(PROGRAMS
   scripts/scripted_observations.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
 if(CATKIN_ENABLE_TESTING)

@@ -76,7 +76,8 @@ class LatencyBench {
     }
     std::sort(latencies_ms_.begin(), latencies_ms_.end());
     auto pct = [this](double p) {
-      return latencies_ms_[static_cast<std::size_t>(p * static_cast<double>(latencies_ms_.size() - 1))];
+      return latencies_ms_[static_cast<std::size_t>(p *
+                                                    static_cast<double>(latencies_ms_.size() - 1))];
     };
     std::printf(
         "memory_server loopback latency, observation published -> change set received\n"

@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 namespace adm::memory {
 namespace {

@@ -1,4 +1,4 @@
-#include "adm_memory/belief.hpp"
+#include "adm/memory/belief.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +16,7 @@ void Belief::decayTo(Time t, double beta) {
   stamp_ = t;
 }
 
-void Belief::addEvidence(const Position& p, double amount, Time t, double beta,
-                         double tolerance) {
+void Belief::addEvidence(const Position& p, double amount, Time t, double beta, double tolerance) {
   if (candidates_.empty() || t > stamp_) {
     decayTo(t, beta);
     if (candidates_.empty()) stamp_ = t;
@@ -64,9 +63,10 @@ bool Belief::removeNear(const Position& p, double radius) {
 }
 
 void Belief::prune(double threshold, std::size_t max_candidates) {
-  candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
-                                   [threshold](const Candidate& c) { return c.support < threshold; }),
-                    candidates_.end());
+  candidates_.erase(
+      std::remove_if(candidates_.begin(), candidates_.end(),
+                     [threshold](const Candidate& c) { return c.support < threshold; }),
+      candidates_.end());
   if (candidates_.size() > max_candidates) {
     // Stable so equal supports keep their order: replay must reproduce it exactly.
     std::stable_sort(candidates_.begin(), candidates_.end(),

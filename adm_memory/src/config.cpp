@@ -1,4 +1,4 @@
-#include "adm_memory/config.hpp"
+#include "adm/memory/config.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -124,11 +124,8 @@ void DynamicMemory::refreshEvidence(EntityRecord& record, const Observation& obs
 
 ReportedFields DynamicMemory::currentFields(const EntityRecord& record) const {
   const Candidate* best = record.belief.best();
-  return {record.class_name,
-          record.position,
-          record.status,
-          best == nullptr ? 0.0 : std::min(1.0, best->support),
-          record.source};
+  return {record.class_name, record.position, record.status,
+          best == nullptr ? 0.0 : std::min(1.0, best->support), record.source};
 }
 
 ChangeSet DynamicMemory::settle(EntityRecord& record) {
@@ -145,11 +142,21 @@ ChangeSet DynamicMemory::settle(EntityRecord& record) {
   // slow drift still surfaces once it exceeds the tolerance.
   for (const auto& change : changes) {
     switch (change.field) {
-      case Field::kClass: reported.class_name = now.class_name; break;
-      case Field::kPose: reported.position = now.position; break;
-      case Field::kStatus: reported.status = now.status; break;
-      case Field::kConfidence: reported.confidence = now.confidence; break;
-      case Field::kSource: reported.source = now.source; break;
+      case Field::kClass:
+        reported.class_name = now.class_name;
+        break;
+      case Field::kPose:
+        reported.position = now.position;
+        break;
+      case Field::kStatus:
+        reported.status = now.status;
+        break;
+      case Field::kConfidence:
+        reported.confidence = now.confidence;
+        break;
+      case Field::kSource:
+        reported.source = now.source;
+        break;
     }
   }
   return changes;
@@ -267,16 +274,16 @@ void DynamicMemory::replay(const JournalEntry& entry) {
       },
       entry.input);
   const std::string reason = result.accepted ? "" : toString(*result.rejection);
-  if (result.accepted != entry.accepted || reason != entry.reason || result.entity != entry.entity) {
+  if (result.accepted != entry.accepted || reason != entry.reason ||
+      result.entity != entry.entity) {
     throw MemoryError("journal replay diverged at seq " + std::to_string(entry.seq) +
                       ": journal says '" + entry.reason + "', replay says '" + reason + "'");
   }
 }
 
 bool DynamicMemory::sameStateAs(const DynamicMemory& other) const {
-  return records_ == other.records_ && reported_ == other.reported_ &&
-         statics_ == other.statics_ && first_id_ == other.first_id_ &&
-         next_id_ == other.next_id_ && seq_ == other.seq_ &&
+  return records_ == other.records_ && reported_ == other.reported_ && statics_ == other.statics_ &&
+         first_id_ == other.first_id_ && next_id_ == other.next_id_ && seq_ == other.seq_ &&
          counters_.accepted == other.counters_.accepted &&
          counters_.rejected == other.counters_.rejected &&
          counters_.rejected_by_reason == other.counters_.rejected_by_reason;

@@ -1,4 +1,4 @@
-#include "adm_memory/journal.hpp"
+#include "adm/memory/journal.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -28,21 +28,27 @@ double numberFrom(const json& j) {
   throw MemoryError("journal: not a number: " + text);
 }
 
-json positionJson(const Position& p) { return json::array({number(p.x()), number(p.y()), number(p.z())}); }
+json positionJson(const Position& p) {
+  return json::array({number(p.x()), number(p.y()), number(p.z())});
+}
 
 Position positionFrom(const json& j) {
   return Position(numberFrom(j.at(0)), numberFrom(j.at(1)), numberFrom(j.at(2)));
 }
 
 json encode(const Observation& o) {
-  return {{"class", o.class_name}, {"position", positionJson(o.position)},
-          {"confidence", number(o.confidence)}, {"source", o.source}, {"sensor", o.sensor_id},
-          {"absent", o.absent}, {"stamp", number(o.stamp)}};
+  return {{"class", o.class_name},
+          {"position", positionJson(o.position)},
+          {"confidence", number(o.confidence)},
+          {"source", o.source},
+          {"sensor", o.sensor_id},
+          {"absent", o.absent},
+          {"stamp", number(o.stamp)}};
 }
 
 json encode(const SkillOutcome& o) {
-  return {{"skill", o.skill},     {"entity", o.entity},     {"station", o.station_id},
-          {"success", o.success}, {"verified", o.verified}, {"reason", o.reason},
+  return {{"skill", o.skill},        {"entity", o.entity},     {"station", o.station_id},
+          {"success", o.success},    {"verified", o.verified}, {"reason", o.reason},
           {"stamp", number(o.stamp)}};
 }
 
@@ -53,7 +59,9 @@ json encode(const ResetRequest&) { return json::object(); }
 json encode(const StaticMemory& s) {
   json stations = json::array();
   for (const auto& st : s.stations()) {
-    stations.push_back({{"id", st.id}, {"position", positionJson(st.position)}, {"yaw", st.yaw},
+    stations.push_back({{"id", st.id},
+                        {"position", positionJson(st.position)},
+                        {"yaw", st.yaw},
                         {"accepts", st.accepts}});
   }
   json regions = json::array();
@@ -62,8 +70,8 @@ json encode(const StaticMemory& s) {
     for (const auto& p : r.polygon) polygon.push_back({p.x(), p.y()});
     regions.push_back({{"name", r.name}, {"polygon", polygon}});
   }
-  return {{"classes", s.classes()}, {"stations", stations}, {"regions", regions},
-          {"rules", s.rules()}};
+  return {
+      {"classes", s.classes()}, {"stations", stations}, {"regions", regions}, {"rules", s.rules()}};
 }
 
 json encode(const ExternalRejection& r) {
@@ -72,12 +80,30 @@ json encode(const ExternalRejection& r) {
 
 template <typename T>
 constexpr const char* kindOf();
-template <> constexpr const char* kindOf<Observation>() { return "observation"; }
-template <> constexpr const char* kindOf<SkillOutcome>() { return "outcome"; }
-template <> constexpr const char* kindOf<Assignment>() { return "assignment"; }
-template <> constexpr const char* kindOf<ResetRequest>() { return "reset"; }
-template <> constexpr const char* kindOf<StaticMemory>() { return "static_memory"; }
-template <> constexpr const char* kindOf<ExternalRejection>() { return "external_rejection"; }
+template <>
+constexpr const char* kindOf<Observation>() {
+  return "observation";
+}
+template <>
+constexpr const char* kindOf<SkillOutcome>() {
+  return "outcome";
+}
+template <>
+constexpr const char* kindOf<Assignment>() {
+  return "assignment";
+}
+template <>
+constexpr const char* kindOf<ResetRequest>() {
+  return "reset";
+}
+template <>
+constexpr const char* kindOf<StaticMemory>() {
+  return "static_memory";
+}
+template <>
+constexpr const char* kindOf<ExternalRejection>() {
+  return "external_rejection";
+}
 
 JournalInput decodeInput(const std::string& kind, const json& j) {
   if (kind == "observation") {

@@ -1,9 +1,9 @@
-#include "adm_memory/rules.hpp"
+#include "adm/memory/rules.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "adm_memory/static_memory.hpp"
+#include "adm/memory/static_memory.hpp"
 
 namespace adm::memory {
 
@@ -31,15 +31,24 @@ bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config) {
 
 const char* toString(Evidence evidence) {
   switch (evidence) {
-    case Evidence::kObservation: return "observation";
-    case Evidence::kAbsence: return "absence";
-    case Evidence::kAssign: return "assign";
-    case Evidence::kRelease: return "release";
-    case Evidence::kGraspVerified: return "grasp_verified";
-    case Evidence::kDeliverVerified: return "deliver_verified";
-    case Evidence::kOtherSkillVerified: return "other_skill_verified";
-    case Evidence::kSkillUnverified: return "skill_unverified";
-    case Evidence::kSkillFailed: return "skill_failed";
+    case Evidence::kObservation:
+      return "observation";
+    case Evidence::kAbsence:
+      return "absence";
+    case Evidence::kAssign:
+      return "assign";
+    case Evidence::kRelease:
+      return "release";
+    case Evidence::kGraspVerified:
+      return "grasp_verified";
+    case Evidence::kDeliverVerified:
+      return "deliver_verified";
+    case Evidence::kOtherSkillVerified:
+      return "other_skill_verified";
+    case Evidence::kSkillUnverified:
+      return "skill_unverified";
+    case Evidence::kSkillFailed:
+      return "skill_failed";
   }
   return "unknown";
 }
@@ -94,8 +103,8 @@ PlannerEstimate plannerEstimate(const Belief& belief, Time t, double beta) {
 }
 
 bool ReportedFields::operator==(const ReportedFields& other) const {
-  return class_name == other.class_name && position == other.position &&
-         status == other.status && confidence == other.confidence && source == other.source;
+  return class_name == other.class_name && position == other.position && status == other.status &&
+         confidence == other.confidence && source == other.source;
 }
 
 ChangeSet diffFields(EntityId id, const ReportedFields& before, const ReportedFields& after,

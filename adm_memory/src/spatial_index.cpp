@@ -1,4 +1,4 @@
-#include "adm_memory/spatial_index.hpp"
+#include "adm/memory/spatial_index.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,8 +27,8 @@ bool SpatialIndex::erase(EntityId id, const Position& p) {
   auto cell = cells_.find(keyOf(cellCoordinate(p.x()), cellCoordinate(p.y())));
   if (cell == cells_.end()) return false;
   auto& entries = cell->second;
-  auto it = std::find_if(entries.begin(), entries.end(),
-                         [id](const Entry& e) { return e.id == id; });
+  auto it =
+      std::find_if(entries.begin(), entries.end(), [id](const Entry& e) { return e.id == id; });
   if (it == entries.end()) return false;
   entries.erase(it);
   if (entries.empty()) cells_.erase(cell);

@@ -1,4 +1,4 @@
-#include "adm_memory/static_memory.hpp"
+#include "adm/memory/static_memory.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -102,8 +102,8 @@ const Station* StaticMemory::station(const std::string& id) const {
 }
 
 bool StaticMemory::operator==(const StaticMemory& other) const {
-  return classes_ == other.classes_ && stations_ == other.stations_ &&
-         regions_ == other.regions_ && rules_ == other.rules_;
+  return classes_ == other.classes_ && stations_ == other.stations_ && regions_ == other.regions_ &&
+         rules_ == other.rules_;
 }
 
 StaticMemory parseStaticMemory(const std::string& yaml_text) {
@@ -125,7 +125,8 @@ StaticMemory parseStaticMemory(const std::string& yaml_text) {
     for (std::size_t i = 0; i < node.size(); ++i) {
       stations.push_back(parseStation(node[i], i, class_set));
       for (std::size_t j = 0; j + 1 < stations.size(); ++j) {
-        if (stations[j].id == stations.back().id) fail("stations", "duplicate id " + stations[j].id);
+        if (stations[j].id == stations.back().id)
+          fail("stations", "duplicate id " + stations[j].id);
       }
     }
   }

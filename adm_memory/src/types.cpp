@@ -1,4 +1,4 @@
-#include "adm_memory/types.hpp"
+#include "adm/memory/types.hpp"
 
 #include <array>
 #include <utility>
@@ -64,11 +64,16 @@ std::optional<Rejection> rejectionFromString(const std::string& name) {
 
 const char* toString(Field field) {
   switch (field) {
-    case Field::kClass: return "class";
-    case Field::kPose: return "pose";
-    case Field::kStatus: return "status";
-    case Field::kConfidence: return "confidence";
-    case Field::kSource: return "source";
+    case Field::kClass:
+      return "class";
+    case Field::kPose:
+      return "pose";
+    case Field::kStatus:
+      return "status";
+    case Field::kConfidence:
+      return "confidence";
+    case Field::kSource:
+      return "source";
   }
   return "unknown";
 }

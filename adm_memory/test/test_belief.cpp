@@ -1,8 +1,8 @@
 // Rule 3 (Eq. 4) and rule 7 (Eq. 5) on numbers worked out by hand.
 #include <gtest/gtest.h>
 
-#include "adm_memory/belief.hpp"
-#include "adm_memory/rules.hpp"
+#include "adm/memory/belief.hpp"
+#include "adm/memory/rules.hpp"
 
 namespace adm::memory {
 namespace {
@@ -11,7 +11,7 @@ constexpr double kBeta = 18.0;
 constexpr double kTolerance = 0.1;
 
 TEST(DecayFactor, IsExpOfMinusElapsedOverBeta) {
-  EXPECT_NEAR(decayFactor(5.0, kBeta), 0.757465, 1e-6);  // exp(-5/18)
+  EXPECT_NEAR(decayFactor(5.0, kBeta), 0.757465, 1e-6);   // exp(-5/18)
   EXPECT_NEAR(decayFactor(18.0, kBeta), 0.367879, 1e-6);  // exp(-1)
   EXPECT_DOUBLE_EQ(decayFactor(0.0, kBeta), 1.0);
   EXPECT_DOUBLE_EQ(decayFactor(-3.0, kBeta), 1.0);  // never amplifies

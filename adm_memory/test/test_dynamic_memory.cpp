@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 namespace adm::memory {
 namespace {
@@ -29,8 +29,8 @@ Observation absentAt(double x, double y, Time t) {
   return obs;
 }
 
-SkillOutcome outcome(const std::string& skill, EntityId id, bool success, bool verified,
-                     Time t, const std::string& station = "") {
+SkillOutcome outcome(const std::string& skill, EntityId id, bool success, bool verified, Time t,
+                     const std::string& station = "") {
   SkillOutcome o;
   o.skill = skill;
   o.entity = id;
@@ -59,9 +59,9 @@ TEST_F(MemoryTest, NewObservationAllocatesARecordWithEveryField) {
 }
 
 TEST_F(MemoryTest, AssociationTakesTheNearestClassCompatibleRecordWithinRadius) {
-  memory.observe(seen("can", 0, 0, 0.9, 0.0), 0.0);    // id 1
-  memory.observe(seen("can", 0.8, 0, 0.9, 0.0), 0.0);  // 0.8 > r_assoc 0.5: id 2
-  memory.observe(seen("bottle", 0, 0, 0.9, 0.0), 0.0); // other class: id 3
+  memory.observe(seen("can", 0, 0, 0.9, 0.0), 0.0);     // id 1
+  memory.observe(seen("can", 0.8, 0, 0.9, 0.0), 0.0);   // 0.8 > r_assoc 0.5: id 2
+  memory.observe(seen("bottle", 0, 0, 0.9, 0.0), 0.0);  // other class: id 3
   // 0.35 from id 1 and 0.45 from id 2: nearest wins.
   const UpdateResult r = memory.observe(seen("can", 0.35, 0, 0.9, 1.0), 1.0);
   EXPECT_FALSE(r.created);
@@ -135,8 +135,8 @@ TEST_F(MemoryTest, ObservationsNeverDemoteGraspedOrDelivered) {
 
   const UpdateResult delivered =
       memory.applyOutcome(outcome("deliver", 1, true, true, 3.0, "bin_a"), 3.0);
-  EXPECT_EQ(delivered.changes, (ChangeSet{{1, Field::kPose}, {1, Field::kStatus},
-                                          {1, Field::kConfidence}}));
+  EXPECT_EQ(delivered.changes,
+            (ChangeSet{{1, Field::kPose}, {1, Field::kStatus}, {1, Field::kConfidence}}));
   EXPECT_EQ(memory.record(1)->status, Status::kDelivered);
   EXPECT_EQ(memory.record(1)->position, Position(5, 0, 0));  // the station
   EXPECT_EQ(memory.record(1)->station_id, "bin_a");

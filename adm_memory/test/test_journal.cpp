@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 namespace adm::memory {
 namespace {
@@ -118,7 +118,8 @@ class FileJournalTest : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = (std::filesystem::temp_directory_path() /
-             ("adm_journal_" + std::to_string(::getpid()) + ".jsonl")).string();
+             ("adm_journal_" + std::to_string(::getpid()) + ".jsonl"))
+                .string();
     std::filesystem::remove(path_);
   }
   void TearDown() override { std::filesystem::remove(path_); }

@@ -6,8 +6,8 @@
 #include <limits>
 #include <tuple>
 
-#include "adm_memory/rules.hpp"
-#include "adm_memory/static_memory.hpp"
+#include "adm/memory/rules.hpp"
+#include "adm/memory/static_memory.hpp"
 
 namespace adm::memory {
 namespace {
@@ -157,7 +157,7 @@ TEST(DiffFields, NothingChangedGivesAnEmptySet) {
 TEST(DiffFields, JitterBelowTheTolerancesGivesAnEmptySet) {
   auto after = fields();
   after.position += Position(0.06, -0.05, 0);  // 0.078 m < 0.10 m
-  after.confidence += 0.04;                     // < 0.05
+  after.confidence += 0.04;                    // < 0.05
   EXPECT_TRUE(diffFields(7, fields(), after, MemoryConfig{}).empty());
 }
 

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "adm_memory/static_memory.hpp"
+#include "adm/memory/static_memory.hpp"
 
 namespace adm::memory {
 namespace {

@@ -31,11 +31,16 @@ SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp) {
 
 std::uint8_t statusToMessage(Status status) {
   switch (status) {
-    case Status::kObserved: return adm::EntityRecord::OBSERVED;
-    case Status::kAssigned: return adm::EntityRecord::ASSIGNED;
-    case Status::kGrasped: return adm::EntityRecord::GRASPED;
-    case Status::kDelivered: return adm::EntityRecord::DELIVERED;
-    case Status::kFailed: return adm::EntityRecord::FAILED;
+    case Status::kObserved:
+      return adm::EntityRecord::OBSERVED;
+    case Status::kAssigned:
+      return adm::EntityRecord::ASSIGNED;
+    case Status::kGrasped:
+      return adm::EntityRecord::GRASPED;
+    case Status::kDelivered:
+      return adm::EntityRecord::DELIVERED;
+    case Status::kFailed:
+      return adm::EntityRecord::FAILED;
   }
   return adm::EntityRecord::OBSERVED;
 }
@@ -102,9 +107,8 @@ adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
 
 std::string describe(const adm::Observation& msg) {
   std::ostringstream out;
-  out << "class '" << msg.class_name << "' source '" << msg.source << "' sensor '"
-      << msg.sensor_id << "' frame '" << msg.pose.header.frame_id << "' stamp "
-      << msg.pose.header.stamp.toSec();
+  out << "class '" << msg.class_name << "' source '" << msg.source << "' sensor '" << msg.sensor_id
+      << "' frame '" << msg.pose.header.frame_id << "' stamp " << msg.pose.header.stamp.toSec();
   return out.str();
 }
 

@@ -9,7 +9,7 @@
 #include <adm/SkillOutcome.h>
 #include <ros/time.h>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 namespace adm::memory::ros_conversions {
 

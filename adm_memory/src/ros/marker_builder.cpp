@@ -87,8 +87,8 @@ visualization_msgs::MarkerArray MarkerBuilder::build(const DynamicMemory& memory
       candidates.points.push_back(point(candidate.position, 0.03));
       candidates.colors.push_back(c);
     }
-    Marker label = baseMarker("labels", static_cast<int>(record.id), Marker::TEXT_VIEW_FACING,
-                              frame, stamp);
+    Marker label =
+        baseMarker("labels", static_cast<int>(record.id), Marker::TEXT_VIEW_FACING, frame, stamp);
     label.pose.position = point(record.position, 0.3);
     label.scale.z = 0.12;
     label.color = rgba(1, 1, 1);
@@ -102,7 +102,8 @@ visualization_msgs::MarkerArray MarkerBuilder::build(const DynamicMemory& memory
   }
   for (const EntityId gone : labelled_) {
     if (labelled.count(gone)) continue;
-    Marker del = baseMarker("labels", static_cast<int>(gone), Marker::TEXT_VIEW_FACING, frame, stamp);
+    Marker del =
+        baseMarker("labels", static_cast<int>(gone), Marker::TEXT_VIEW_FACING, frame, stamp);
     del.action = Marker::DELETE;
     out.markers.push_back(del);
   }
@@ -123,8 +124,8 @@ visualization_msgs::MarkerArray MarkerBuilder::build(const DynamicMemory& memory
                                   ? rgba(0.6F, 0.6F, 0.6F, 0.8F)
                                   : classColor(station.accepts.front(), statics));
     stations.colors.back().a = 0.6F;
-    Marker label = baseMarker("station_labels", station_index++, Marker::TEXT_VIEW_FACING,
-                              frame, stamp);
+    Marker label =
+        baseMarker("station_labels", station_index++, Marker::TEXT_VIEW_FACING, frame, stamp);
     label.pose.position = point(station.position, 0.25);
     label.scale.z = 0.12;
     label.color = rgba(1.0F, 1.0F, 0.6F);
@@ -132,8 +133,8 @@ visualization_msgs::MarkerArray MarkerBuilder::build(const DynamicMemory& memory
     out.markers.push_back(label);
   }
   for (std::size_t i = statics.stations().size(); i < stations_shown_; ++i) {
-    Marker del = baseMarker("station_labels", static_cast<int>(i), Marker::TEXT_VIEW_FACING,
-                            frame, stamp);
+    Marker del =
+        baseMarker("station_labels", static_cast<int>(i), Marker::TEXT_VIEW_FACING, frame, stamp);
     del.action = Marker::DELETE;
     out.markers.push_back(del);
   }

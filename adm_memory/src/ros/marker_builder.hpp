@@ -7,7 +7,7 @@
 #include <std_msgs/ColorRGBA.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 
 namespace adm::memory {
 
@@ -20,8 +20,7 @@ class MarkerBuilder {
                                         const ros::Time& stamp);
 
   /// Color of a class: named colors in the class name win, otherwise a fixed palette.
-  static std_msgs::ColorRGBA classColor(const std::string& class_name,
-                                        const StaticMemory& statics);
+  static std_msgs::ColorRGBA classColor(const std::string& class_name, const StaticMemory& statics);
 
  private:
   std::set<EntityId> labelled_;  ///< label ids in rviz after the last build

@@ -33,17 +33,17 @@ MemoryServer::MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh)
     }
   }
   if (memory_->staticMemory().classes().empty()) {
-    ROS_WARN_NAMED("memory", "No static memory loaded: every observation is rejected as "
-                             "unknown_class until ~load_static_memory is called.");
+    ROS_WARN_NAMED("memory",
+                   "No static memory loaded: every observation is rejected as "
+                   "unknown_class until ~load_static_memory is called.");
   }
 
   records_pub_ = nh_.advertise<adm::MemorySnapshot>("memory/records", 1, true);
   changes_pub_ = nh_.advertise<adm::MemoryChange>("memory/changes", 100);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("memory/markers", 1, true);
   for (const auto& topic : settings_.observation_topics) {
-    observation_subs_.push_back(
-        nh_.subscribe(topic, 100, &MemoryServer::onObservations, this,
-                      ros::TransportHints().tcpNoDelay()));
+    observation_subs_.push_back(nh_.subscribe(topic, 100, &MemoryServer::onObservations, this,
+                                              ros::TransportHints().tcpNoDelay()));
   }
   outcome_sub_ = nh_.subscribe(settings_.outcome_topic, 100, &MemoryServer::onOutcome, this);
   services_.push_back(pnh_.advertiseService("snapshot", &MemoryServer::onSnapshot, this));
@@ -58,8 +58,8 @@ MemoryServer::MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh)
                                    &MemoryServer::publishMarkersIfDirty, this);
   diagnostics_.setHardwareID("adm_memory");
   diagnostics_.add("memory", this, &MemoryServer::fillDiagnostics);
-  diagnostics_timer_ =
-      nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { diagnostics_.update(); });
+  diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0),
+                                       [this](const ros::TimerEvent&) { diagnostics_.update(); });
   ROS_INFO_STREAM_NAMED("memory", "memory_server ready: " << memory_->records().size()
                                                           << " records, listening on "
                                                           << settings_.observation_topics.size()
@@ -112,8 +112,8 @@ bool MemoryServer::readParameters() {
                               ? statusFromString(static_cast<std::string>(value))
                               : std::nullopt;
       if (!status || (*status != Status::kGrasped && *status != Status::kDelivered)) {
-        ROS_ERROR_STREAM_NAMED("memory", "status_skills/" << skill
-                                                          << " must be grasped or delivered.");
+        ROS_ERROR_STREAM_NAMED("memory",
+                               "status_skills/" << skill << " must be grasped or delivered.");
         ok = false;
         continue;
       }
@@ -169,8 +169,7 @@ void MemoryServer::restoreJournal() {
                                               << settings_.journal_path);
 }
 
-std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs,
-                                             geometry_msgs::Point& out,
+std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geometry_msgs::Point& out,
                                              std::string& detail) const {
   const std::string& frame = obs.pose.header.frame_id;
   if (frame.empty()) return Rejection::kEmptyFrame;
@@ -203,10 +202,10 @@ void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
                                          " observations, limit " +
                                          std::to_string(settings_.max_array_size)},
         ros::Time::now().toSec());
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory", "Rejected an ObservationArray of "
-                                                      << msg->observations.size()
-                                                      << " (max_array_size "
-                                                      << settings_.max_array_size << ")");
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory",
+                                   "Rejected an ObservationArray of "
+                                       << msg->observations.size() << " (max_array_size "
+                                       << settings_.max_array_size << ")");
     return;
   }
   // Transforms may wait for TF; do them before taking the lock.
@@ -217,7 +216,8 @@ void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
   };
   std::vector<Converted> converted(msg->observations.size());
   for (std::size_t i = 0; i < msg->observations.size(); ++i) {
-    converted[i].rejection = toMap(msg->observations[i], converted[i].position, converted[i].detail);
+    converted[i].rejection =
+        toMap(msg->observations[i], converted[i].position, converted[i].detail);
   }
 
   std::lock_guard<std::mutex> lock(mutex_);
@@ -229,12 +229,13 @@ void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
       std::string detail = conv::describe(obs);
       if (!converted[i].detail.empty()) detail += ": " + converted[i].detail;
       memory_->recordExternalRejection({*converted[i].rejection, detail}, now);
-      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory", "Rejected observation ("
-                                                        << toString(*converted[i].rejection)
-                                                        << "): " << detail);
+      ROS_WARN_STREAM_THROTTLE_NAMED(
+          5.0, "memory",
+          "Rejected observation (" << toString(*converted[i].rejection) << "): " << detail);
       continue;
     }
-    const UpdateResult result = memory_->observe(conv::fromMessage(obs, converted[i].position), now);
+    const UpdateResult result =
+        memory_->observe(conv::fromMessage(obs, converted[i].position), now);
     if (!result.accepted) {
       ROS_DEBUG_STREAM_NAMED("memory", "Rejected observation (" << toString(*result.rejection)
                                                                 << "): " << conv::describe(obs));
@@ -248,7 +249,8 @@ void MemoryServer::onOutcome(const adm::SkillOutcome::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   const ros::Time now = ros::Time::now();
   const ros::Time stamp = msg->stamp.isZero() ? now : msg->stamp;
-  const UpdateResult result = memory_->applyOutcome(conv::fromMessage(*msg, stamp.toSec()), now.toSec());
+  const UpdateResult result =
+      memory_->applyOutcome(conv::fromMessage(*msg, stamp.toSec()), now.toSec());
   if (!result.accepted) {
     ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg->skill << " for entity "
                                                            << msg->entity_id << ": "

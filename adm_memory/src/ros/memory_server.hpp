@@ -17,7 +17,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
-#include "adm_memory/dynamic_memory.hpp"
+#include "adm/memory/dynamic_memory.hpp"
 #include "marker_builder.hpp"
 
 namespace adm::memory {

@@ -3,9 +3,9 @@
 #include <optional>
 #include <string>
 
-#include "adm_memory/belief.hpp"
-#include "adm_memory/config.hpp"
-#include "adm_memory/types.hpp"
+#include "adm/memory/belief.hpp"
+#include "adm/memory/config.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 

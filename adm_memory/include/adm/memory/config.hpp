@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "adm_memory/types.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 
@@ -19,16 +19,16 @@ struct SourceConfig {
 /// Parameters of the dynamic memory. Defaults are the paper's where it gives them
 /// (beta = 18, acceptance 0.55) and documented choices elsewhere (config/memory.yaml).
 struct MemoryConfig {
-  double association_radius = 0.5;    ///< r_assoc of Eq. 3, metres
-  double decay_horizon = 18.0;        ///< beta of Eq. 4, in Time units
-  double acceptance_threshold = 0.55; ///< remote sigma-hat below this is rejected
-  double verified_threshold = 0.55;   ///< local sigma-hat at or above this resets the belief
-  double pose_tolerance = 0.10;       ///< metres: same candidate, and pose-change filter
-  double confidence_tolerance = 0.05; ///< confidence-change filter of C_t
-  double prune_threshold = 0.05;      ///< candidates with less support are pruned
-  std::size_t max_candidates = 8;     ///< bound on candidates per entity
-  double max_stamp_future = 1.0;      ///< evidence stamped later than now + this is rejected
-  double max_stamp_age = 60.0;        ///< evidence older than now - this is rejected
+  double association_radius = 0.5;     ///< r_assoc of Eq. 3, metres
+  double decay_horizon = 18.0;         ///< beta of Eq. 4, in Time units
+  double acceptance_threshold = 0.55;  ///< remote sigma-hat below this is rejected
+  double verified_threshold = 0.55;    ///< local sigma-hat at or above this resets the belief
+  double pose_tolerance = 0.10;        ///< metres: same candidate, and pose-change filter
+  double confidence_tolerance = 0.05;  ///< confidence-change filter of C_t
+  double prune_threshold = 0.05;       ///< candidates with less support are pruned
+  std::size_t max_candidates = 8;      ///< bound on candidates per entity
+  double max_stamp_future = 1.0;       ///< evidence stamped later than now + this is rejected
+  double max_stamp_age = 60.0;         ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};
   /// Verified successes of these skills advance the status (skill name -> new status).
   std::map<std::string, Status> status_skills{{"grasp", Status::kGrasped},

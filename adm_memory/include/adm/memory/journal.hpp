@@ -6,8 +6,8 @@
 #include <variant>
 #include <vector>
 
-#include "adm_memory/static_memory.hpp"
-#include "adm_memory/types.hpp"
+#include "adm/memory/static_memory.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 
@@ -15,7 +15,9 @@ namespace adm::memory {
 struct Assignment {
   EntityId entity = 0;
   bool assigned = true;
-  bool operator==(const Assignment& o) const { return entity == o.entity && assigned == o.assigned; }
+  bool operator==(const Assignment& o) const {
+    return entity == o.entity && assigned == o.assigned;
+  }
 };
 
 /// The memory was cleared.
@@ -32,8 +34,8 @@ struct ExternalRejection {
   }
 };
 
-using JournalInput =
-    std::variant<Observation, SkillOutcome, Assignment, ResetRequest, StaticMemory, ExternalRejection>;
+using JournalInput = std::variant<Observation, SkillOutcome, Assignment, ResetRequest, StaticMemory,
+                                  ExternalRejection>;
 
 /// One line of the append-only audit journal: an input, when it was applied, and its result.
 struct JournalEntry {
@@ -41,7 +43,7 @@ struct JournalEntry {
   Time now = 0.0;
   JournalInput input;
   bool accepted = false;
-  std::string reason;  ///< rejection name, empty when accepted
+  std::string reason;   ///< rejection name, empty when accepted
   EntityId entity = 0;  ///< the entity the input touched, 0 if none
 };
 

@@ -5,7 +5,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "adm_memory/types.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "adm_memory/types.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 

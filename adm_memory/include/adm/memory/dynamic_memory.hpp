@@ -7,13 +7,13 @@
 #include <unordered_map>
 #include <vector>
 
-#include "adm_memory/belief.hpp"
-#include "adm_memory/config.hpp"
-#include "adm_memory/journal.hpp"
-#include "adm_memory/rules.hpp"
-#include "adm_memory/spatial_index.hpp"
-#include "adm_memory/static_memory.hpp"
-#include "adm_memory/types.hpp"
+#include "adm/memory/belief.hpp"
+#include "adm/memory/config.hpp"
+#include "adm/memory/journal.hpp"
+#include "adm/memory/rules.hpp"
+#include "adm/memory/spatial_index.hpp"
+#include "adm/memory/static_memory.hpp"
+#include "adm/memory/types.hpp"
 
 namespace adm::memory {
 
