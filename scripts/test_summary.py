@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Sum JUnit XML results (gtest, rostest/rosunit, pytest, checks) into one line.
+
+    test_summary.py RESULTS_DIR
+        prints each failed case, then "N passed, N failed" (", N skipped" if any);
+        exits 1 when a case failed or none ran.
+    test_summary.py --write-check NAME STATUS OUTPUT FILE
+        writes a one-case JUnit file for a check such as catkin_lint.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import List, Optional
+from xml.sax.saxutils import escape
+
+
+@dataclass
+class Summary:
+    passed: int = 0
+    failed: int = 0
+    skipped: int = 0
+    failures: List[str] = field(default_factory=list)
+
+    def line(self) -> str:
+        text = f"{self.passed} passed, {self.failed} failed"
+        return text + (f", {self.skipped} skipped" if self.skipped else "")
+
+
+def summarize_file(path: Path, summary: Summary) -> None:
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as error:
+        summary.failed += 1
+        summary.failures.append(f"{path.name}: unreadable result file ({error})")
+        return
+    cases = list(root.iter("testcase"))
+    if not cases and root.get("errors", "0") not in ("0", ""):
+        summary.failed += 1  # a runner that died before reporting any case
+        summary.failures.append(f"{path.name}: {root.get('errors')} errors, no test cases")
+    for case in cases:
+        name = f"{case.get('classname', '')}.{case.get('name', '')}".strip(".")
+        if case.find("failure") is not None or case.find("error") is not None:
+            summary.failed += 1
+            summary.failures.append(f"{path.name}: {name}")
+        elif case.find("skipped") is not None:
+            summary.skipped += 1
+        else:
+            summary.passed += 1
+
+
+def summarize(directory: Path) -> Summary:
+    summary = Summary()
+    for path in sorted(directory.rglob("*.xml")):
+        summarize_file(path, summary)
+    return summary
+
+
+def write_check(name: str, status: int, output: str, path: Path) -> None:
+    body = "" if status == 0 else (
+        f'<failure message="exit status {status}">{escape(output[-20000:])}</failure>')
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(f'<?xml version="1.0" encoding="utf-8"?>\n'
+                    f'<testsuite name="checks" tests="1" failures="{int(status != 0)}">'
+                    f'<testcase classname="checks" name="{escape(name)}">{body}</testcase>'
+                    f'</testsuite>\n', encoding="utf-8")
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--write-check", nargs=4, metavar=("NAME", "STATUS", "OUTPUT", "FILE"))
+    parser.add_argument("results", nargs="?", type=Path)
+    args = parser.parse_args(argv)
+    if args.write_check:
+        name, status, output, path = args.write_check
+        write_check(name, int(status), output, Path(path))
+        return 0
+    if args.results is None:
+        parser.error("RESULTS_DIR is required")
+    summary = summarize(args.results)
+    for failure in summary.failures:
+        print(f"FAILED {failure}")
+    print(summary.line())
+    return 1 if summary.failed or summary.passed == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

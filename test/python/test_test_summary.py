@@ -1,0 +1,45 @@
+"""The summary line that CI reads must count every runner's cases correctly."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
+import test_summary  # noqa: E402
+
+GTEST = """<?xml version="1.0"?>
+<testsuites tests="3" failures="1" errors="0"><testsuite name="Belief" tests="3">
+<testcase name="a" classname="Belief"/>
+<testcase name="b" classname="Belief"><failure message="x"/></testcase>
+<testcase name="c" classname="Belief"><skipped/></testcase>
+</testsuite></testsuites>"""
+
+ROSTEST_CRASH = """<?xml version="1.0"?>
+<testsuite errors="1" failures="0" name="rostest" tests="1"></testsuite>"""
+
+
+def test_counts_passed_failed_and_skipped(tmp_path: Path) -> None:
+    (tmp_path / "gtest.xml").write_text(GTEST)
+    summary = test_summary.summarize(tmp_path)
+    assert (summary.passed, summary.failed, summary.skipped) == (1, 1, 1)
+    assert summary.line() == "1 passed, 1 failed, 1 skipped"
+    assert summary.failures == ["gtest.xml: Belief.b"]
+
+
+def test_a_runner_that_died_counts_as_a_failure(tmp_path: Path) -> None:
+    (tmp_path / "rostest.xml").write_text(ROSTEST_CRASH)
+    (tmp_path / "broken.xml").write_text("<testsuite")
+    assert test_summary.summarize(tmp_path).failed == 2
+
+
+def test_write_check_round_trips(tmp_path: Path) -> None:
+    test_summary.write_check("lint", 0, "", tmp_path / "ok.xml")
+    test_summary.write_check("format", 1, "bad <file>", tmp_path / "bad.xml")
+    summary = test_summary.summarize(tmp_path)
+    assert (summary.passed, summary.failed) == (1, 1)
+
+
+def test_exit_status_is_non_zero_without_tests(tmp_path: Path) -> None:
+    assert test_summary.main([str(tmp_path)]) == 1
+    test_summary.write_check("lint", 0, "", tmp_path / "ok.xml")
+    assert test_summary.main([str(tmp_path)]) == 0
