@@ -126,7 +126,7 @@ visualization_msgs::MarkerArray MarkerBuilder::build(const DynamicMemory& memory
     stations.colors.back().a = 0.6F;
     Marker label =
         baseMarker("station_labels", station_index++, Marker::TEXT_VIEW_FACING, frame, stamp);
-    label.pose.position = point(station.position, 0.25);
+    label.pose.position = point(station.position, 0.6);  // above any delivered entity label
     label.scale.z = 0.12;
     label.color = rgba(1.0F, 1.0F, 0.6F);
     label.text = station.id;
