@@ -55,15 +55,19 @@ add_action_files(DIRECTORY ${ADM_MSGS_DIR}/action FILES
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
 
 catkin_package(
-  INCLUDE_DIRS ${PROJECT_NAME}_memory/include
-  LIBRARIES ${PROJECT_NAME}_memory_core
+  INCLUDE_DIRS ${PROJECT_NAME}_memory/include ${PROJECT_NAME}_planner/include
+  LIBRARIES ${PROJECT_NAME}_memory_core ${PROJECT_NAME}_planner_core
   CATKIN_DEPENDS
     actionlib actionlib_msgs diagnostic_msgs diagnostic_updater geometry_msgs message_runtime
     roscpp rospy std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
 
-include_directories(${PROJECT_NAME}_memory/include ${catkin_INCLUDE_DIRS})
+include_directories(
+  ${PROJECT_NAME}_memory/include
+  ${PROJECT_NAME}_planner/include
+  ${catkin_INCLUDE_DIRS}
+)
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
 
 # rosmsg and rossrv look for definitions in <package>/msg, /srv and /action; ours live under
@@ -76,6 +80,7 @@ foreach(kind msg srv action)
 endforeach()
 
 add_subdirectory(${PROJECT_NAME}_memory)
+add_subdirectory(${PROJECT_NAME}_planner)
 
 catkin_install_python(PROGRAMS
   scripts/scripted_observations.py

@@ -1,0 +1,41 @@
+# adm_planner: attention retrieval (Eq. 6-7), the query u_t, plan schema and validation,
+# D(P) and Affects, the policy backend and the receding-horizon controller. ROS-free core.
+set(PLANNER_CORE ${PROJECT_NAME}_planner_core)
+
+add_library(${PLANNER_CORE}
+  src/affects.cpp
+  src/controller.cpp
+  src/plan_io.cpp
+  src/policy.cpp
+  src/query.cpp
+  src/retrieval.cpp
+  src/skills.cpp
+  src/validator.cpp
+)
+target_link_libraries(${PLANNER_CORE} ${PROJECT_NAME}_memory_core ${YAML_CPP_LIBRARIES}
+  nlohmann_json::nlohmann_json)
+
+install(TARGETS ${PLANNER_CORE}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/planner/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/planner
+)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_planner_core
+    test/test_affects.cpp
+    test/test_controller.cpp
+    test/test_main.cpp
+    test/test_plan_io.cpp
+    test/test_policy.cpp
+    test/test_query.cpp
+    test/test_retrieval.cpp
+    test/test_validator.cpp
+  )
+  target_link_libraries(test_planner_core ${PLANNER_CORE})
+  target_compile_definitions(test_planner_core PRIVATE
+    ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()

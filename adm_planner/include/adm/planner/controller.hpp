@@ -1,0 +1,76 @@
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "adm/planner/affects.hpp"
+#include "adm/planner/types.hpp"
+
+namespace adm::planner {
+
+/// Why the controller asks for a new plan (rule 11).
+enum class ReplanReason { kNoPlan, kExecutionFailed, kMemoryChange, kPlanRejected };
+const char* toString(ReplanReason reason);
+
+/// What the planner node must do next, and why.
+struct Decision {
+  enum class Action { kWait, kReplan, kDispatch, kPreempt, kDone };
+  Action action = Action::kWait;
+  ReplanReason reason = ReplanReason::kNoPlan;  ///< set when action is kReplan
+  std::string why;
+};
+const char* toString(Decision::Action action);
+
+/// The receding-horizon loop of Algorithm 1 without ROS: it holds the remaining plan,
+/// commits one skill at a time, and replans exactly when there is no plan, a skill failed,
+/// or a memory change touches D(P).
+class RecedingHorizon {
+ public:
+  explicit RecedingHorizon(const SkillProfile& skills) : skills_(skills) {}
+
+  /// A validated plan arrived.
+  void setPlan(Plan plan);
+  /// The backend returned no usable plan.
+  void planRejected(const std::string& why);
+  /// A status change of `entity` to `status` is the expected effect of our own action
+  /// (assignment, grasp, delivery, failure) and must not trigger a replan.
+  void expectStatus(EntityId entity, Status status);
+  /// A change set arrived, with the current statuses; drops the plan when the change
+  /// affects the remaining steps (including the one in flight, which is then preempted).
+  void onChanges(const std::vector<FieldChange>& changes,
+                 const std::map<EntityId, Status>& statuses, EntityId held);
+  /// The in-flight skill finished.
+  void onOutcome(bool success, const std::string& why);
+  /// The mission's completion condition holds.
+  void setComplete(bool complete) { complete_ = complete; }
+
+  /// What to do now. kDispatch hands out the next step (see next()); it stays in flight
+  /// until onOutcome. kPreempt: cancel the step in flight. kReplan: call setPlan or
+  /// planRejected next.
+  Decision decide();
+  /// The step to dispatch after decide() returned kDispatch.
+  const Step& next() const { return plan_.front(); }
+  bool inFlight() const { return in_flight_; }
+  const Plan& remaining() const { return plan_; }
+  const std::map<std::string, int>& replansByReason() const { return replans_; }
+
+ private:
+  void requestReplan(ReplanReason reason, const std::string& why);
+
+  const SkillProfile& skills_;
+  Plan plan_;
+  bool in_flight_ = false;
+  bool preempt_ = false;
+  bool complete_ = false;
+  bool waiting_for_evidence_ = false;
+  std::string rejected_why_;
+  std::map<EntityId, std::set<Status>> expected_;
+  bool pending_replan_ = true;
+  ReplanReason pending_reason_ = ReplanReason::kNoPlan;
+  std::string pending_why_ = "no plan yet";
+  std::map<std::string, int> replans_;
+};
+
+}  // namespace adm::planner

@@ -1,0 +1,128 @@
+#include "adm/planner/controller.hpp"
+
+namespace adm::planner {
+
+const char* toString(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::kNoPlan:
+      return "no_plan";
+    case ReplanReason::kExecutionFailed:
+      return "execution_failed";
+    case ReplanReason::kMemoryChange:
+      return "memory_change";
+    case ReplanReason::kPlanRejected:
+      return "plan_rejected";
+  }
+  return "unknown";
+}
+
+const char* toString(Decision::Action action) {
+  switch (action) {
+    case Decision::Action::kWait:
+      return "wait";
+    case Decision::Action::kReplan:
+      return "replan";
+    case Decision::Action::kDispatch:
+      return "dispatch";
+    case Decision::Action::kPreempt:
+      return "preempt";
+    case Decision::Action::kDone:
+      return "done";
+  }
+  return "unknown";
+}
+
+void RecedingHorizon::requestReplan(ReplanReason reason, const std::string& why) {
+  plan_.clear();
+  pending_replan_ = true;
+  pending_reason_ = reason;
+  pending_why_ = why;
+}
+
+void RecedingHorizon::setPlan(Plan plan) {
+  plan_ = std::move(plan);
+  pending_replan_ = plan_.empty();
+  waiting_for_evidence_ = false;
+  if (plan_.empty()) {
+    pending_reason_ = ReplanReason::kNoPlan;
+    pending_why_ = "the plan was empty";
+  }
+}
+
+void RecedingHorizon::planRejected(const std::string& why) {
+  plan_.clear();
+  pending_replan_ = false;
+  // Asking again with the same memory would give the same answer: wait for evidence.
+  waiting_for_evidence_ = true;
+  rejected_why_ = why;
+}
+
+void RecedingHorizon::expectStatus(EntityId entity, Status status) {
+  expected_[entity].insert(status);
+}
+
+void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes,
+                                const std::map<EntityId, Status>& statuses, EntityId held) {
+  std::vector<FieldChange> surprising;
+  for (const auto& change : changes) {
+    if (change.field == Field::kStatus) {
+      const auto expected = expected_.find(change.entity);
+      const auto status = statuses.find(change.entity);
+      if (expected != expected_.end() && status != statuses.end() &&
+          expected->second.count(status->second)) {
+        continue;  // the effect our own skill or assignment was meant to have
+      }
+    }
+    surprising.push_back(change);
+  }
+  if (surprising.empty()) return;
+  if (waiting_for_evidence_) {
+    waiting_for_evidence_ = false;
+    requestReplan(ReplanReason::kMemoryChange, "new evidence after: " + rejected_why_);
+    return;
+  }
+  if (plan_.empty()) return;
+  if (!affects(surprising, dependencies(plan_, skills_, held))) return;
+  const FieldChange& first = surprising.front();
+  requestReplan(ReplanReason::kMemoryChange, "entity " + std::to_string(first.entity) + " " +
+                                                 memory::toString(first.field) +
+                                                 " changed under the plan");
+  if (in_flight_) preempt_ = true;
+}
+
+void RecedingHorizon::onOutcome(bool success, const std::string& why) {
+  in_flight_ = false;
+  preempt_ = false;
+  if (pending_replan_) return;  // the plan was already dropped for a memory change
+  if (!success) {
+    requestReplan(ReplanReason::kExecutionFailed, why);
+    return;
+  }
+  if (!plan_.empty()) plan_.erase(plan_.begin());
+  if (plan_.empty()) requestReplan(ReplanReason::kNoPlan, "the plan is complete");
+}
+
+Decision RecedingHorizon::decide() {
+  if (preempt_) {
+    preempt_ = false;
+    return {Decision::Action::kPreempt, pending_reason_, pending_why_};
+  }
+  if (in_flight_) return {Decision::Action::kWait, pending_reason_, "a skill is in flight"};
+  if (complete_) return {Decision::Action::kDone, pending_reason_, "the goal is complete"};
+  if (waiting_for_evidence_) {
+    return {Decision::Action::kWait, ReplanReason::kPlanRejected, rejected_why_};
+  }
+  if (pending_replan_) {
+    pending_replan_ = false;
+    ++replans_[toString(pending_reason_)];
+    return {Decision::Action::kReplan, pending_reason_, pending_why_};
+  }
+  if (plan_.empty()) {
+    requestReplan(ReplanReason::kNoPlan, "no plan");
+    return decide();
+  }
+  in_flight_ = true;
+  return {Decision::Action::kDispatch, pending_reason_, "next skill: " + plan_.front().skill};
+}
+
+}  // namespace adm::planner

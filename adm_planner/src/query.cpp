@@ -1,0 +1,78 @@
+#include "adm/planner/query.hpp"
+
+#include <cmath>
+
+namespace adm::planner {
+namespace {
+
+using nlohmann::json;
+
+double centimetres(double v) { return std::round(v * 100.0) / 100.0; }
+
+json xy(const Eigen::Vector3d& p) { return json::array({centimetres(p.x()), centimetres(p.y())}); }
+
+json skillBlock(const SkillProfile& skills) {
+  json out = json::array();
+  for (const auto& skill : skills.skills()) {
+    json args = json::object();
+    for (const auto& arg : skill.args) {
+      std::string types;
+      for (const auto t : arg.accepts)
+        types += (types.empty() ? "" : "|") + std::string(toString(t));
+      args[arg.name] = types;
+    }
+    out.push_back({{"name", skill.name}, {"args", args}});
+  }
+  return out;
+}
+
+}  // namespace
+
+Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::StaticMemory& statics,
+                 const SkillProfile& skills, const std::vector<ScoredRecord>& retrieved,
+                 const std::vector<MemoryRecord>& terminal) {
+  Query query;
+  json& u = query.json;
+  u["goal"] = {{"text", goal.text}, {"completion", goal.completion}};
+
+  json last = nullptr;
+  if (!state.last_skill.empty()) {
+    last = {{"skill", state.last_skill}, {"success", state.last_success}};
+    if (state.last_entity != 0) last["entity_id"] = state.last_entity;
+    if (!state.last_station.empty()) last["station_id"] = state.last_station;
+  }
+  u["robot"] = {{"pose",
+                 {centimetres(state.robot_position.x()), centimetres(state.robot_position.y()),
+                  centimetres(state.robot_yaw)}},
+                {"holding", state.held == 0 ? json(nullptr) : json(state.held)},
+                {"last_outcome", last}};
+
+  json stations = json::array();
+  for (const auto& station : statics.stations()) {
+    stations.push_back(
+        {{"id", station.id}, {"position", xy(station.position)}, {"accepts", station.accepts}});
+  }
+  u["static"] = {
+      {"rules", statics.rules()}, {"stations", stations}, {"skills", skillBlock(skills)}};
+
+  json records = json::array();
+  for (const auto& r : retrieved) {
+    records.push_back({{"id", r.id},
+                       {"class", r.class_name},
+                       {"position", xy(r.position)},
+                       {"confidence", centimetres(r.confidence)},
+                       {"status", memory::toString(r.status)}});
+  }
+  u["records"] = records;
+  query.exposed = retrieved.size();
+
+  json delivered = json::array();
+  for (const auto& r : terminal) {
+    if (r.status == Status::kDelivered) delivered.push_back(r.id);
+  }
+  u["terminal"] = {{"delivered", delivered}, {"count", delivered.size()}};
+  query.text = u.dump();
+  return query;
+}
+
+}  // namespace adm::planner

@@ -1,0 +1,66 @@
+# Skill signatures exposed to the planner, by profile. The planner's ~skill_profile selects
+# one. Each skill lists:
+#   args:      typed arguments; a type is entity, station or pose, and `a|b` accepts either.
+#              Arguments not listed must be null.
+#   hand:      what the gripper must hold before the skill: empty, holding or any.
+#   effect:    pick (the entity argument is now held) or place (the held entity is delivered).
+#   statuses:  statuses the entity argument may have.
+#   after:     a skill that must have been applied to the same target earlier in the plan,
+#              or be the last skill the robot completed.
+default:
+  navigate:
+    args: {target: entity|station|pose}
+    hand: any
+  approach:
+    args: {entity: entity}
+    hand: empty
+    statuses: [observed, assigned, failed]
+    after: navigate
+  grasp:
+    args: {entity: entity}
+    hand: empty
+    effect: pick
+    statuses: [observed, assigned, failed]
+    after: approach
+  deliver:
+    args: {station: station}
+    hand: holding
+    effect: place
+    after: navigate
+  verify:
+    args: {target: entity|station}
+    hand: any
+
+# The paper's live pilot skills.
+live_pilot:
+  navigate_to_container:
+    args: {entity: entity}
+    hand: empty
+    statuses: [observed, assigned, failed]
+  align_base:
+    args: {entity: entity}
+    hand: empty
+    statuses: [observed, assigned, failed]
+    after: navigate_to_container
+  extend_arm:
+    args: {entity: entity}
+    hand: empty
+    statuses: [observed, assigned, failed]
+    after: align_base
+  grasp:
+    args: {entity: entity}
+    hand: empty
+    effect: pick
+    statuses: [observed, assigned, failed]
+    after: extend_arm
+  retract_arm:
+    args: {}
+    hand: holding
+  navigate_to_bin:
+    args: {station: station}
+    hand: holding
+  place_inside_bin:
+    args: {station: station}
+    hand: holding
+    effect: place
+    after: navigate_to_bin
