@@ -14,6 +14,7 @@ find_package(catkin REQUIRED COMPONENTS
   actionlib_msgs
   diagnostic_msgs
   diagnostic_updater
+  dynamic_reconfigure
   geometry_msgs
   message_generation
   roscpp
@@ -40,6 +41,7 @@ add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
   Observation.msg
   ObservationArray.msg
   Plan.msg
+  PlannerStatus.msg
   PlanStep.msg
   SkillOutcome.msg
 )
@@ -53,12 +55,14 @@ add_action_files(DIRECTORY ${ADM_MSGS_DIR}/action FILES
   ExecuteSkill.action
 )
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs std_msgs)
+generate_dynamic_reconfigure_options(cfg/Planner.cfg)
 
 catkin_package(
   INCLUDE_DIRS ${PROJECT_NAME}_memory/include ${PROJECT_NAME}_planner/include
   LIBRARIES ${PROJECT_NAME}_memory_core ${PROJECT_NAME}_planner_core
   CATKIN_DEPENDS
-    actionlib actionlib_msgs diagnostic_msgs diagnostic_updater geometry_msgs message_runtime
+    actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure
+    geometry_msgs message_runtime
     roscpp rospy std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )

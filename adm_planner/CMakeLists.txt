@@ -39,3 +39,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_planner_core PRIVATE
     ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endif()
+
+add_executable(planner src/ros/planner_node.cpp)
+add_dependencies(planner ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS}
+  ${PROJECT_NAME}_gencfg)
+target_link_libraries(planner ${PLANNER_CORE} ${catkin_LIBRARIES})
+install(TARGETS planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

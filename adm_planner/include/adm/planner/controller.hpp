@@ -43,6 +43,8 @@ class RecedingHorizon {
                  const std::map<EntityId, Status>& statuses, EntityId held);
   /// The in-flight skill finished.
   void onOutcome(bool success, const std::string& why);
+  /// The plan no longer holds against the latest memory (recheck before dispatch).
+  void invalidate(const std::string& why) { requestReplan(ReplanReason::kMemoryChange, why); }
   /// The mission's completion condition holds.
   void setComplete(bool complete) { complete_ = complete; }
 

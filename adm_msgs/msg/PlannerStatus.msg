@@ -1,0 +1,21 @@
+# Mission progress and planner counters, published by the planner.
+Header header
+string state                 # planning, executing, waiting, done
+uint32 delivered
+uint32 total                 # expected containers (0: unknown)
+uint32 planner_calls         # planning events (Algorithm 1, line 5)
+uint32 backend_calls         # requests to the configured backend, re-asks included
+uint32 reasks                # re-asks with the validator's reasons
+uint32 fallbacks             # plans that came from the policy after the LLM failed
+uint32 rejected_plans        # plans the validator refused
+string[] replan_reasons
+uint32[] replan_counts
+uint32 last_query_bytes
+uint32 last_exposed          # n_t of the last query
+uint32 last_context_proxy    # 48 + 18 n_t
+uint64 context_proxy_total
+uint64 input_tokens
+uint64 output_tokens
+uint64 total_tokens
+string current_skill
+string last_decision         # what the controller decided last, and why

@@ -1,0 +1,509 @@
+#include "planner_node.hpp"
+
+#include <adm/GetSnapshot.h>
+#include <adm/MarkAssigned.h>
+#include <adm/Plan.h>
+#include <adm/PlannerStatus.h>
+#include <adm/RequestPlan.h>
+#include <std_msgs/String.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
+#include "adm/planner/policy.hpp"
+
+namespace adm::planner {
+namespace {
+
+Status statusFromMessage(std::uint8_t status) {
+  switch (status) {
+    case adm::EntityRecord::ASSIGNED: return Status::kAssigned;
+    case adm::EntityRecord::GRASPED: return Status::kGrasped;
+    case adm::EntityRecord::DELIVERED: return Status::kDelivered;
+    case adm::EntityRecord::FAILED: return Status::kFailed;
+    default: return Status::kObserved;
+  }
+}
+
+MemoryRecord fromMessage(const adm::EntityRecord& msg) {
+  MemoryRecord r;
+  r.id = msg.id;
+  r.class_name = msg.class_name;
+  r.position = Eigen::Vector3d(msg.pose.position.x, msg.pose.position.y, msg.pose.position.z);
+  r.status = statusFromMessage(msg.status);
+  r.support = msg.support;
+  r.stamp = msg.stamp.toSec();
+  r.station_id = msg.station_id;
+  return r;
+}
+
+std::optional<Field> fieldFromName(const std::string& name) {
+  for (const Field f : {Field::kClass, Field::kPose, Field::kStatus, Field::kConfidence,
+                        Field::kSource}) {
+    if (name == memory::toString(f)) return f;
+  }
+  return std::nullopt;
+}
+
+adm::PlanStep toMessage(const Step& step) {
+  adm::PlanStep msg;
+  msg.skill = step.skill;
+  msg.entity_id = step.entity;
+  msg.station_id = step.station;
+  msg.has_pose = step.pose.has_value();
+  if (step.pose) {
+    msg.pose.x = step.pose->x;
+    msg.pose.y = step.pose->y;
+    msg.pose.theta = step.pose->yaw;
+  }
+  return msg;
+}
+
+std::string join(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& line : lines) out += (out.empty() ? "" : "; ") + line;
+  return out;
+}
+
+}  // namespace
+
+PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  if (!readParameters()) throw memory::MemoryError("planner: invalid parameters (see log)");
+  loop_ = std::make_unique<RecedingHorizon>(skills_);
+
+  executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
+  records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
+  changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
+  status_pub_ = nh_.advertise<adm::PlannerStatus>("planner/status", 10, true);
+  query_pub_ = nh_.advertise<std_msgs::String>("planner/query", 1, true);
+  plan_pub_ = nh_.advertise<adm::Plan>("planner/plan", 1, true);
+  snapshot_client_ = nh_.serviceClient<adm::GetSnapshot>("memory_server/snapshot");
+  assign_client_ = nh_.serviceClient<adm::MarkAssigned>("memory_server/mark_assigned");
+  llm_client_ = nh_.serviceClient<adm::RequestPlan>(llm_service_);
+
+  reconfigure_ = std::make_unique<dynamic_reconfigure::Server<adm::PlannerConfig>>(pnh_);
+  reconfigure_->setCallback(
+      [this](adm::PlannerConfig& config, std::uint32_t level) { onReconfigure(config, level); });
+
+  double rate = 10.0;
+  pnh_.param("tick_rate", rate, rate);
+  tick_timer_ = nh_.createTimer(ros::Duration(1.0 / rate), &PlannerNode::tick, this);
+  status_timer_ = nh_.createTimer(ros::Duration(1.0), &PlannerNode::publishStatus, this);
+  ROS_INFO_STREAM_NAMED("planner", "planner ready: backend " << backend_ << ", K " << retrieval_.k
+                                                             << ", skills " << skills_.name());
+}
+
+bool PlannerNode::readParameters() {
+  std::string static_path, skills_path, schema_path, profile = "default";
+  bool ok = true;
+  if (!pnh_.getParam("static_memory", static_path)) {
+    ROS_ERROR_NAMED("planner", "Could not read parameter `static_memory` (a YAML path).");
+    ok = false;
+  }
+  if (!pnh_.getParam("skills_file", skills_path)) {
+    ROS_ERROR_NAMED("planner", "Could not read parameter `skills_file` (config/skills.yaml).");
+    ok = false;
+  }
+  if (!pnh_.getParam("plan_schema", schema_path)) {
+    ROS_ERROR_NAMED("planner", "Could not read parameter `plan_schema` (config/plan.schema.json).");
+    ok = false;
+  }
+  if (!ok) return false;
+  pnh_.param("skill_profile", profile, profile);
+  pnh_.param("map_frame", map_frame_, map_frame_);
+  pnh_.param("robot_frame", robot_frame_, robot_frame_);
+  pnh_.param("llm_service", llm_service_, llm_service_);
+  pnh_.param("expected_entities", expected_entities_, expected_entities_);
+  pnh_.param("decay_horizon", retrieval_.decay_horizon, retrieval_.decay_horizon);
+  pnh_.param("use_distance", retrieval_.use_distance, retrieval_.use_distance);
+  pnh_.param("goal", goal_.text, goal_.text);
+  pnh_.param("completion", goal_.completion, goal_.completion);
+
+  statics_ = memory::loadStaticMemory(static_path);
+  const auto profiles = loadSkillProfiles(skills_path);
+  const auto found = profiles.find(profile);
+  if (found == profiles.end()) {
+    ROS_ERROR_STREAM_NAMED("planner", "skill_profile `" << profile << "` is not in " << skills_path);
+    return false;
+  }
+  skills_ = found->second;
+  schema_ = std::make_unique<JsonSchema>(JsonSchema::load(schema_path));
+  return true;
+}
+
+void PlannerNode::onReconfigure(adm::PlannerConfig& config, std::uint32_t) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  retrieval_.k = static_cast<std::size_t>(config.k);
+  retrieval_.sigma_min = config.sigma_min;
+  backend_ = config.backend;
+  max_reasks_ = config.max_reasks;
+  ROS_INFO_STREAM_NAMED("planner", "reconfigured: backend " << backend_ << ", K " << config.k
+                                                            << ", sigma_min " << config.sigma_min);
+}
+
+void PlannerNode::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  records_.clear();
+  for (const auto& r : msg->records) records_[r.id] = fromMessage(r);
+}
+
+bool PlannerNode::refreshRecords() {
+  adm::GetSnapshot srv;
+  if (!snapshot_client_.call(srv)) {
+    ROS_WARN_THROTTLE_NAMED(5.0, "planner", "memory_server/snapshot unavailable");
+    return false;
+  }
+  records_.clear();
+  for (const auto& r : srv.response.snapshot.records) records_[r.id] = fromMessage(r);
+  return true;
+}
+
+void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<FieldChange> changes;
+  bool status_changed = false;
+  for (const auto& c : msg->changes) {
+    const auto field = fieldFromName(c.field);
+    if (!field) continue;
+    changes.push_back({c.entity_id, *field});
+    status_changed = status_changed || *field == Field::kStatus;
+  }
+  // Whether a status change was our own expected effect needs the status it changed to.
+  if (status_changed) refreshRecords();
+  std::map<EntityId, Status> statuses;
+  EntityId held = 0;
+  for (const auto& [id, r] : records_) {
+    statuses[id] = r.status;
+    if (r.status == Status::kGrasped) held = id;
+  }
+  loop_->onChanges(changes, statuses, held);
+}
+
+bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
+  try {
+    const auto t = tf_buffer_.lookupTransform(map_frame_, robot_frame_, ros::Time(0));
+    position = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
+                               t.transform.translation.z);
+    yaw = tf2::getYaw(t.transform.rotation);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "planner", "No robot pose (" << map_frame_ << " -> "
+                                                                     << robot_frame_
+                                                                     << "): " << e.what());
+    return false;
+  }
+}
+
+ExecutionState PlannerNode::executionState() {
+  ExecutionState state = last_outcome_;
+  robotPose(state.robot_position, state.robot_yaw);
+  state.held = 0;
+  for (const auto& [id, r] : records_) {
+    if (r.status == Status::kGrasped) state.held = id;
+  }
+  return state;
+}
+
+ValidationContext PlannerNode::validationContext(const ExecutionState& state) {
+  ValidationContext context;
+  context.skills = &skills_;
+  context.statics = &statics_;
+  context.records = records_;
+  context.state = state;
+  context.now = ros::Time::now().toSec();
+  context.sigma_min = retrieval_.sigma_min;
+  context.decay_horizon = retrieval_.decay_horizon;
+  return context;
+}
+
+std::size_t PlannerNode::deliveredCount() const {
+  std::size_t n = 0;
+  for (const auto& [id, r] : records_) n += r.status == Status::kDelivered ? 1 : 0;
+  return n;
+}
+
+void PlannerNode::tick(const ros::TimerEvent&) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (planning_) return;
+  Eigen::Vector3d position;
+  double yaw = 0.0;
+  if (!robotPose(position, yaw)) return;
+  if (!executor_->isServerConnected()) {
+    ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
+    return;
+  }
+  loop_->setComplete(expected_entities_ > 0 &&
+                     deliveredCount() >= static_cast<std::size_t>(expected_entities_));
+  const Decision decision = loop_->decide();
+  if (decision.action != Decision::Action::kWait) {
+    last_decision_ = std::string(toString(decision.action)) + ": " + decision.why;
+  }
+  switch (decision.action) {
+    case Decision::Action::kWait: return;
+    case Decision::Action::kDone:
+      current_skill_.clear();
+      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: delivered " << deliveredCount() << "/"
+                                                                          << expected_entities_);
+      return;
+    case Decision::Action::kPreempt:
+      ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
+      executor_->cancelGoal();
+      return;
+    case Decision::Action::kDispatch: {
+      refreshRecords();
+      // Recheck the remaining plan against the latest memory before committing its head.
+      const auto violations = validatePlan(loop_->remaining(), validationContext(executionState()));
+      if (!violations.empty()) {
+        loop_->invalidate("recheck: " + join(describe(violations, loop_->remaining())));
+        return;
+      }
+      dispatch(loop_->next());
+      return;
+    }
+    case Decision::Action::kReplan: break;
+  }
+
+  ROS_INFO_STREAM_NAMED("planner", "planning (" << toString(decision.reason) << "): " << decision.why);
+  ++planner_calls_;
+  planning_ = true;
+  refreshRecords();
+  const ExecutionState state = executionState();
+  lock.unlock();  // the backend may take seconds; memory updates keep flowing meanwhile
+  PlanningResult result = plan(state);
+  lock.lock();
+  planning_ = false;
+  if (result.plan.empty()) {
+    ROS_WARN_STREAM_NAMED("planner", "no plan: " << result.why);
+    loop_->planRejected(result.why);
+    return;
+  }
+  adm::Plan msg;
+  msg.header.stamp = ros::Time::now();
+  msg.header.frame_id = map_frame_;
+  msg.backend = result.backend;
+  for (const auto& step : result.plan) msg.steps.push_back(toMessage(step));
+  plan_pub_.publish(msg);
+  ROS_INFO_STREAM_NAMED("planner", "plan of " << result.plan.size() << " steps from "
+                                              << result.backend << ": " << result.why);
+  loop_->setPlan(result.plan);
+  for (const auto& step : result.plan) {
+    const SkillSignature* skill = skills_.find(step.skill);
+    if (skill != nullptr && skill->effect == Effect::kPick) {
+      markAssigned(step.entity);
+      break;
+    }
+  }
+}
+
+PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
+  std::vector<MemoryRecord> all, terminal;
+  ValidationContext context;
+  RetrievalConfig retrieval;
+  std::string backend;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, r] : records_) {
+      all.push_back(r);
+      if (r.status == Status::kDelivered) terminal.push_back(r);
+    }
+    context = validationContext(state);
+    retrieval = retrieval_;
+    backend = backend_;
+  }
+  const auto retrieved = retrieve(all, state.robot_position, context.now, retrieval);
+  const Query query = buildQuery(goal_, state, statics_, skills_, retrieved, terminal);
+  std_msgs::String debug;
+  debug.data = query.text;
+  query_pub_.publish(debug);
+  std::string held_class;
+  if (state.held != 0 && context.records.count(state.held)) {
+    held_class = context.records.at(state.held).class_name;
+  }
+  const PolicyResult policy = nearestConfidenceWeighted(retrieved, statics_, state, held_class);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_query_bytes_ = static_cast<std::uint32_t>(query.text.size());
+    last_exposed_ = static_cast<std::uint32_t>(query.exposed);
+    context_proxy_total_ += query.proxy();
+  }
+  if (backend == "policy") {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++backend_calls_;
+    if (policy.plan.empty()) return {{}, policy.rationale, "policy"};
+    const auto violations = validatePlan(policy.plan, context);
+    if (!violations.empty()) {
+      ++rejected_plans_;
+      return {{}, "policy plan rejected: " + join(describe(violations, policy.plan)), "policy"};
+    }
+    return {policy.plan, policy.rationale, "policy"};
+  }
+  return planWithLlm(query, context, policy);
+}
+
+PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
+                                                     const ValidationContext& context,
+                                                     const PolicyResult& fallback) {
+  int max_reasks = 0;
+  std::string backend;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    max_reasks = max_reasks_;
+    backend = backend_;
+  }
+  std::vector<std::string> feedback;
+  std::string why;
+  for (int attempt = 0; attempt <= max_reasks; ++attempt) {
+    adm::RequestPlan srv;
+    srv.request.query_json = query.text;
+    srv.request.feedback = feedback;
+    const bool called = llm_client_.call(srv);
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++backend_calls_;
+    if (attempt > 0) ++reasks_;
+    if (!called) {
+      why = llm_service_ + " unavailable";
+      break;
+    }
+    input_tokens_ += srv.response.input_tokens;
+    output_tokens_ += srv.response.output_tokens;
+    total_tokens_ += srv.response.total_tokens;
+    if (!srv.response.success) {
+      why = "llm_client failed: " + join(srv.response.errors);
+      break;  // it already retried and re-asked for transport and format problems
+    }
+    const ParsedPlan parsed = parsePlan(srv.response.plan_json, *schema_);
+    if (!parsed.ok()) {
+      feedback = parsed.errors;
+    } else {
+      const auto violations = validatePlan(parsed.plan, context);
+      if (violations.empty()) return {parsed.plan, parsed.rationale, backend};
+      ++rejected_plans_;
+      feedback = describe(violations, parsed.plan);
+    }
+    why = "plan rejected: " + join(feedback);
+    ROS_WARN_STREAM_NAMED("planner", "LLM plan rejected (attempt " << attempt + 1 << "): " << why);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  ++fallbacks_;
+  ROS_WARN_STREAM_NAMED("planner", "falling back to the policy: " << why);
+  if (fallback.plan.empty()) return {{}, "fallback: " + fallback.rationale, "policy (fallback)"};
+  const auto violations = validatePlan(fallback.plan, context);
+  if (!violations.empty()) {
+    return {{}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
+  }
+  return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
+}
+
+void PlannerNode::markAssigned(EntityId entity) {
+  if (entity == assigned_) return;
+  adm::MarkAssigned srv;
+  if (assigned_ != 0 && records_.count(assigned_) &&
+      records_.at(assigned_).status == Status::kAssigned) {
+    srv.request.entity_ids = {assigned_};
+    srv.request.assigned = false;
+    loop_->expectStatus(assigned_, Status::kObserved);
+    assign_client_.call(srv);
+  }
+  srv.request.entity_ids = {entity};
+  srv.request.assigned = true;
+  loop_->expectStatus(entity, Status::kAssigned);
+  if (!assign_client_.call(srv) || !srv.response.success) {
+    ROS_WARN_STREAM_NAMED("planner", "mark_assigned " << entity << " refused: "
+                                                      << srv.response.message);
+  }
+  assigned_ = entity;
+}
+
+void PlannerNode::dispatch(const Step& step) {
+  const SkillSignature* skill = skills_.find(step.skill);
+  EntityId held = 0;
+  for (const auto& [id, r] : records_) {
+    if (r.status == Status::kGrasped) held = id;
+  }
+  if (step.entity != 0) loop_->expectStatus(step.entity, Status::kFailed);
+  if (skill != nullptr && skill->effect == Effect::kPick) {
+    loop_->expectStatus(step.entity, Status::kGrasped);
+  }
+  if (skill != nullptr && skill->effect == Effect::kPlace && held != 0) {
+    loop_->expectStatus(held, Status::kDelivered);
+  }
+  adm::ExecuteSkillGoal goal;
+  goal.step = toMessage(step);
+  current_skill_ = step.skill;
+  ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
+                                               << " station " << step.station);
+  executor_->sendGoal(goal, [this, step](const actionlib::SimpleClientGoalState& state,
+                                         const adm::ExecuteSkillResultConstPtr& result) {
+    onSkillDone(state, result, step);
+  });
+}
+
+void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
+                              const adm::ExecuteSkillResultConstPtr& result, const Step& step) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool success = state == actionlib::SimpleClientGoalState::SUCCEEDED && result &&
+                       result->outcome.success;
+  const std::string reason = result ? result->outcome.reason : state.toString();
+  last_outcome_.last_skill = step.skill;
+  last_outcome_.last_entity = step.entity;
+  last_outcome_.last_station = step.station;
+  last_outcome_.last_success = success;
+  current_skill_.clear();
+  ROS_INFO_STREAM_NAMED("planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
+  // The executor wrote the outcome to memory before finishing the goal; read it back.
+  refreshRecords();
+  loop_->onOutcome(success, step.skill + " failed: " + reason);
+  const std::size_t delivered = deliveredCount();
+  if (delivered != announced_delivered_) {
+    announced_delivered_ = delivered;
+    ROS_INFO_STREAM_NAMED("planner", "delivered " << delivered << "/" << expected_entities_);
+  }
+}
+
+void PlannerNode::publishStatus(const ros::TimerEvent&) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  adm::PlannerStatus msg;
+  msg.header.stamp = ros::Time::now();
+  msg.state = planning_ ? "planning"
+              : !current_skill_.empty() ? "executing"
+              : (expected_entities_ > 0 &&
+                 deliveredCount() >= static_cast<std::size_t>(expected_entities_))
+                  ? "done"
+                  : "waiting";
+  msg.delivered = static_cast<std::uint32_t>(deliveredCount());
+  msg.total = static_cast<std::uint32_t>(std::max(0, expected_entities_));
+  msg.planner_calls = planner_calls_;
+  msg.backend_calls = backend_calls_;
+  msg.reasks = reasks_;
+  msg.fallbacks = fallbacks_;
+  msg.rejected_plans = rejected_plans_;
+  for (const auto& [reason, count] : loop_->replansByReason()) {
+    msg.replan_reasons.push_back(reason);
+    msg.replan_counts.push_back(static_cast<std::uint32_t>(count));
+  }
+  msg.last_query_bytes = last_query_bytes_;
+  msg.last_exposed = last_exposed_;
+  msg.last_context_proxy = 48 + 18 * last_exposed_;
+  msg.context_proxy_total = context_proxy_total_;
+  msg.input_tokens = input_tokens_;
+  msg.output_tokens = output_tokens_;
+  msg.total_tokens = total_tokens_;
+  msg.current_skill = current_skill_;
+  msg.last_decision = last_decision_;
+  status_pub_.publish(msg);
+}
+
+}  // namespace adm::planner
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "planner");
+  try {
+    adm::planner::PlannerNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::MultiThreadedSpinner spinner(2);  // planning blocks one thread; callbacks use the other
+    spinner.spin();
+  } catch (const adm::memory::MemoryError& e) {
+    ROS_FATAL_STREAM_NAMED("planner", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,116 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <actionlib/client/simple_action_client.h>
+#include <adm/ExecuteSkillAction.h>
+#include <adm/MemoryChange.h>
+#include <adm/MemorySnapshot.h>
+#include <adm/PlannerConfig.h>
+#include <dynamic_reconfigure/server.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "adm/memory/static_memory.hpp"
+#include "adm/planner/controller.hpp"
+#include "adm/planner/plan_io.hpp"
+#include "adm/planner/policy.hpp"
+#include "adm/planner/query.hpp"
+#include "adm/planner/retrieval.hpp"
+#include "adm/planner/skills.hpp"
+#include "adm/planner/validator.hpp"
+
+namespace adm::planner {
+
+/// The planning side of Algorithm 1 on ROS: retrieval, query, backend, validation, and
+/// dispatch of one skill at a time to the executor's action server.
+class PlannerNode {
+ public:
+  /// Reads parameters and starts all interfaces. Throws memory::MemoryError on bad config.
+  PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+ private:
+  using ActionClient = actionlib::SimpleActionClient<adm::ExecuteSkillAction>;
+
+  /// The outcome of one planning event.
+  struct PlanningResult {
+    Plan plan;
+    std::string why;
+    std::string backend;
+  };
+
+  bool readParameters();
+  void onRecords(const adm::MemorySnapshot::ConstPtr& msg);
+  void onChanges(const adm::MemoryChange::ConstPtr& msg);
+  void onReconfigure(adm::PlannerConfig& config, std::uint32_t level);
+  void tick(const ros::TimerEvent& event);
+  void publishStatus(const ros::TimerEvent& event);
+
+  /// Fresh records from memory_server (service), or false with a log line.
+  bool refreshRecords();
+  bool robotPose(Eigen::Vector3d& position, double& yaw);
+  ExecutionState executionState();
+  ValidationContext validationContext(const ExecutionState& state);
+  PlanningResult plan(const ExecutionState& state);
+  PlanningResult planWithLlm(const Query& query, const ValidationContext& context,
+                             const PolicyResult& fallback);
+  void markAssigned(EntityId entity);
+  void dispatch(const Step& step);
+  void onSkillDone(const actionlib::SimpleClientGoalState& state,
+                   const adm::ExecuteSkillResultConstPtr& result, const Step& step);
+  std::size_t deliveredCount() const;
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+
+  // Configuration (fixed at start).
+  std::string map_frame_ = "map";
+  std::string robot_frame_ = "base_link";
+  std::string llm_service_ = "llm_client/request_plan";
+  int expected_entities_ = 0;
+  Goal goal_;
+  memory::StaticMemory statics_;
+  SkillProfile skills_;
+  std::unique_ptr<JsonSchema> schema_;
+
+  std::mutex mutex_;  // guards everything below
+  RetrievalConfig retrieval_;
+  std::string backend_ = "policy";
+  int max_reasks_ = 2;
+  std::map<EntityId, MemoryRecord> records_;
+  std::unique_ptr<RecedingHorizon> loop_;
+  bool planning_ = false;
+  EntityId assigned_ = 0;
+  std::string current_skill_;
+  std::string last_decision_;
+  ExecutionState last_outcome_;
+  std::size_t announced_delivered_ = 0;
+  // Counters for the status topic.
+  std::uint32_t planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0, fallbacks_ = 0,
+                rejected_plans_ = 0;
+  std::uint32_t last_query_bytes_ = 0, last_exposed_ = 0;
+  std::uint64_t context_proxy_total_ = 0, input_tokens_ = 0, output_tokens_ = 0,
+                total_tokens_ = 0;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::unique_ptr<ActionClient> executor_;
+  std::unique_ptr<dynamic_reconfigure::Server<adm::PlannerConfig>> reconfigure_;
+  ros::Subscriber records_sub_;
+  ros::Subscriber changes_sub_;
+  ros::Publisher status_pub_;
+  ros::Publisher query_pub_;
+  ros::Publisher plan_pub_;
+  ros::ServiceClient snapshot_client_;
+  ros::ServiceClient assign_client_;
+  ros::ServiceClient llm_client_;
+  ros::Timer tick_timer_;
+  ros::Timer status_timer_;
+};
+
+}  // namespace adm::planner
