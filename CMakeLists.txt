@@ -30,6 +30,8 @@ find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+catkin_python_setup()
+
 # The contracts of the whole graph live in adm_msgs/; their namespace is adm/.
 set(ADM_MSGS_DIR ${PROJECT_NAME}_msgs)
 add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
@@ -87,6 +89,8 @@ add_subdirectory(${PROJECT_NAME}_memory)
 add_subdirectory(${PROJECT_NAME}_planner)
 
 catkin_install_python(PROGRAMS
+  ${PROJECT_NAME}_planner/scripts/fake_llm_server
+  ${PROJECT_NAME}_planner/scripts/llm_client
   scripts/scripted_observations.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )

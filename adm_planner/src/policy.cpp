@@ -27,11 +27,11 @@ const memory::Station* nearestAcceptingStation(const memory::StaticMemory& stati
 
 PolicyResult nearestConfidenceWeighted(const std::vector<ScoredRecord>& retrieved,
                                        const memory::StaticMemory& statics,
-                                       const ExecutionState& state, const std::string& held_class) {
+                                       const ExecutionState& state) {
   if (state.held != 0) {
     const memory::Station* station =
-        nearestAcceptingStation(statics, held_class, state.robot_position);
-    if (station == nullptr) return {{}, "no station accepts the held " + held_class};
+        nearestAcceptingStation(statics, state.held_class, state.robot_position);
+    if (station == nullptr) return {{}, "no station accepts the held " + state.held_class};
     Step navigate{"navigate", 0, station->id, std::nullopt};
     Step deliver{"deliver", 0, station->id, std::nullopt};
     return {{navigate, deliver},

@@ -44,7 +44,7 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
   u["robot"] = {{"pose",
                  {centimetres(state.robot_position.x()), centimetres(state.robot_position.y()),
                   centimetres(state.robot_yaw)}},
-                {"holding", state.held == 0 ? json(nullptr) : json(state.held)},
+                {"holding", state.held == 0 ? json(nullptr) : json{{"id", state.held}, {"class", state.held_class}}},
                 {"last_outcome", last}};
 
   json stations = json::array();

@@ -19,6 +19,7 @@ TEST(Query, HasFiveBlocksAndCountsItsSize) {
   ExecutionState state;
   state.robot_position = Eigen::Vector3d(0.123, -0.456, 0);
   state.held = 4;
+  state.held_class = "blue_can";
   state.last_skill = "grasp";
   state.last_entity = 4;
   const auto retrieved = retrieve(manyRecords(20), state.robot_position, 0.0, RetrievalConfig{});
@@ -31,7 +32,7 @@ TEST(Query, HasFiveBlocksAndCountsItsSize) {
   EXPECT_EQ(q.proxy(), 48u + 18u * 8u);
   EXPECT_EQ(q.text.size(), q.json.dump().size());
   EXPECT_EQ(q.json["robot"]["pose"][0], 0.12);  // centimetres
-  EXPECT_EQ(q.json["robot"]["holding"], 4);
+  EXPECT_EQ(q.json["robot"]["holding"], (nlohmann::json{{"id", 4}, {"class", "blue_can"}}));
   EXPECT_EQ(q.json["terminal"]["delivered"], nlohmann::json::array({9}));
   EXPECT_EQ(q.json["static"]["skills"].size(), 5u);
   EXPECT_EQ(q.json["static"]["skills"][0]["name"], "navigate");  // the order of skills.yaml

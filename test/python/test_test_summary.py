@@ -1,11 +1,9 @@
 """The summary line that CI reads must count every runner's cases correctly."""
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-import test_summary  # noqa: E402
+import test_summary
 
 GTEST = """<?xml version="1.0"?>
 <testsuites tests="3" failures="1" errors="0"><testsuite name="Belief" tests="3">

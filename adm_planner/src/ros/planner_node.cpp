@@ -198,8 +198,11 @@ ExecutionState PlannerNode::executionState() {
   ExecutionState state = last_outcome_;
   robotPose(state.robot_position, state.robot_yaw);
   state.held = 0;
+  state.held_class.clear();
   for (const auto& [id, r] : records_) {
-    if (r.status == Status::kGrasped) state.held = id;
+    if (r.status != Status::kGrasped) continue;
+    state.held = id;
+    state.held_class = r.class_name;
   }
   return state;
 }
@@ -315,11 +318,7 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
   std_msgs::String debug;
   debug.data = query.text;
   query_pub_.publish(debug);
-  std::string held_class;
-  if (state.held != 0 && context.records.count(state.held)) {
-    held_class = context.records.at(state.held).class_name;
-  }
-  const PolicyResult policy = nearestConfidenceWeighted(retrieved, statics_, state, held_class);
+  const PolicyResult policy = nearestConfidenceWeighted(retrieved, statics_, state);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_query_bytes_ = static_cast<std::uint32_t>(query.text.size());
@@ -354,6 +353,7 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   std::string why;
   for (int attempt = 0; attempt <= max_reasks; ++attempt) {
     adm::RequestPlan srv;
+    srv.request.backend = backend;
     srv.request.query_json = query.text;
     srv.request.feedback = feedback;
     const bool called = llm_client_.call(srv);

@@ -21,7 +21,7 @@ struct PolicyResult {
 /// and deliver. Plans only from R_t and M^s, like the LLM.
 PolicyResult nearestConfidenceWeighted(const std::vector<ScoredRecord>& retrieved,
                                        const memory::StaticMemory& statics,
-                                       const ExecutionState& state, const std::string& held_class);
+                                       const ExecutionState& state);
 
 /// The station nearest to `from` that accepts `class_name`, or nullptr.
 const memory::Station* nearestAcceptingStation(const memory::StaticMemory& statics,

@@ -53,6 +53,7 @@ struct ExecutionState {
   Eigen::Vector3d robot_position = Eigen::Vector3d::Zero();
   double robot_yaw = 0.0;
   EntityId held = 0;
+  std::string held_class;  ///< class of the held entity, for station choice
   /// The last completed skill and its target ("" / 0 when none), for `after` preconditions.
   std::string last_skill;
   EntityId last_entity = 0;

@@ -1,0 +1,248 @@
+"""A loopback OpenAI-compatible server for tests: both wire formats, real JSON shapes, and
+every failure the client must survive. It plans like the policy from the query it receives.
+
+Behaviours (one per request, taken from a script, then `default`):
+  valid, rate_limited (429 + Retry-After), server_error (500), stall (answers after the
+  client's timeout), malformed (plan text is not JSON), schema_invalid, refusal,
+  incomplete, hallucinated (names an entity memory does not hold), grasp_while_holding.
+
+Control: POST /control {"script": [...], "default": "valid", "retry_after": "1"};
+GET /requests returns what was received (the Authorization header as a boolean only).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import threading
+import time
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from typing import Any, Dict, List, Optional, Tuple
+
+BEHAVIOURS = ("valid", "rate_limited", "server_error", "stall", "malformed", "schema_invalid",
+              "refusal", "incomplete", "hallucinated", "grasp_while_holding")
+
+
+def step(skill: str, entity: Optional[int] = None, station: Optional[str] = None) -> Dict[str, Any]:
+    return {"skill": skill, "entity_id": entity, "station_id": station, "pose": None}
+
+
+def station_for(query: Dict[str, Any], cls: str) -> Optional[str]:
+    for station in query.get("static", {}).get("stations", []):
+        if cls in station.get("accepts", []):
+            return station["id"]
+    return None
+
+
+def policy_plan(query: Dict[str, Any]) -> Dict[str, Any]:
+    """What a competent planner answers: deliver what is held, else fetch the first record."""
+    holding = query.get("robot", {}).get("holding")
+    if holding:
+        station = station_for(query, holding.get("class", ""))
+        return {"rationale": "deliver the held container",
+                "steps": [step("navigate", station=station), step("deliver", station=station)]}
+    for record in query.get("records", []):
+        station = station_for(query, record["class"])
+        if station:
+            e = record["id"]
+            return {"rationale": f"entity {e} scores best",
+                    "steps": [step("navigate", e), step("approach", e), step("grasp", e),
+                              step("navigate", station=station), step("deliver", station=station)]}
+    return {"rationale": "nothing to fetch", "steps": [step("verify", station="none")]}
+
+
+def query_of(messages: List[Dict[str, Any]]) -> Dict[str, Any]:
+    for message in messages:
+        if message.get("role") == "user":
+            text = message["content"].split("\n\nYour previous plan", 1)[0]
+            try:
+                return json.loads(text)
+            except ValueError:
+                return {}
+    return {}
+
+
+class FakeLlm:
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.script: List[str] = []
+        self.default = "valid"
+        self.retry_after = "1"
+        self.stall_seconds = 3.0
+        self.requests: List[Dict[str, Any]] = []
+
+    def next_behaviour(self) -> str:
+        with self.lock:
+            return self.script.pop(0) if self.script else self.default
+
+    def plan_text(self, behaviour: str, query: Dict[str, Any]) -> str:
+        plan = policy_plan(query)
+        if behaviour == "malformed":
+            return '{"steps": [{"skill": "navigate", '
+        if behaviour == "schema_invalid":
+            return json.dumps({"steps": [{"skill": "navigate"}]})
+        if behaviour == "hallucinated":
+            plan["steps"] = [step("navigate", 999), step("approach", 999), step("grasp", 999)]
+        if behaviour == "grasp_while_holding":
+            e = (query.get("records") or [{"id": 1}])[0]["id"]
+            plan["steps"] = [step("navigate", e), step("approach", e), step("grasp", e),
+                             step("grasp", e)]
+        return json.dumps(plan)
+
+    def answer(self, path: str, body: Dict[str, Any]) -> Tuple[int, Dict[str, str], Dict[str, Any]]:
+        behaviour = self.next_behaviour()
+        api = "responses" if path.endswith("/responses") else "chat"
+        messages = body.get("input") if api == "responses" else body.get("messages")
+        query = query_of(messages or [])
+        prompt_tokens = max(1, len(json.dumps(messages)) // 4)
+        if behaviour == "rate_limited":
+            return 429, {"Retry-After": self.retry_after}, {"error": {"message": "Rate limit reached",
+                                                                      "type": "requests"}}
+        if behaviour == "server_error":
+            return 500, {}, {"error": {"message": "The server had an error", "type": "server_error"}}
+        if behaviour == "stall":
+            time.sleep(self.stall_seconds)
+        text = self.plan_text(behaviour, query)
+        output_tokens = max(1, len(text) // 4)
+        if api == "responses":
+            return 200, {}, self.responses_body(behaviour, body, text, prompt_tokens, output_tokens)
+        return 200, {}, self.chat_body(behaviour, body, text, prompt_tokens, output_tokens)
+
+    @staticmethod
+    def responses_body(behaviour: str, request: Dict[str, Any], text: str, tin: int,
+                       tout: int) -> Dict[str, Any]:
+        content: List[Dict[str, Any]] = [{"type": "output_text", "text": text, "annotations": []}]
+        if behaviour == "refusal":
+            content = [{"type": "refusal", "refusal": "I can't help with that request."}]
+        output: List[Dict[str, Any]] = [{"type": "reasoning", "id": "rs_1", "summary": []}]
+        body: Dict[str, Any] = {"id": "resp_1", "object": "response", "created_at": int(time.time()),
+                                "status": "completed", "model": request.get("model"),
+                                "output": output,
+                                "usage": {"input_tokens": tin,
+                                          "input_tokens_details": {"cached_tokens": 0},
+                                          "output_tokens": tout,
+                                          "output_tokens_details": {"reasoning_tokens": 0},
+                                          "total_tokens": tin + tout}}
+        if behaviour == "incomplete":
+            body["status"] = "incomplete"
+            body["incomplete_details"] = {"reason": "max_output_tokens"}
+        else:
+            output.append({"type": "message", "id": "msg_1", "status": "completed",
+                           "role": "assistant", "content": content})
+        return body
+
+    @staticmethod
+    def chat_body(behaviour: str, request: Dict[str, Any], text: str, tin: int,
+                  tout: int) -> Dict[str, Any]:
+        message: Dict[str, Any] = {"role": "assistant", "content": text, "refusal": None}
+        finish = "stop"
+        if behaviour == "refusal":
+            message = {"role": "assistant", "content": None,
+                       "refusal": "I can't help with that request."}
+        if behaviour == "incomplete":
+            finish = "length"
+            message["content"] = text[: len(text) // 2]
+        return {"id": "chatcmpl-1", "object": "chat.completion", "created": int(time.time()),
+                "model": request.get("model"),
+                "choices": [{"index": 0, "message": message, "finish_reason": finish}],
+                "usage": {"prompt_tokens": tin, "completion_tokens": tout,
+                          "total_tokens": tin + tout}}
+
+
+def make_handler(state: FakeLlm):
+    class Handler(BaseHTTPRequestHandler):
+        protocol_version = "HTTP/1.1"
+
+        def log_message(self, *args: Any) -> None:  # quiet
+            pass
+
+        def send(self, status: int, headers: Dict[str, str], body: Dict[str, Any]) -> None:
+            data = json.dumps(body).encode()
+            try:
+                self.send_response(status)
+                for key, value in headers.items():
+                    self.send_header(key, value)
+                self.send_header("Content-Type", "application/json")
+                self.send_header("Content-Length", str(len(data)))
+                self.end_headers()
+                self.wfile.write(data)
+            except (BrokenPipeError, ConnectionResetError):
+                pass  # the client timed out and went away
+
+        def do_GET(self) -> None:
+            with state.lock:
+                self.send(200, {}, {"requests": state.requests})
+
+        def do_POST(self) -> None:
+            length = int(self.headers.get("Content-Length", "0"))
+            try:
+                body = json.loads(self.rfile.read(length) or b"{}")
+            except ValueError:
+                self.send(400, {}, {"error": {"message": "invalid JSON body"}})
+                return
+            if self.path == "/control":
+                with state.lock:
+                    state.script = list(body.get("script", []))
+                    state.default = body.get("default", "valid")
+                    state.retry_after = str(body.get("retry_after", "1"))
+                    state.stall_seconds = float(body.get("stall_seconds", state.stall_seconds))
+                    state.requests.clear()
+                self.send(200, {}, {"ok": True})
+                return
+            if self.path not in ("/v1/responses", "/v1/chat/completions"):
+                self.send(404, {}, {"error": {"message": f"unknown path {self.path}"}})
+                return
+            with state.lock:
+                state.requests.append({"path": self.path, "body": body,
+                                       "authorized": self.headers.get("Authorization", "").startswith("Bearer "),
+                                       "time": time.monotonic()})
+            self.send(*state.answer(self.path, body))
+
+    return Handler
+
+
+class FakeLlmServer:
+    """Runs FakeLlm on 127.0.0.1 in a background thread."""
+
+    def __init__(self, port: int = 0) -> None:
+        self.state = FakeLlm()
+        self.httpd = ThreadingHTTPServer(("127.0.0.1", port), make_handler(self.state))
+        self.httpd.daemon_threads = True
+        self.thread = threading.Thread(target=self.httpd.serve_forever, daemon=True)
+
+    @property
+    def base_url(self) -> str:
+        return f"http://127.0.0.1:{self.httpd.server_address[1]}"
+
+    def start(self) -> "FakeLlmServer":
+        self.thread.start()
+        return self
+
+    def script(self, behaviours: List[str], default: str = "valid", retry_after: str = "1",
+               stall_seconds: float = 3.0) -> None:
+        with self.state.lock:
+            self.state.script = list(behaviours)
+            self.state.default = default
+            self.state.retry_after = retry_after
+            self.state.stall_seconds = stall_seconds
+            self.state.requests.clear()
+
+    def stop(self) -> None:
+        self.httpd.shutdown()
+        self.httpd.server_close()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--port", type=int, default=18080)
+    parser.add_argument("--script", default="", help="comma-separated behaviours")
+    parser.add_argument("--default", default="valid", choices=BEHAVIOURS)
+    args, _ = parser.parse_known_args()
+    server = FakeLlmServer(args.port)
+    server.script([b for b in args.script.split(",") if b], args.default)
+    print(f"fake LLM server on {server.base_url}", flush=True)
+    server.httpd.serve_forever()
+
+
+if __name__ == "__main__":
+    main()

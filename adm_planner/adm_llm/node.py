@@ -1,0 +1,117 @@
+"""llm_client: a ROS service from query u_t to plan JSON over an OpenAI-compatible API."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import threading
+from typing import Dict, List
+
+import rospy
+from adm.srv import RequestPlan, RequestPlanRequest, RequestPlanResponse
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from adm_llm.client import ClientConfig, PlanClient
+from adm_llm.wire import Usage
+
+BACKEND_APIS = {"openai_responses": "responses", "openai_chat": "chat"}
+
+
+class LlmClientNode:
+    def __init__(self) -> None:
+        schema_path = rospy.get_param("~plan_schema")
+        with open(schema_path, encoding="utf-8") as f:
+            self.schema = json.load(f)
+        self.base = ClientConfig(
+            base_url=rospy.get_param("~base_url", ClientConfig.base_url),
+            model=rospy.get_param("~model", ClientConfig.model),
+            timeout=float(rospy.get_param("~timeout", ClientConfig.timeout)),
+            max_retries=int(rospy.get_param("~max_retries", ClientConfig.max_retries)),
+            backoff_base=float(rospy.get_param("~backoff_base", ClientConfig.backoff_base)),
+            backoff_max=float(rospy.get_param("~backoff_max", ClientConfig.backoff_max)),
+            max_reasks=int(rospy.get_param("~max_reasks", ClientConfig.max_reasks)),
+            max_output_tokens=int(rospy.get_param("~max_output_tokens",
+                                                  ClientConfig.max_output_tokens)),
+        )
+        # The key comes only from the environment: the parameter server is readable by anyone
+        # on the ROS master.
+        self.api_key = os.environ.get("OPENAI_API_KEY")
+        if rospy.has_param("~api_key"):
+            rospy.logwarn("~api_key is ignored: set OPENAI_API_KEY in the environment instead")
+        if not self.api_key and "api.openai.com" in self.base.base_url:
+            rospy.logwarn("OPENAI_API_KEY is not set; requests to %s will be refused",
+                          self.base.base_url)
+        self.lock = threading.Lock()
+        self.usage = Usage()
+        self.calls = 0
+        self.failures: Dict[str, int] = {}
+        self.latency_total = 0.0
+        self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        self.service = rospy.Service("~request_plan", RequestPlan, self.on_request)
+        rospy.Timer(rospy.Duration(1.0), self.publish_diagnostics)
+        rospy.loginfo("llm_client ready: %s, model %s", self.base.base_url, self.base.model)
+
+    def client_for(self, backend: str) -> PlanClient:
+        api = BACKEND_APIS.get(backend or "openai_responses")
+        if api is None:
+            raise ValueError(f"unknown backend {backend!r} (openai_responses or openai_chat)")
+        config = ClientConfig(**{**self.base.__dict__, "api": api})
+        return PlanClient(config, self.schema, self.api_key)
+
+    def on_request(self, request: RequestPlanRequest) -> RequestPlanResponse:
+        response = RequestPlanResponse()
+        try:
+            client = self.client_for(request.backend)
+        except ValueError as error:
+            response.success = False
+            response.errors = [str(error)]
+            return response
+        result = client.request_plan(request.query_json, list(request.feedback))
+        with self.lock:
+            self.calls += 1
+            self.usage.add(result.usage)
+            self.latency_total += result.latency
+            for error in result.errors:
+                kind = error.split(":", 1)[0]
+                self.failures[kind] = self.failures.get(kind, 0) + 1
+        if not result.success:
+            rospy.logwarn("llm_client: no plan after %d attempts: %s", result.attempts,
+                          "; ".join(result.errors))
+        response.success = result.success
+        response.plan_json = result.plan_json
+        response.errors = result.errors
+        response.attempts = result.attempts
+        response.input_tokens = result.usage.input_tokens
+        response.output_tokens = result.usage.output_tokens
+        response.total_tokens = result.usage.total_tokens
+        response.latency = result.latency
+        return response
+
+    def publish_diagnostics(self, _event: rospy.timer.TimerEvent) -> None:
+        with self.lock:
+            status = DiagnosticStatus(name="llm_client: usage", hardware_id="adm_llm",
+                                      level=DiagnosticStatus.OK,
+                                      message=f"{self.calls} plan requests")
+            values: List[KeyValue] = [
+                KeyValue("requests", str(self.calls)),
+                KeyValue("input tokens", str(self.usage.input_tokens)),
+                KeyValue("output tokens", str(self.usage.output_tokens)),
+                KeyValue("total tokens", str(self.usage.total_tokens)),
+                KeyValue("latency total [s]", f"{self.latency_total:.3f}"),
+            ]
+            values += [KeyValue(f"errors/{kind}", str(n)) for kind, n in sorted(self.failures.items())]
+            status.values = values
+        msg = DiagnosticArray()
+        msg.header.stamp = rospy.Time.now()
+        msg.status = [status]
+        self.diagnostics.publish(msg)
+
+
+def main(argv: List[str] = sys.argv) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.parse_args(rospy.myargv(argv)[1:])
+    rospy.init_node("llm_client")
+    LlmClientNode()
+    rospy.spin()
+    return 0
