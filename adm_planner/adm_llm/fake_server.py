@@ -241,7 +241,12 @@ def main() -> None:
     server = FakeLlmServer(args.port)
     server.script([b for b in args.script.split(",") if b], args.default)
     print(f"fake LLM server on {server.base_url}", flush=True)
-    server.httpd.serve_forever()
+    try:
+        server.httpd.serve_forever()
+    except KeyboardInterrupt:  # roslaunch stops nodes with SIGINT
+        pass
+    finally:
+        server.httpd.server_close()
 
 
 if __name__ == "__main__":

@@ -41,11 +41,13 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
     if (state.last_entity != 0) last["entity_id"] = state.last_entity;
     if (!state.last_station.empty()) last["station_id"] = state.last_station;
   }
-  u["robot"] = {{"pose",
-                 {centimetres(state.robot_position.x()), centimetres(state.robot_position.y()),
-                  centimetres(state.robot_yaw)}},
-                {"holding", state.held == 0 ? json(nullptr) : json{{"id", state.held}, {"class", state.held_class}}},
-                {"last_outcome", last}};
+  u["robot"] = {
+      {"pose",
+       {centimetres(state.robot_position.x()), centimetres(state.robot_position.y()),
+        centimetres(state.robot_yaw)}},
+      {"holding",
+       state.held == 0 ? json(nullptr) : json{{"id", state.held}, {"class", state.held_class}}},
+      {"last_outcome", last}};
 
   json stations = json::array();
   for (const auto& station : statics.stations()) {

@@ -16,11 +16,16 @@ namespace {
 
 Status statusFromMessage(std::uint8_t status) {
   switch (status) {
-    case adm::EntityRecord::ASSIGNED: return Status::kAssigned;
-    case adm::EntityRecord::GRASPED: return Status::kGrasped;
-    case adm::EntityRecord::DELIVERED: return Status::kDelivered;
-    case adm::EntityRecord::FAILED: return Status::kFailed;
-    default: return Status::kObserved;
+    case adm::EntityRecord::ASSIGNED:
+      return Status::kAssigned;
+    case adm::EntityRecord::GRASPED:
+      return Status::kGrasped;
+    case adm::EntityRecord::DELIVERED:
+      return Status::kDelivered;
+    case adm::EntityRecord::FAILED:
+      return Status::kFailed;
+    default:
+      return Status::kObserved;
   }
 }
 
@@ -37,8 +42,8 @@ MemoryRecord fromMessage(const adm::EntityRecord& msg) {
 }
 
 std::optional<Field> fieldFromName(const std::string& name) {
-  for (const Field f : {Field::kClass, Field::kPose, Field::kStatus, Field::kConfidence,
-                        Field::kSource}) {
+  for (const Field f :
+       {Field::kClass, Field::kPose, Field::kStatus, Field::kConfidence, Field::kSource}) {
     if (name == memory::toString(f)) return f;
   }
   return std::nullopt;
@@ -123,7 +128,8 @@ bool PlannerNode::readParameters() {
   const auto profiles = loadSkillProfiles(skills_path);
   const auto found = profiles.find(profile);
   if (found == profiles.end()) {
-    ROS_ERROR_STREAM_NAMED("planner", "skill_profile `" << profile << "` is not in " << skills_path);
+    ROS_ERROR_STREAM_NAMED("planner",
+                           "skill_profile `" << profile << "` is not in " << skills_path);
     return false;
   }
   skills_ = found->second;
@@ -187,9 +193,9 @@ bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
     yaw = tf2::getYaw(t.transform.rotation);
     return true;
   } catch (const tf2::TransformException& e) {
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "planner", "No robot pose (" << map_frame_ << " -> "
-                                                                     << robot_frame_
-                                                                     << "): " << e.what());
+    ROS_WARN_STREAM_THROTTLE_NAMED(
+        5.0, "planner",
+        "No robot pose (" << map_frame_ << " -> " << robot_frame_ << "): " << e.what());
     return false;
   }
 }
@@ -242,11 +248,12 @@ void PlannerNode::tick(const ros::TimerEvent&) {
     last_decision_ = std::string(toString(decision.action)) + ": " + decision.why;
   }
   switch (decision.action) {
-    case Decision::Action::kWait: return;
+    case Decision::Action::kWait:
+      return;
     case Decision::Action::kDone:
       current_skill_.clear();
-      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: delivered " << deliveredCount() << "/"
-                                                                          << expected_entities_);
+      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: delivered "
+                                                << deliveredCount() << "/" << expected_entities_);
       return;
     case Decision::Action::kPreempt:
       ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
@@ -263,10 +270,12 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       dispatch(loop_->next());
       return;
     }
-    case Decision::Action::kReplan: break;
+    case Decision::Action::kReplan:
+      break;
   }
 
-  ROS_INFO_STREAM_NAMED("planner", "planning (" << toString(decision.reason) << "): " << decision.why);
+  ROS_INFO_STREAM_NAMED("planner",
+                        "planning (" << toString(decision.reason) << "): " << decision.why);
   ++planner_calls_;
   planning_ = true;
   refreshRecords();
@@ -389,7 +398,8 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   if (fallback.plan.empty()) return {{}, "fallback: " + fallback.rationale, "policy (fallback)"};
   const auto violations = validatePlan(fallback.plan, context);
   if (!violations.empty()) {
-    return {{}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
+    return {
+        {}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
   }
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
 }
@@ -408,8 +418,8 @@ void PlannerNode::markAssigned(EntityId entity) {
   srv.request.assigned = true;
   loop_->expectStatus(entity, Status::kAssigned);
   if (!assign_client_.call(srv) || !srv.response.success) {
-    ROS_WARN_STREAM_NAMED("planner", "mark_assigned " << entity << " refused: "
-                                                      << srv.response.message);
+    ROS_WARN_STREAM_NAMED("planner",
+                          "mark_assigned " << entity << " refused: " << srv.response.message);
   }
   assigned_ = entity;
 }
@@ -441,15 +451,16 @@ void PlannerNode::dispatch(const Step& step) {
 void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
                               const adm::ExecuteSkillResultConstPtr& result, const Step& step) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const bool success = state == actionlib::SimpleClientGoalState::SUCCEEDED && result &&
-                       result->outcome.success;
+  const bool success =
+      state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->outcome.success;
   const std::string reason = result ? result->outcome.reason : state.toString();
   last_outcome_.last_skill = step.skill;
   last_outcome_.last_entity = step.entity;
   last_outcome_.last_station = step.station;
   last_outcome_.last_success = success;
   current_skill_.clear();
-  ROS_INFO_STREAM_NAMED("planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
+  ROS_INFO_STREAM_NAMED(
+      "planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
   // The executor wrote the outcome to memory before finishing the goal; read it back.
   refreshRecords();
   loop_->onOutcome(success, step.skill + " failed: " + reason);
@@ -464,12 +475,12 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   adm::PlannerStatus msg;
   msg.header.stamp = ros::Time::now();
-  msg.state = planning_ ? "planning"
-              : !current_skill_.empty() ? "executing"
-              : (expected_entities_ > 0 &&
-                 deliveredCount() >= static_cast<std::size_t>(expected_entities_))
-                  ? "done"
-                  : "waiting";
+  msg.state =
+      planning_                 ? "planning"
+      : !current_skill_.empty() ? "executing"
+      : (expected_entities_ > 0 && deliveredCount() >= static_cast<std::size_t>(expected_entities_))
+          ? "done"
+          : "waiting";
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
   msg.total = static_cast<std::uint32_t>(std::max(0, expected_entities_));
   msg.planner_calls = planner_calls_;

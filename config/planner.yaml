@@ -1,0 +1,13 @@
+# planner parameters (launch/planner.launch loads them into ~). K, sigma_min, backend and
+# max_reasks are also dynamic_reconfigure parameters (cfg/Planner.cfg) with ranges.
+backend: policy            # policy | openai_responses | openai_chat
+k: 8                       # paper, task-level study (live pilot: 6)
+sigma_min: 0.1             # below this decayed confidence a record is not retrieved
+max_reasks: 2              # re-asks with the validator's reasons, then the policy answers
+decay_horizon: 18.0        # beta, as in config/memory.yaml
+use_distance: true         # Eq. 6 distance term (false: ablation)
+skill_profile: default     # a profile of config/skills.yaml
+map_frame: map
+robot_frame: base_link
+expected_entities: 0       # containers the mission must deliver (0: unknown, never done)
+tick_rate: 10.0            # Hz of the receding-horizon loop

@@ -1,0 +1,26 @@
+<launch>
+  <!-- The planner and its LLM client. Include after memory.launch. -->
+  <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
+  <arg name="expected_entities" default="0"/>
+  <arg name="skill_profile" default="default"/>
+  <arg name="base_url" default="https://api.openai.com"/>
+  <arg name="model" default="gpt-5-mini"/>
+  <arg name="output" default="screen"/>
+
+  <node pkg="adm" type="planner" name="planner" output="$(arg output)">
+    <rosparam command="load" file="$(find adm)/config/planner.yaml"/>
+    <param name="backend" value="$(arg backend)"/>
+    <param name="expected_entities" value="$(arg expected_entities)"/>
+    <param name="skill_profile" value="$(arg skill_profile)"/>
+    <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
+    <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
+    <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
+  </node>
+
+  <node pkg="adm" type="llm_client" name="llm_client" output="$(arg output)">
+    <rosparam command="load" file="$(find adm)/config/llm_client.yaml"/>
+    <param name="base_url" value="$(arg base_url)"/>
+    <param name="model" value="$(arg model)"/>
+    <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
+  </node>
+</launch>

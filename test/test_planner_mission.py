@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""A two-container mission end to end through the planner, for one backend scenario:
+policy (with a replan when the target moves), llm (429, a hallucinated entity and a grasp
+while holding, each rejected and re-asked), fallback (the LLM refuses; the policy answers)."""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import unittest
+import urllib.request
+
+import rospy
+import rostest
+from adm.msg import PlannerStatus
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
+
+SCENARIO = "policy"
+FAKE_SERVER = "http://127.0.0.1:18181"
+
+
+class PlannerMission(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls) -> None:
+        rospy.init_node("test_planner_mission")
+        cls.client = MemoryClient()
+        cls.status = None
+        rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
+
+    @classmethod
+    def on_status(cls, msg: PlannerStatus) -> None:
+        cls.status = msg
+
+    def server_requests(self):
+        with urllib.request.urlopen(FAKE_SERVER + "/requests", timeout=5) as response:
+            return json.load(response)["requests"]
+
+    def replans(self, reason: str) -> int:
+        s = self.status
+        return dict(zip(s.replan_reasons, s.replan_counts)).get(reason, 0) if s else 0
+
+    def test_mission_completes(self) -> None:
+        for _ in range(3):
+            self.client.publish([observation("red_can", 1.0, 0.0, confidence=0.9),
+                                 observation("blue_can", 0.0, 1.5, confidence=0.9)])
+            rospy.sleep(0.1)
+        if SCENARIO == "policy":
+            # While the robot drives to the first target, it is seen 0.3 m away.
+            self.assertTrue(wait_for(lambda: self.status is not None and
+                                     self.status.current_skill == "navigate", timeout=20))
+            target = min(self.client.snapshot().records, key=lambda r: r.pose.position.x ** 2 +
+                         r.pose.position.y ** 2 + (0 if r.class_name == "red_can" else 9))
+            self.client.publish([observation(target.class_name, target.pose.position.x + 0.3,
+                                             target.pose.position.y, source="onboard")], onboard=True)
+        done = wait_for(lambda: self.status is not None and self.status.delivered == 2 and
+                        self.status.state == "done", timeout=90)
+        self.assertTrue(done, f"mission did not complete: {self.status}")
+        s = self.status
+        self.assertEqual(s.total, 2)
+        self.assertGreater(s.context_proxy_total, 0)
+        self.assertGreater(s.last_query_bytes, 0)
+        if SCENARIO == "policy":
+            self.assertGreaterEqual(self.replans("memory_change"), 1, s)
+            self.assertEqual(s.fallbacks, 0)
+        if SCENARIO == "llm":
+            self.assertEqual(s.fallbacks, 0, s)
+            self.assertGreaterEqual(s.rejected_plans, 2, s)
+            self.assertGreaterEqual(s.reasks, 2, s)
+            self.assertGreater(s.total_tokens, 0)
+            feedback = " ".join(r["body"]["input"][-1]["content"] for r in self.server_requests())
+            self.assertIn("unknown_entity", feedback)
+            self.assertIn("grasp_while_holding", feedback)
+        if SCENARIO == "fallback":
+            self.assertGreaterEqual(s.fallbacks, 1, s)
+            paths = {r["path"] for r in self.server_requests()}
+            self.assertEqual(paths, {"/v1/chat/completions"})
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--scenario", default="policy", choices=["policy", "llm", "fallback"])
+    args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
+    SCENARIO = args.scenario
+    rostest.rosrun("adm", "planner_" + SCENARIO, PlannerMission, [sys.argv[0]] + rest)
