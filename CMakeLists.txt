@@ -29,6 +29,8 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Google Benchmark (libbenchmark-dev): benchmarks print figures, tests never time anything.
+find_package(benchmark QUIET)
 
 catkin_python_setup()
 
@@ -43,8 +45,8 @@ add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
   Observation.msg
   ObservationArray.msg
   Plan.msg
-  PlannerStatus.msg
   PlanStep.msg
+  PlannerStatus.msg
   SkillOutcome.msg
 )
 add_service_files(DIRECTORY ${ADM_MSGS_DIR}/srv FILES

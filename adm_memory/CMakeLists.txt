@@ -36,8 +36,6 @@ install(DIRECTORY include/${PROJECT_NAME}/memory/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}/memory
 )
 
-# Google Benchmark (libbenchmark-dev): figures are printed, never asserted.
-find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(${PROJECT_NAME}_memory_bench bench/memory_update_bench.cpp)
   target_link_libraries(${PROJECT_NAME}_memory_bench ${CORE} benchmark::benchmark)

@@ -45,3 +45,9 @@ add_dependencies(planner ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_T
   ${PROJECT_NAME}_gencfg)
 target_link_libraries(planner ${PLANNER_CORE} ${catkin_LIBRARIES})
 install(TARGETS planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(benchmark_FOUND)
+  add_executable(${PROJECT_NAME}_planner_bench bench/planner_bench.cpp)
+  target_link_libraries(${PROJECT_NAME}_planner_bench ${PLANNER_CORE} benchmark::benchmark)
+  install(TARGETS ${PROJECT_NAME}_planner_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

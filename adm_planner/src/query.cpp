@@ -68,11 +68,16 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
   u["records"] = records;
   query.exposed = retrieved.size();
 
-  json delivered = json::array();
+  // Counts per class, not ids: the summary stays bounded however long the mission runs, and
+  // terminal entities cannot be plan arguments anyway.
+  json delivered = json::object();
+  std::size_t count = 0;
   for (const auto& r : terminal) {
-    if (r.status == Status::kDelivered) delivered.push_back(r.id);
+    if (r.status != Status::kDelivered) continue;
+    delivered[r.class_name] = delivered.value(r.class_name, 0) + 1;
+    ++count;
   }
-  u["terminal"] = {{"delivered", delivered}, {"count", delivered.size()}};
+  u["terminal"] = {{"delivered", delivered}, {"count", count}};
   query.text = u.dump();
   return query;
 }

@@ -37,7 +37,6 @@ class PlanSimulation {
       last.station = context.state.last_station;
       done_.insert(context.state.last_skill + "@" + targetKey(last));
     }
-    for (const auto& [id, record] : context.records) status_[id] = record.status;
   }
 
   std::vector<Violation> run() {
@@ -47,6 +46,12 @@ class PlanSimulation {
   }
 
  private:
+  /// Status after the earlier steps of the plan (only simulated changes are stored).
+  Status statusOf(const std::pair<const EntityId, MemoryRecord>& record) const {
+    const auto simulated = simulated_status_.find(record.first);
+    return simulated == simulated_status_.end() ? record.second.status : simulated->second;
+  }
+
   void add(std::size_t step, ViolationCode code, const std::string& message) {
     violations_.push_back({step, code, message});
   }
@@ -93,7 +98,7 @@ class PlanSimulation {
           "entity " + std::to_string(step.entity) + " is not in memory");
       return;
     }
-    const Status status = status_[step.entity];
+    const Status status = statusOf(*record);
     const bool allowed =
         std::find(skill.statuses.begin(), skill.statuses.end(), status) != skill.statuses.end();
     if (status == Status::kDelivered && !allowed) {
@@ -164,9 +169,9 @@ class PlanSimulation {
     // Apply the step's effect so later steps are checked against the state it leaves.
     if (skill->effect == Effect::kPick && step.entity != 0) {
       held_ = step.entity;
-      status_[step.entity] = Status::kGrasped;
+      simulated_status_[step.entity] = Status::kGrasped;
     } else if (skill->effect == Effect::kPlace && held_ != 0) {
-      status_[held_] = Status::kDelivered;
+      simulated_status_[held_] = Status::kDelivered;
       held_ = 0;
     }
     done_.insert(step.skill + "@" + targetKey(step));
@@ -175,7 +180,7 @@ class PlanSimulation {
   const Plan& plan_;
   const ValidationContext& ctx_;
   EntityId held_;
-  std::map<EntityId, Status> status_;
+  std::map<EntityId, Status> simulated_status_;
   std::set<std::string> done_;
   std::vector<Violation> violations_;
 };

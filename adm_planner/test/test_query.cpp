@@ -33,7 +33,8 @@ TEST(Query, HasFiveBlocksAndCountsItsSize) {
   EXPECT_EQ(q.text.size(), q.json.dump().size());
   EXPECT_EQ(q.json["robot"]["pose"][0], 0.12);  // centimetres
   EXPECT_EQ(q.json["robot"]["holding"], (nlohmann::json{{"id", 4}, {"class", "blue_can"}}));
-  EXPECT_EQ(q.json["terminal"]["delivered"], nlohmann::json::array({9}));
+  EXPECT_EQ(q.json["terminal"]["delivered"], (nlohmann::json{{"red_can", 1}}));
+  EXPECT_EQ(q.json["terminal"]["count"], 1);
   EXPECT_EQ(q.json["static"]["skills"].size(), 5u);
   EXPECT_EQ(q.json["static"]["skills"][0]["name"], "navigate");  // the order of skills.yaml
 }

@@ -28,8 +28,9 @@ struct Query {
   std::size_t proxy() const { return 48 + 18 * exposed; }
 };
 
-/// Rule 9: the five blocks of u_t. Static rules and the terminal summary take no retrieval
-/// slots. Ids and poses are copied from memory; coordinates are rounded to centimetres.
+/// Rule 9: the five blocks of u_t. Static rules and the terminal summary (delivered counts
+/// per class) take no retrieval slots. Ids and poses are copied from memory; coordinates are
+/// rounded to centimetres.
 Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::StaticMemory& statics,
                  const SkillProfile& skills, const std::vector<ScoredRecord>& retrieved,
                  const std::vector<MemoryRecord>& terminal);
