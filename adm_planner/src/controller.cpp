@@ -40,21 +40,35 @@ void RecedingHorizon::requestReplan(ReplanReason reason, const std::string& why)
 }
 
 void RecedingHorizon::setPlan(Plan plan) {
+  planning_ = false;
   plan_ = std::move(plan);
   pending_replan_ = plan_.empty();
   waiting_for_evidence_ = false;
   if (plan_.empty()) {
     pending_reason_ = ReplanReason::kNoPlan;
     pending_why_ = "the plan was empty";
+    return;
+  }
+  // The plan was made from memory as it was when planning started.
+  std::vector<FieldChange> late;
+  late.swap(changed_while_planning_);
+  if (affects(late, dependencies(plan_, skills_, held_while_planning_))) {
+    requestReplan(ReplanReason::kMemoryChange, "memory changed under the plan while planning");
   }
 }
 
 void RecedingHorizon::planRejected(const std::string& why) {
+  planning_ = false;
   plan_.clear();
   pending_replan_ = false;
+  rejected_why_ = why;
+  if (!changed_while_planning_.empty()) {
+    changed_while_planning_.clear();
+    requestReplan(ReplanReason::kMemoryChange, "new evidence arrived while planning: " + why);
+    return;
+  }
   // Asking again with the same memory would give the same answer: wait for evidence.
   waiting_for_evidence_ = true;
-  rejected_why_ = why;
 }
 
 void RecedingHorizon::expectStatus(EntityId entity, Status status) {
@@ -76,6 +90,12 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes,
     surprising.push_back(change);
   }
   if (surprising.empty()) return;
+  if (planning_) {
+    changed_while_planning_.insert(changed_while_planning_.end(), surprising.begin(),
+                                   surprising.end());
+    held_while_planning_ = held;
+    return;
+  }
   if (waiting_for_evidence_) {
     waiting_for_evidence_ = false;
     requestReplan(ReplanReason::kMemoryChange, "new evidence after: " + rejected_why_);
@@ -114,6 +134,8 @@ Decision RecedingHorizon::decide() {
   }
   if (pending_replan_) {
     pending_replan_ = false;
+    planning_ = true;
+    changed_while_planning_.clear();
     ++replans_[toString(pending_reason_)];
     return {Decision::Action::kReplan, pending_reason_, pending_why_};
   }

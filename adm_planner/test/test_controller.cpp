@@ -76,6 +76,19 @@ TEST_F(ControllerTest, AnEmptyOrRejectedPlanWaitsForNewEvidence) {
   EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
 }
 
+TEST_F(ControllerTest, EvidenceThatArrivesWhilePlanningIsNotLost) {
+  ASSERT_EQ(loop_.decide().action, Action::kReplan);
+  loop_.onChanges({{3, Field::kClass}}, {}, 0);  // a new entity while the backend thinks
+  loop_.planRejected("no retrieved entity");
+  EXPECT_EQ(loop_.decide().action, Action::kReplan);
+  // A change under the new plan that arrived during planning invalidates it at once.
+  loop_.onChanges({{1, Field::kPose}}, {}, 0);
+  loop_.setPlan({step("navigate", 1), step("approach", 1)});
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
+}
+
 TEST_F(ControllerTest, CompletingThePlanAsksForTheNextOneAndCompletionStops) {
   givePlan();
   for (int i = 0; i < 5; ++i) {

@@ -334,6 +334,10 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
     last_exposed_ = static_cast<std::uint32_t>(query.exposed);
     context_proxy_total_ += query.proxy();
   }
+  if (retrieved.empty() && state.held == 0) {
+    // Nothing to plan over: asking a backend would only cost tokens. Wait for evidence.
+    return {{}, "no retrievable entity and nothing held", backend};
+  }
   if (backend == "policy") {
     std::lock_guard<std::mutex> lock(mutex_);
     ++backend_calls_;

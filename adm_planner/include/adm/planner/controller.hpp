@@ -67,6 +67,9 @@ class RecedingHorizon {
   bool preempt_ = false;
   bool complete_ = false;
   bool waiting_for_evidence_ = false;
+  bool planning_ = false;  ///< between a kReplan decision and setPlan / planRejected
+  std::vector<FieldChange> changed_while_planning_;
+  EntityId held_while_planning_ = 0;
   std::string rejected_why_;
   std::map<EntityId, std::set<Status>> expected_;
   bool pending_replan_ = true;

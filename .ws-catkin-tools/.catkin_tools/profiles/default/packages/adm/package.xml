@@ -24,6 +24,7 @@
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>tf2</depend>
@@ -35,6 +36,7 @@
 
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-jsonschema</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
