@@ -31,6 +31,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 # Google Benchmark (libbenchmark-dev): benchmarks print figures, tests never time anything.
 find_package(benchmark QUIET)
+find_package(Threads REQUIRED)
 
 catkin_python_setup()
 
@@ -89,6 +90,7 @@ endforeach()
 
 add_subdirectory(${PROJECT_NAME}_memory)
 add_subdirectory(${PROJECT_NAME}_planner)
+add_subdirectory(sim)
 
 catkin_install_python(PROGRAMS
   ${PROJECT_NAME}_planner/scripts/fake_llm_server

@@ -1,0 +1,33 @@
+# The task-level benchmark (DESIGN.md section 6, the paper's "Task-Level Memory Evaluation").
+# Every value the paper leaves open is chosen here once, with its reason, and used by all
+# methods and seeds alike. docs/benchmark.md describes each event and how it is generated.
+
+scenarios:
+  # The paper gives S-6 and DN-14; D-10 takes the midpoints.
+  S-6:   {containers: 6,  grid: 5, budget: 80,  relocation: 0.0,    false_report: 0.05,  latency: 2, detection: 0.85}
+  D-10:  {containers: 10, grid: 7, budget: 150, relocation: 0.0125, false_report: 0.175, latency: 3, detection: 0.765}
+  DN-14: {containers: 14, grid: 8, budget: 240, relocation: 0.025,  false_report: 0.30,  latency: 4, detection: 0.68}
+
+# Shared by all scenarios.
+report_period: 4          # the drone sweeps the arena every 4 steps (a Tello lap of a small arena)
+relocation_radius: 2      # a relocated container lands within 2 cells (pushed, not teleported)
+pick_failure: 0.05        # PICK fails with this probability (gripper slip), drawn on the tape
+view_radius: 1            # onboard camera: the robot's cell and its 8 neighbours
+true_confidence: [0.55, 0.95]   # aerial confidence of a real detection, uniform
+false_confidence: [0.30, 0.80]  # aerial confidence of a false report, uniform (it overlaps on purpose)
+onboard_confidence: 0.95        # onboard detections are verified
+
+# ADM (paper): K = 8, acceptance threshold 0.55, beta = 18 steps.
+adm:
+  k: 8
+  acceptance_threshold: 0.55
+  decay_horizon: 18.0
+  sigma_min: 0.1
+  aerial_weight: 0.8
+  onboard_weight: 1.0
+  association_radius: 0.5   # cells: reports of one container share its cell
+  pose_tolerance: 0.1
+
+# Live-LLM pilot of the paper: 6x6 grid, 6 containers, 110 steps, K = 6, beta = 16.
+live_pilot: {containers: 6, grid: 6, budget: 110, relocation: 0.0125, false_report: 0.175,
+             latency: 3, detection: 0.765, k: 6, decay_horizon: 16.0}

@@ -1,0 +1,29 @@
+# sim: the task-level semantic grid simulator of the paper's benchmark and its CLI.
+set(SIM_CORE ${PROJECT_NAME}_sim_core)
+
+add_library(${SIM_CORE}
+  src/episode.cpp
+  src/scenario.cpp
+  src/stats.cpp
+  src/tape.cpp
+)
+target_include_directories(${SIM_CORE} PUBLIC include)
+target_link_libraries(${SIM_CORE} ${PROJECT_NAME}_planner_core ${YAML_CPP_LIBRARIES})
+
+add_executable(adm_bench src/adm_bench.cpp)
+target_link_libraries(adm_bench ${SIM_CORE} Threads::Threads)
+target_compile_definitions(adm_bench PRIVATE
+  ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+  ADM_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_bench.py")
+
+install(TARGETS ${SIM_CORE} adm_bench
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_sim test/test_main.cpp test/test_sim.cpp)
+  target_link_libraries(test_sim ${SIM_CORE})
+  target_compile_definitions(test_sim PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()

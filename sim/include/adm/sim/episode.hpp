@@ -1,0 +1,51 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "adm/sim/scenario.hpp"
+#include "adm/sim/tape.hpp"
+
+namespace adm::sim {
+
+enum class Method { kAdm, kUnfiltered, kStatic, kNoMemory, kOracle };
+const char* toString(Method method);
+std::vector<Method> allMethods();
+
+/// What one episode measured.
+struct EpisodeResult {
+  bool success = false;
+  int steps = 0;  ///< until success, else the budget
+  int planner_calls = 0;
+  long context = 0;        ///< sum over planning calls of 48 + 18 n_t
+  long exposed_total = 0;  ///< sum of n_t
+  int failed_actions = 0;  ///< PICKs that failed (slip or nothing there)
+  int stale_visits = 0;    ///< arrivals at a target whose container is not there
+  int delivered = 0;
+};
+
+/// The planner of every method: choose a target among the presented records by the
+/// attention score, then move, pick, move and place. A hook lets a live LLM choose instead.
+class TargetChooser {
+ public:
+  virtual ~TargetChooser() = default;
+  struct Candidate {
+    int key = -1;  ///< method-local record key
+    int cls = 0;
+    Cell cell;
+    double confidence = 0.0;
+    double score = 0.0;
+    int made = 0;  ///< step of the evidence behind it
+  };
+  /// Index into candidates of the chosen target, or -1 for none. The query's exposed count
+  /// n_t is candidates.size().
+  virtual int choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
+                     int held_cls) = 0;
+};
+
+/// Run one episode of `method` on `tape`. `chooser` may be null (the deterministic policy).
+EpisodeResult runEpisode(const Scenario& scenario, const AdmParameters& adm, Method method,
+                         const Tape& tape, TargetChooser* chooser = nullptr);
+
+}  // namespace adm::sim

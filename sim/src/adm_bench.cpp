@@ -1,0 +1,296 @@
+// The paper's task-level memory evaluation (Table II) with the product's own memory,
+// retrieval and policy, plus the ablations the paper leaves open.
+//   rosrun adm adm_bench --out DIR [--seeds 100] [--no-ablations] [--threads 2]
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "adm/memory/types.hpp"
+#include "adm/sim/episode.hpp"
+#include "adm/sim/stats.hpp"
+
+namespace {
+
+using namespace adm::sim;
+
+struct Options {
+  std::string out = "bench_out";
+  std::string config = ADM_CONFIG_DIR "/benchmark.yaml";
+  std::string plot = ADM_PLOT_SCRIPT;
+  int seeds = 100;
+  int first_seed = 1;
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  bool ablations = true;
+  bool quiet = false;
+};
+
+struct Row {
+  std::string scenario, method, variant;
+  std::vector<EpisodeResult> episodes;  // by seed
+};
+
+/// Run `count` episodes in parallel; results are placed by seed, so threads never change them.
+std::vector<EpisodeResult> runSeeds(const Scenario& s, const AdmParameters& adm, Method method,
+                                    const Options& o, const std::string& label) {
+  std::vector<EpisodeResult> results(static_cast<std::size_t>(o.seeds));
+  std::atomic<int> next{0}, done{0};
+  std::mutex print;
+  auto work = [&]() {
+    for (int i = next++; i < o.seeds; i = next++) {
+      const Tape tape = makeTape(s, static_cast<std::uint64_t>(o.first_seed + i));
+      results[static_cast<std::size_t>(i)] = runEpisode(s, adm, method, tape);
+      const int finished = ++done;
+      if (!o.quiet && (finished % 10 == 0 || finished == o.seeds)) {
+        std::lock_guard<std::mutex> lock(print);
+        std::fprintf(stderr, "\r  %-44s %4d/%d", label.c_str(), finished, o.seeds);
+        std::fflush(stderr);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < o.threads; ++t) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  return results;
+}
+
+double mean(const std::vector<EpisodeResult>& e,
+            const std::function<double(const EpisodeResult&)>& f) {
+  double sum = 0.0;
+  for (const auto& r : e) sum += f(r);
+  return e.empty() ? 0.0 : sum / static_cast<double>(e.size());
+}
+
+std::vector<double> column(const std::vector<EpisodeResult>& e,
+                           const std::function<double(const EpisodeResult&)>& f) {
+  std::vector<double> out;
+  for (const auto& r : e) out.push_back(f(r));
+  return out;
+}
+
+int successes(const std::vector<EpisodeResult>& e) {
+  return static_cast<int>(
+      std::count_if(e.begin(), e.end(), [](const auto& r) { return r.success; }));
+}
+
+const auto kSuccess = [](const EpisodeResult& r) { return r.success ? 100.0 : 0.0; };
+const auto kContext = [](const EpisodeResult& r) { return static_cast<double>(r.context); };
+
+void writeSummaryHeader(std::ofstream& csv) {
+  csv << "scenario,method,success,success_lo,success_hi,context,steps,planner_calls,"
+         "failed_actions,stale_visits,exposed_per_call,seeds,variant\n";
+}
+
+void writeSummary(std::ofstream& csv, const Row& row) {
+  const auto& e = row.episodes;
+  const auto [lo, hi] = wilson(successes(e), static_cast<int>(e.size()));
+  const double calls = mean(e, [](const auto& r) { return r.planner_calls; });
+  csv << row.scenario << ',' << row.method << ',' << mean(e, kSuccess) << ',' << 100 * lo << ','
+      << 100 * hi << ',' << mean(e, kContext) << ','
+      << mean(e, [](const auto& r) { return r.steps; }) << ',' << calls << ','
+      << mean(e, [](const auto& r) { return r.failed_actions; }) << ','
+      << mean(e, [](const auto& r) { return r.stale_visits; }) << ','
+      << (calls > 0 ? mean(e, [](const auto& r) { return r.exposed_total; }) / calls : 0.0) << ','
+      << e.size() << ',' << row.variant << '\n';
+}
+
+void printRow(const Row& row, const char* label) {
+  const auto& e = row.episodes;
+  const auto [lo, hi] = wilson(successes(e), static_cast<int>(e.size()));
+  std::printf("  %-20s %6.1f%% [%5.1f, %5.1f] %10.0f %8.1f %7.1f %7.2f %7.2f\n", label,
+              mean(e, kSuccess), 100 * lo, 100 * hi, mean(e, kContext),
+              mean(e, [](const auto& r) { return r.steps; }),
+              mean(e, [](const auto& r) { return r.planner_calls; }),
+              mean(e, [](const auto& r) { return r.failed_actions; }),
+              mean(e, [](const auto& r) { return r.stale_visits; }));
+}
+
+void printHeader(const std::string& title) {
+  std::printf("\n%s\n  %-20s %7s %14s %10s %8s %7s %7s %7s\n", title.c_str(), "", "success",
+              "Wilson 95%", "context", "steps", "calls", "failed", "stale");
+}
+
+void printDifference(const std::string& what, const Row& a, const Row& b) {
+  const auto [slo, shi] =
+      pairedBootstrap(column(a.episodes, kSuccess), column(b.episodes, kSuccess));
+  const auto [clo, chi] =
+      pairedBootstrap(column(a.episodes, kContext), column(b.episodes, kContext));
+  std::printf("  %-26s success %+6.1f pts [%+6.1f, %+6.1f]   context %+9.0f [%+9.0f, %+9.0f]\n",
+              what.c_str(), mean(a.episodes, kSuccess) - mean(b.episodes, kSuccess), slo, shi,
+              mean(a.episodes, kContext) - mean(b.episodes, kContext), clo, chi);
+}
+
+struct Ablation {
+  std::string name;
+  std::vector<std::pair<std::string, std::function<void(AdmParameters&)>>> variants;
+};
+
+std::vector<Ablation> ablations() {
+  std::vector<Ablation> out;
+  Ablation k{"k", {}};
+  for (int v : {2, 4, 6, 8, 12, 16})
+    k.variants.push_back(
+        {"K=" + std::to_string(v), [v](AdmParameters& p) { p.k = static_cast<std::size_t>(v); }});
+  Ablation beta{"beta", {}};
+  for (double v : {6.0, 12.0, 18.0, 36.0, 72.0}) {
+    beta.variants.push_back({"beta=" + std::to_string(static_cast<int>(v)),
+                             [v](AdmParameters& p) { p.decay_horizon = v; }});
+  }
+  Ablation threshold{"threshold", {}};
+  for (double v : {0.3, 0.45, 0.55, 0.7}) {
+    std::ostringstream name;
+    name << "threshold=" << v;
+    threshold.variants.push_back(
+        {name.str(), [v](AdmParameters& p) { p.acceptance_threshold = v; }});
+  }
+  Ablation weights{"source_weights", {}};
+  for (double v : {0.4, 0.6, 0.8, 1.0}) {
+    std::ostringstream name;
+    name << "w_aerial=" << v;
+    weights.variants.push_back({name.str(), [v](AdmParameters& p) { p.aerial_weight = v; }});
+  }
+  Ablation distance{"distance_term",
+                    {{"with distance", [](AdmParameters&) {}},
+                     {"without distance", [](AdmParameters& p) { p.use_distance = false; }}}};
+  Ablation relevance{"task_relevance",
+                     {{"Eq. 6", [](AdmParameters&) {}},
+                      {"round trip", [](AdmParameters& p) { p.task_relevance = true; }}}};
+  return {k, beta, threshold, weights, distance, relevance};
+}
+
+int parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "--out")
+      o.out = value();
+    else if (a == "--config")
+      o.config = value();
+    else if (a == "--seeds")
+      o.seeds = std::stoi(value());
+    else if (a == "--first-seed")
+      o.first_seed = std::stoi(value());
+    else if (a == "--threads")
+      o.threads = static_cast<unsigned>(std::max(1, std::stoi(value())));
+    else if (a == "--no-ablations")
+      o.ablations = false;
+    else if (a == "--no-plot")
+      o.plot.clear();
+    else if (a == "--quiet")
+      o.quiet = true;
+    else if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: adm_bench [--out DIR] [--seeds N] [--first-seed S] [--threads T]\n"
+          "                 [--config benchmark.yaml] [--no-ablations] [--no-plot] [--quiet]\n");
+      return 0;
+    } else {
+      throw std::runtime_error("unknown argument " + a + " (see --help)");
+    }
+  }
+  if (o.seeds < 1) throw std::runtime_error("--seeds must be >= 1");
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  BenchmarkConfig config;
+  try {
+    if (const int code = parse(argc, argv, o); code >= 0) return code;
+    config = loadBenchmarkConfig(o.config);
+    std::filesystem::create_directories(o.out);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adm_bench: %s\n", e.what());
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<std::string> order{"S-6", "D-10", "DN-14"};
+  std::ofstream summary(o.out + "/table2.csv"), episodes(o.out + "/episodes.csv");
+  writeSummaryHeader(summary);
+  episodes << "scenario,method,seed,success,context,steps,planner_calls,failed_actions,stale_"
+              "visits,exposed\n";
+  std::map<std::string, std::map<Method, Row>> table;
+  for (const auto& name : order) {
+    const Scenario& s = config.scenarios.at(name);
+    for (const Method m : allMethods()) {
+      Row row{name, toString(m), "", runSeeds(s, config.adm, m, o, name + " " + toString(m))};
+      writeSummary(summary, row);
+      for (std::size_t i = 0; i < row.episodes.size(); ++i) {
+        const auto& r = row.episodes[i];
+        episodes << name << ',' << row.method << ',' << o.first_seed + static_cast<int>(i) << ','
+                 << r.success << ',' << r.context << ',' << r.steps << ',' << r.planner_calls << ','
+                 << r.failed_actions << ',' << r.stale_visits << ',' << r.exposed_total << '\n';
+      }
+      table[name][m] = std::move(row);
+    }
+  }
+  summary.close();  // the plot script reads them
+  episodes.close();
+  if (!o.quiet) std::fprintf(stderr, "\n");
+  std::printf("Task-level memory evaluation, %d paired seeds per scenario (Table II)\n", o.seeds);
+  for (const auto& name : order) {
+    printHeader(name);
+    for (const Method m : allMethods()) printRow(table[name][m], toString(m));
+  }
+  std::printf("\nPaired bootstrap 95%% intervals of the differences (2,000 resamples)\n");
+  for (const auto& name : order) {
+    std::printf(" %s\n", name.c_str());
+    printDifference("ADM - static memory", table[name][Method::kAdm], table[name][Method::kStatic]);
+    printDifference("ADM - unfiltered dynamic", table[name][Method::kAdm],
+                    table[name][Method::kUnfiltered]);
+  }
+
+  if (o.ablations) {
+    for (const auto& ablation : ablations()) {
+      std::ofstream csv(o.out + "/ablation_" + ablation.name + ".csv");
+      writeSummaryHeader(csv);
+      printHeader("Ablation: " + ablation.name + " (ADM)");
+      std::map<std::string, Row> first;
+      for (const auto& name : order) {
+        for (const auto& [label, apply] : ablation.variants) {
+          AdmParameters p = config.adm;
+          apply(p);
+          Row row{name, "adm", label,
+                  runSeeds(config.scenarios.at(name), p, Method::kAdm, o, name + " " + label)};
+          writeSummary(csv, row);
+          if (!o.quiet) std::fprintf(stderr, "\n");
+          std::printf(" %-6s", name.c_str());
+          printRow(row, label.c_str());
+          if (ablation.name == "task_relevance" || ablation.name == "distance_term") {
+            if (first.count(name))
+              printDifference(label + " - " + first[name].variant, row, first[name]);
+            else
+              first[name] = row;
+          }
+        }
+      }
+    }
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("\nwall time %.1f s on %u threads; CSV in %s\n", wall, o.threads, o.out.c_str());
+  std::fflush(stdout);
+  if (!o.plot.empty()) {
+    const std::string command = "/usr/bin/python3 '" + o.plot + "' '" + o.out + "'";
+    if (std::system(command.c_str()) != 0) {
+      std::fprintf(stderr, "adm_bench: plotting failed (%s)\n", command.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,515 @@
+#include "adm/sim/episode.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <limits>
+#include <memory>
+#include <set>
+#include <utility>
+
+#include "adm/memory/dynamic_memory.hpp"
+#include "adm/planner/affects.hpp"
+#include "adm/planner/retrieval.hpp"
+
+namespace adm::sim {
+namespace {
+
+using Candidate = TargetChooser::Candidate;
+const char* const kClassNames[2] = {"red", "blue"};
+const char* const kStationNames[2] = {"bin_red", "bin_blue"};
+
+struct Sighting {
+  int container;
+  int cls;
+  Cell cell;
+};
+
+double score(double confidence, const Cell& robot, const Cell& cell) {
+  return confidence / (1.0 + manhattan(robot, cell));
+}
+
+/// What a method remembers and shows the planner. Everything else (policy, executor,
+/// onboard view, tape) is the same for all methods.
+class MethodMemory {
+ public:
+  virtual ~MethodMemory() = default;
+  virtual void report(const Report& r, int t) = 0;
+  virtual void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) = 0;
+  virtual void picked(int /*key*/, int /*t*/) {}
+  virtual void pickFailed(int /*key*/, int /*t*/) {}
+  virtual void delivered(int /*key*/, int /*cls*/, int /*t*/) {}
+  /// The records the planner sees: n_t is their number.
+  virtual std::vector<Candidate> present(const Cell& robot, int t) = 0;
+  /// Whether memory changed since the last call in a way that calls for a new plan.
+  virtual bool wantsReplan(int target_key, int held_key) = 0;
+};
+
+/// ADM: the real adm_memory with the real retrieval (Eq. 3-7) and Affects (rule 11).
+class AdmMemory : public MethodMemory {
+ public:
+  AdmMemory(const AdmParameters& p, const Tape& tape)
+      : params_(p), memory_(config(p), statics(tape)) {}
+
+  void report(const Report& r, int t) override {
+    observe(r.cls, r.cell, r.confidence, "aerial", r.made, false, t);
+  }
+
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
+    for (const auto& s : seen) observe(s.cls, s.cell, 0.95, "onboard", t, false, t);
+    // Verified absence: a record in view whose class is not seen at its cell.
+    std::vector<std::pair<int, Cell>> absent;
+    for (const auto& r : memory_.records()) {
+      if (r.belief.empty() || !planner::isRetrievable(r.status)) continue;
+      const Cell cell = cellOf(r.position);
+      if (std::find(cells.begin(), cells.end(), cell) == cells.end()) continue;
+      const int cls = r.class_name == kClassNames[0] ? 0 : 1;
+      const bool there = std::any_of(seen.begin(), seen.end(), [&](const Sighting& s) {
+        return s.cls == cls && s.cell == cell;
+      });
+      if (!there) absent.emplace_back(cls, cell);
+    }
+    for (const auto& [cls, cell] : absent) observe(cls, cell, 0.95, "onboard", t, true, t);
+  }
+
+  void picked(int key, int t) override { outcome("grasp", key, true, "", t); }
+  void pickFailed(int key, int t) override { outcome("grasp", key, false, "", t); }
+  void delivered(int key, int cls, int t) override {
+    outcome("deliver", key, true, kStationNames[cls], t);
+  }
+
+  std::vector<Candidate> present(const Cell& robot, int t) override {
+    std::vector<planner::MemoryRecord> records;
+    records.reserve(memory_.records().size());
+    for (const auto& r : memory_.records()) {
+      const memory::Candidate* best = r.belief.best();
+      records.push_back({r.id, r.class_name, r.position, r.status, best ? best->support : 0.0,
+                         r.belief.stamp(), r.station_id});
+    }
+    planner::RetrievalConfig config;
+    config.k = params_.k;
+    config.sigma_min = params_.sigma_min;
+    config.decay_horizon = params_.decay_horizon;
+    config.use_distance = params_.use_distance;
+    const Eigen::Vector3d at(robot.x, robot.y, 0);
+    std::vector<planner::ScoredRecord> retrieved;
+    if (params_.task_relevance) {
+      config.use_distance = false;  // score below with the round trip instead
+      config.k = records.size();
+      retrieved = planner::retrieve(records, at, t, config);
+      for (auto& r : retrieved) {
+        const Cell cell = cellOf(r.position);
+        const Cell station = stations_[r.class_name == kClassNames[0] ? 0 : 1];
+        r.score = r.confidence / (1.0 + manhattan(robot, cell) + manhattan(cell, station));
+      }
+      std::stable_sort(retrieved.begin(), retrieved.end(),
+                       [](const auto& a, const auto& b) { return a.score > b.score; });
+      if (retrieved.size() > params_.k) retrieved.resize(params_.k);
+    } else {
+      retrieved = planner::retrieve(records, at, t, config);
+    }
+    std::vector<Candidate> out;
+    for (const auto& r : retrieved) {
+      out.push_back({static_cast<int>(r.id), r.class_name == kClassNames[0] ? 0 : 1,
+                     cellOf(r.position), r.confidence, r.score,
+                     static_cast<int>(memory_.record(r.id)->belief.stamp())});
+    }
+    return out;
+  }
+
+  bool wantsReplan(int target_key, int held_key) override {
+    std::vector<planner::FieldChange> changes;
+    changes.swap(pending_);
+    if (changes.empty()) return false;
+    if (target_key < 0 && held_key < 0) return true;  // exploring: any new evidence
+    planner::Dependencies deps;
+    if (target_key >= 0) {
+      for (const auto f : {memory::Field::kPose, memory::Field::kStatus, memory::Field::kConfidence,
+                           memory::Field::kClass}) {
+        deps.insert({static_cast<memory::EntityId>(target_key), f});
+      }
+    }
+    if (held_key >= 0) {
+      deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kStatus});
+      deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kClass});
+    }
+    return planner::affects(changes, deps);
+  }
+
+ private:
+  static memory::MemoryConfig config(const AdmParameters& p) {
+    memory::MemoryConfig c;
+    c.association_radius = p.association_radius;
+    c.decay_horizon = p.decay_horizon;
+    c.acceptance_threshold = p.acceptance_threshold;
+    c.pose_tolerance = p.pose_tolerance;
+    c.max_stamp_age = 1e9;
+    c.sources = {{"aerial", {p.aerial_weight, true}}, {"onboard", {p.onboard_weight, false}}};
+    return c;
+  }
+
+  memory::StaticMemory statics(const Tape& tape) {
+    for (int i = 0; i < 2; ++i) stations_[i] = tape.stations[i];
+    return memory::StaticMemory({kClassNames[0], kClassNames[1]},
+                                {{kStationNames[0],
+                                  Eigen::Vector3d(tape.stations[0].x, tape.stations[0].y, 0),
+                                  0.0,
+                                  {kClassNames[0]}},
+                                 {kStationNames[1],
+                                  Eigen::Vector3d(tape.stations[1].x, tape.stations[1].y, 0),
+                                  0.0,
+                                  {kClassNames[1]}}});
+  }
+
+  static Cell cellOf(const Eigen::Vector3d& p) {
+    return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
+  }
+
+  void observe(int cls, const Cell& cell, double confidence, const char* source, int stamp,
+               bool absent, int now) {
+    memory::Observation obs;
+    obs.class_name = kClassNames[cls];
+    obs.position = Eigen::Vector3d(cell.x, cell.y, 0);
+    obs.confidence = confidence;
+    obs.source = source;
+    obs.absent = absent;
+    obs.stamp = stamp;
+    const auto result = memory_.observe(obs, now);
+    pending_.insert(pending_.end(), result.changes.begin(), result.changes.end());
+  }
+
+  void outcome(const char* skill, int key, bool success, const std::string& station, int t) {
+    memory::SkillOutcome o;
+    o.skill = skill;
+    o.entity = static_cast<memory::EntityId>(key);
+    o.station_id = station;
+    o.success = success;
+    o.verified = true;
+    o.stamp = t;
+    memory_.applyOutcome(o, t);
+    pending_.clear();  // the expected effect of our own action is no surprise
+  }
+
+  AdmParameters params_;
+  Cell stations_[2];
+  memory::DynamicMemory memory_;
+  std::vector<planner::FieldChange> pending_;
+};
+
+/// Unfiltered dynamic memory: every accepted report is its own record, never decayed,
+/// filtered or bounded; onboard sightings are appended when a container comes into view.
+class UnfilteredMemory : public MethodMemory {
+ public:
+  explicit UnfilteredMemory(double threshold) : threshold_(threshold) {}
+  void report(const Report& r, int) override {
+    if (r.confidence < threshold_) return;
+    records_.push_back(
+        {static_cast<int>(records_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
+    changed_ = true;
+  }
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>&, int t) override {
+    std::set<int> now;
+    for (const auto& s : seen) {
+      now.insert(s.container);
+      if (in_view_.count(s.container)) continue;
+      records_.push_back({static_cast<int>(records_.size()), s.cls, s.cell, 0.95, 0.0, t});
+      changed_ = true;
+    }
+    in_view_ = now;
+  }
+  std::vector<Candidate> present(const Cell& robot, int) override {
+    std::vector<Candidate> out = records_;
+    for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
+    return out;
+  }
+  bool wantsReplan(int, int) override { return std::exchange(changed_, false); }
+
+ private:
+  double threshold_;
+  std::vector<Candidate> records_;
+  std::set<int> in_view_;
+  bool changed_ = false;
+};
+
+/// Static memory (the initial scan) and no memory: both also see the current local view.
+class ViewMemory : public MethodMemory {
+ public:
+  explicit ViewMemory(bool keep_initial_scan) : keep_scan_(keep_initial_scan) {}
+  void report(const Report& r, int t) override {
+    if (!keep_scan_ || t != 0) return;
+    scan_.push_back({static_cast<int>(scan_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
+  }
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>&, int t) override {
+    std::vector<Candidate> now;
+    for (const auto& s : seen) now.push_back({1000000 + s.container, s.cls, s.cell, 0.95, 0.0, t});
+    auto same = [](const Candidate& a, const Candidate& b) {
+      return a.key == b.key && a.cell == b.cell;
+    };
+    changed_ = changed_ || now.size() != view_.size() ||
+               !std::equal(now.begin(), now.end(), view_.begin(), same);
+    view_ = now;
+  }
+  void delivered(int key, int, int) override { done_.insert(key); }
+  void picked(int key, int) override { done_.insert(key); }
+  std::vector<Candidate> present(const Cell& robot, int) override {
+    std::vector<Candidate> out;
+    for (const auto& c : scan_) {
+      if (!done_.count(c.key)) out.push_back(c);
+    }
+    out.insert(out.end(), view_.begin(), view_.end());
+    for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
+    return out;
+  }
+  bool wantsReplan(int, int) override { return std::exchange(changed_, false); }
+
+ private:
+  bool keep_scan_;
+  std::vector<Candidate> scan_, view_;
+  std::set<int> done_;  ///< scan records the robot itself picked up: progress is x_t
+  bool changed_ = false;
+};
+
+/// The oracle: the true positions of every container still on the floor.
+class OracleMemory : public MethodMemory {
+ public:
+  OracleMemory(const Tape& tape, const std::vector<bool>& on_floor)
+      : tape_(tape), floor_(on_floor) {}
+  void report(const Report&, int) override {}
+  void view(const std::vector<Sighting>&, const std::vector<Cell>&, int t) override { t_ = t; }
+  std::vector<Candidate> present(const Cell& robot, int t) override {
+    std::vector<Candidate> out;
+    for (std::size_t c = 0; c < floor_.size(); ++c) {
+      if (!floor_[c]) continue;
+      const Cell cell = tape_.positions[static_cast<std::size_t>(t)][c];
+      out.push_back({static_cast<int>(c), tape_.classes[c], cell, 1.0, score(1.0, robot, cell), t});
+    }
+    return out;
+  }
+  bool wantsReplan(int target, int) override {
+    if (target < 0 || t_ == 0) return false;
+    const auto& now = tape_.positions[static_cast<std::size_t>(t_)];
+    const auto& before = tape_.positions[static_cast<std::size_t>(t_ - 1)];
+    return now[static_cast<std::size_t>(target)] != before[static_cast<std::size_t>(target)];
+  }
+
+ private:
+  const Tape& tape_;
+  const std::vector<bool>& floor_;
+  int t_ = 0;
+};
+
+Cell stepToward(const Cell& from, const Cell& to) {
+  if (from.x != to.x) return {from.x + (to.x > from.x ? 1 : -1), from.y};
+  if (from.y != to.y) return {from.x, from.y + (to.y > from.y ? 1 : -1)};
+  return from;
+}
+
+}  // namespace
+
+const char* toString(Method method) {
+  switch (method) {
+    case Method::kAdm:
+      return "adm";
+    case Method::kUnfiltered:
+      return "unfiltered_dynamic";
+    case Method::kStatic:
+      return "static_memory";
+    case Method::kNoMemory:
+      return "no_memory";
+    case Method::kOracle:
+      return "oracle_state";
+  }
+  return "unknown";
+}
+
+std::vector<Method> allMethods() {
+  return {Method::kNoMemory, Method::kStatic, Method::kUnfiltered, Method::kAdm, Method::kOracle};
+}
+
+EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method method,
+                         const Tape& tape, TargetChooser* chooser) {
+  const auto n = static_cast<std::size_t>(s.containers);
+  std::vector<bool> on_floor(n, true);
+  std::vector<int> picked_at(n, INT_MAX);
+  std::unique_ptr<MethodMemory> memory;
+  switch (method) {
+    case Method::kAdm:
+      memory = std::make_unique<AdmMemory>(adm, tape);
+      break;
+    case Method::kUnfiltered:
+      memory = std::make_unique<UnfilteredMemory>(adm.acceptance_threshold);
+      break;
+    case Method::kStatic:
+      memory = std::make_unique<ViewMemory>(true);
+      break;
+    case Method::kNoMemory:
+      memory = std::make_unique<ViewMemory>(false);
+      break;
+    case Method::kOracle:
+      memory = std::make_unique<OracleMemory>(tape, on_floor);
+      break;
+  }
+
+  EpisodeResult result;
+  result.steps = s.budget;
+  Cell robot{0, 0};
+  int held = -1;      // container index in the gripper
+  int held_key = -1;  // its memory key
+  bool has_plan = false;
+  Candidate target;  // valid while has_target
+  bool has_target = false;
+  Cell explore;  // valid while exploring
+  bool exploring = false;
+  // The executor's own eyes, shared by every method: last step each (class, cell) was seen
+  // empty, and last step each cell was in view (for exploration).
+  std::vector<int> empty_since(2 * static_cast<std::size_t>(s.grid * s.grid), -1);
+  std::vector<int> last_seen(static_cast<std::size_t>(s.grid * s.grid), -1);
+  auto index = [&s](const Cell& c) { return static_cast<std::size_t>(c.y * s.grid + c.x); };
+  auto disproved = [&](const Candidate& c) {
+    return empty_since[static_cast<std::size_t>(c.cls) * last_seen.size() + index(c.cell)] >=
+           c.made;
+  };
+
+  for (int t = 0; t < s.budget; ++t) {
+    const auto& positions = tape.positions[static_cast<std::size_t>(t)];
+    if (t == 0) {
+      for (const auto& r : tape.initial_scan) memory->report(r, 0);
+    }
+    for (const auto& r : tape.arrivals[static_cast<std::size_t>(t)]) {
+      // The drone cannot have seen a container the robot had already picked up.
+      if (r.container >= 0 && picked_at[static_cast<std::size_t>(r.container)] <= r.made) continue;
+      memory->report(r, t);
+    }
+    std::vector<Sighting> seen;
+    std::vector<Cell> cells;
+    for (int x = robot.x - s.view_radius; x <= robot.x + s.view_radius; ++x) {
+      for (int y = robot.y - s.view_radius; y <= robot.y + s.view_radius; ++y) {
+        if (x < 0 || y < 0 || x >= s.grid || y >= s.grid) continue;
+        cells.push_back({x, y});
+        last_seen[index({x, y})] = t;
+      }
+    }
+    for (std::size_t c = 0; c < n; ++c) {
+      if (on_floor[c] && chebyshev(positions[c], robot) <= s.view_radius) {
+        seen.push_back({static_cast<int>(c), tape.classes[c], positions[c]});
+      }
+    }
+    for (const auto& cell : cells) {
+      for (int cls = 0; cls < 2; ++cls) {
+        const bool there = std::any_of(seen.begin(), seen.end(), [&](const Sighting& v) {
+          return v.cls == cls && v.cell == cell;
+        });
+        if (!there) empty_since[static_cast<std::size_t>(cls) * last_seen.size() + index(cell)] = t;
+      }
+    }
+    memory->view(seen, cells, t);
+
+    // Decide: plan exactly when there is none, the target proved stale, or memory says so.
+    bool replan = !has_plan;
+    if (has_plan && held < 0 && has_target && disproved(target)) {
+      ++result.stale_visits;
+      replan = true;
+    }
+    const bool memory_wants = memory->wantsReplan(has_target ? target.key : -1, held_key);
+    replan = replan || memory_wants;
+    if (replan) {
+      ++result.planner_calls;
+      std::vector<Candidate> candidates = memory->present(robot, t);
+      result.exposed_total += static_cast<long>(candidates.size());
+      result.context += 48 + 18 * static_cast<long>(candidates.size());
+      has_plan = true;
+      exploring = false;
+      if (held < 0) {
+        // The executor rechecks against what the robot itself has seen.
+        candidates.erase(std::remove_if(candidates.begin(), candidates.end(), disproved),
+                         candidates.end());
+        int choice = -1;
+        if (chooser != nullptr) {
+          choice = chooser->choose(candidates, robot, t, -1);
+        } else {
+          for (std::size_t i = 0; i < candidates.size(); ++i) {
+            const auto& c = candidates[i];
+            const auto& b = candidates[static_cast<std::size_t>(std::max(choice, 0))];
+            if (choice < 0 || c.score > b.score || (c.score == b.score && c.key < b.key)) {
+              choice = static_cast<int>(i);
+            }
+          }
+        }
+        has_target = choice >= 0;
+        if (has_target) {
+          target = candidates[static_cast<std::size_t>(choice)];
+        } else {
+          // Nothing to fetch: look where the robot has not looked for the longest time.
+          Cell best{0, 0};
+          int best_seen = INT_MAX, best_d = INT_MAX;
+          for (int y = 0; y < s.grid; ++y) {
+            for (int x = 0; x < s.grid; ++x) {
+              const Cell c{x, y};
+              const int seen_at = last_seen[index(c)], d = manhattan(c, robot);
+              if (seen_at < best_seen || (seen_at == best_seen && d < best_d)) {
+                best = c;
+                best_seen = seen_at;
+                best_d = d;
+              }
+            }
+          }
+          explore = best;
+          exploring = true;
+        }
+      }
+    }
+
+    // Act: one unit-cost action.
+    if (held >= 0) {
+      const int cls = tape.classes[static_cast<std::size_t>(held)];
+      const Cell station = tape.stations[cls];
+      if (robot == station) {
+        memory->delivered(held_key, cls, t);
+        ++result.delivered;
+        held = held_key = -1;
+        has_plan = false;
+        has_target = false;
+      } else {
+        robot = stepToward(robot, station);
+      }
+    } else if (has_target) {
+      if (robot != target.cell) {
+        robot = stepToward(robot, target.cell);
+      } else {
+        int found = -1;
+        for (std::size_t c = 0; c < n; ++c) {
+          if (on_floor[c] && positions[c] == robot && tape.classes[c] == target.cls) {
+            found = static_cast<int>(c);
+            break;
+          }
+        }
+        if (found < 0) {
+          ++result.stale_visits;
+          ++result.failed_actions;
+          has_plan = false;
+        } else if (tape.pick_draws[static_cast<std::size_t>(t)] < s.pick_failure) {
+          ++result.failed_actions;
+          memory->pickFailed(target.key, t);
+          has_plan = false;
+        } else {
+          held = found;
+          held_key = target.key;
+          on_floor[static_cast<std::size_t>(found)] = false;
+          picked_at[static_cast<std::size_t>(found)] = t;
+          memory->picked(target.key, t);
+        }
+        has_target = false;
+      }
+    } else if (exploring) {
+      robot = stepToward(robot, explore);
+      if (robot == explore) has_plan = false;
+    }
+    if (result.delivered == s.containers) {
+      result.success = true;
+      result.steps = t + 1;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace adm::sim

@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include "adm/sim/episode.hpp"
+#include "adm/sim/stats.hpp"
+
+namespace adm::sim {
+namespace {
+
+BenchmarkConfig config() {
+  return loadBenchmarkConfig(std::string(ADM_CONFIG_DIR) + "/benchmark.yaml");
+}
+
+TEST(Wilson, MatchesHandWorkedIntervals) {
+  // p = 0.5, n = 100: centre 0.5, half-width 1.96 sqrt(0.0025 + 0.000096) / 1.038416
+  const auto [lo, hi] = wilson(50, 100);
+  EXPECT_NEAR(lo, 0.403830, 1e-6);
+  EXPECT_NEAR(hi, 0.596170, 1e-6);
+  const auto [lo1, hi1] = wilson(100, 100);  // never [1, 1]: 0.963 at n = 100
+  EXPECT_NEAR(lo1, 0.963005, 1e-6);
+  EXPECT_NEAR(hi1, 1.0, 1e-9);
+  EXPECT_NEAR(wilson(0, 10).second, 0.277540, 1e-6);
+}
+
+TEST(PairedBootstrap, BracketsTheMeanDifferenceAndIsZeroForIdenticalRuns) {
+  std::vector<double> a, b;
+  for (int i = 0; i < 100; ++i) {
+    a.push_back(i % 4 == 0 ? 0 : 100);  // 75 %
+    b.push_back(i % 2 == 0 ? 0 : 100);  // 50 %
+  }
+  const auto [lo, hi] = pairedBootstrap(a, b);
+  EXPECT_LT(lo, 25.0);
+  EXPECT_GT(hi, 25.0);
+  EXPECT_GT(lo, 0.0);
+  EXPECT_EQ(pairedBootstrap(a, a), std::make_pair(0.0, 0.0));
+}
+
+TEST(Config, HoldsTheThreeScenariosOfThePaper) {
+  const auto c = config();
+  EXPECT_EQ(c.scenarios.at("S-6").containers, 6);
+  EXPECT_EQ(c.scenarios.at("DN-14").grid, 8);
+  EXPECT_EQ(c.scenarios.at("DN-14").budget, 240);
+  EXPECT_DOUBLE_EQ(c.scenarios.at("D-10").false_report, 0.175);  // midpoint of 0.05 and 0.30
+  EXPECT_EQ(c.adm.k, 8u);
+  EXPECT_DOUBLE_EQ(c.adm.decay_horizon, 18.0);
+  EXPECT_EQ(c.live_pilot.grid, 6);
+  EXPECT_EQ(c.live_pilot_adm.k, 6u);
+}
+
+TEST(Tape, IsIdenticalForASeedAndDiffersAcrossSeeds) {
+  const Scenario s = config().scenarios.at("DN-14");
+  const Tape a = makeTape(s, 7), b = makeTape(s, 7), c = makeTape(s, 8);
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.pick_draws, b.pick_draws);
+  EXPECT_NE(a.positions, c.positions);
+  ASSERT_EQ(a.arrivals.size(), 240u);
+  for (std::size_t t = 0; t < a.arrivals.size(); ++t) {
+    for (const auto& r : a.arrivals[t]) EXPECT_EQ(r.arrives - r.made, s.latency);
+  }
+}
+
+TEST(Tape, StaticScenarioNeverRelocates) {
+  const Tape t = makeTape(config().scenarios.at("S-6"), 3);
+  EXPECT_EQ(t.positions.front(), t.positions.back());
+}
+
+TEST(Episode, IsDeterministicAndTheSameForEveryRun) {
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("D-10");
+  const Tape tape = makeTape(s, 11);
+  for (const Method m : allMethods()) {
+    const EpisodeResult a = runEpisode(s, c.adm, m, tape), b = runEpisode(s, c.adm, m, tape);
+    EXPECT_EQ(a.steps, b.steps) << toString(m);
+    EXPECT_EQ(a.context, b.context) << toString(m);
+    EXPECT_EQ(a.planner_calls, b.planner_calls) << toString(m);
+  }
+}
+
+TEST(Episode, AdmExposesAtMostKRecordsPerCall) {
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("DN-14");
+  for (int seed = 1; seed <= 5; ++seed) {
+    const EpisodeResult r =
+        runEpisode(s, c.adm, Method::kAdm, makeTape(s, static_cast<std::uint64_t>(seed)));
+    EXPECT_LE(r.exposed_total, static_cast<long>(c.adm.k) * r.planner_calls);
+    EXPECT_EQ(r.context, 48L * r.planner_calls + 18L * r.exposed_total);
+  }
+}
+
+TEST(Episode, TheOracleCompletesTheEasyScenario) {
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("S-6");
+  int success = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    success += runEpisode(s, c.adm, Method::kOracle, makeTape(s, static_cast<std::uint64_t>(seed)))
+                   .success;
+  }
+  EXPECT_GE(success, 9);
+}
+
+class FirstCandidate : public TargetChooser {
+ public:
+  int choose(const std::vector<Candidate>& candidates, const Cell&, int, int) override {
+    ++calls;
+    return candidates.empty() ? -1 : 0;
+  }
+  int calls = 0;
+};
+
+TEST(Episode, AChooserReplacesThePolicyAtEveryPlanningCall) {
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("S-6");
+  FirstCandidate chooser;
+  const EpisodeResult r = runEpisode(s, c.adm, Method::kAdm, makeTape(s, 1), &chooser);
+  EXPECT_GT(chooser.calls, 0);
+  EXPECT_LE(chooser.calls, r.planner_calls);
+}
+
+}  // namespace
+}  // namespace adm::sim
