@@ -32,6 +32,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # Google Benchmark (libbenchmark-dev): benchmarks print figures, tests never time anything.
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
+find_package(CURL REQUIRED)
 
 catkin_python_setup()
 

@@ -5,6 +5,7 @@ set(PLANNER_CORE ${PROJECT_NAME}_planner_core)
 add_library(${PLANNER_CORE}
   src/affects.cpp
   src/controller.cpp
+  src/llm_transport.cpp
   src/plan_io.cpp
   src/policy.cpp
   src/query.cpp
@@ -13,7 +14,7 @@ add_library(${PLANNER_CORE}
   src/validator.cpp
 )
 target_link_libraries(${PLANNER_CORE} ${PROJECT_NAME}_memory_core ${YAML_CPP_LIBRARIES}
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json CURL::libcurl)
 
 install(TARGETS ${PLANNER_CORE}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -28,6 +29,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_planner_core
     test/test_affects.cpp
     test/test_controller.cpp
+    test/test_llm_transport.cpp
     test/test_main.cpp
     test/test_plan_io.cpp
     test/test_policy.cpp
@@ -37,7 +39,7 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_planner_core ${PLANNER_CORE})
   target_compile_definitions(test_planner_core PRIVATE
-    ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+    ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ADM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 add_executable(planner src/ros/planner_node.cpp)

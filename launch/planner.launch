@@ -22,5 +22,6 @@
     <param name="base_url" value="$(arg base_url)"/>
     <param name="model" value="$(arg model)"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
+    <param name="system_prompt" value="$(find adm)/config/llm_system_prompt.txt"/>
   </node>
 </launch>

@@ -68,13 +68,14 @@ def retry_after_seconds(value: Optional[str], now: Optional[float] = None) -> Op
 class PlanClient:
     """Asks an OpenAI-compatible server for a plan that follows the plan schema."""
 
-    def __init__(self, config: ClientConfig, schema: Dict[str, Any], api_key: Optional[str],
-                 sleep: Callable[[float], None] = time.sleep,
+    def __init__(self, config: ClientConfig, schema: Dict[str, Any], system_prompt: str,
+                 api_key: Optional[str], sleep: Callable[[float], None] = time.sleep,
                  rng: Optional[random.Random] = None) -> None:
         if config.api not in ("responses", "chat"):
             raise ValueError(f"api must be responses or chat, not {config.api!r}")
         self.config = config
         self.schema = schema
+        self.system_prompt = system_prompt
         self.validator = jsonschema.Draft7Validator(schema)
         self._api_key = api_key  # never logged, never put in an error message
         self._sleep = sleep
@@ -90,8 +91,9 @@ class PlanClient:
         result = PlanResult(success=False)
         asked_with = list(feedback)
         for _ in range(self.config.max_reasks + 1):
-            body = wire.request_body(self.config.api, self.config.model, self.schema, query_json,
-                                     asked_with, self.config.max_output_tokens)
+            body = wire.request_body(self.config.api, self.config.model, self.schema,
+                                     self.system_prompt, query_json, asked_with,
+                                     self.config.max_output_tokens)
             try:
                 answer_json, attempts = self._post_with_retries(body)
                 result.attempts += attempts

@@ -13,7 +13,7 @@ from adm.srv import RequestPlan, RequestPlanRequest, RequestPlanResponse
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from adm_llm.client import ClientConfig, PlanClient
-from adm_llm.wire import Usage
+from adm_llm.wire import Usage, load_system_prompt
 
 BACKEND_APIS = {"openai_responses": "responses", "openai_chat": "chat"}
 
@@ -23,6 +23,7 @@ class LlmClientNode:
         schema_path = rospy.get_param("~plan_schema")
         with open(schema_path, encoding="utf-8") as f:
             self.schema = json.load(f)
+        self.system_prompt = load_system_prompt(rospy.get_param("~system_prompt"))
         self.base = ClientConfig(
             base_url=rospy.get_param("~base_url", ClientConfig.base_url),
             model=rospy.get_param("~model", ClientConfig.model),
@@ -57,7 +58,7 @@ class LlmClientNode:
         if api is None:
             raise ValueError(f"unknown backend {backend!r} (openai_responses or openai_chat)")
         config = ClientConfig(**{**self.base.__dict__, "api": api})
-        return PlanClient(config, self.schema, self.api_key)
+        return PlanClient(config, self.schema, self.system_prompt, self.api_key)
 
     def on_request(self, request: RequestPlanRequest) -> RequestPlanResponse:
         response = RequestPlanResponse()

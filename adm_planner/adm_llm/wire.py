@@ -9,13 +9,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional
 
-SYSTEM_PROMPT = (
-    "You are the task planner of a mobile manipulator. The user message is a JSON query with "
-    "the goal, the robot state, static rules, stations, skill signatures, the retrieved memory "
-    "records and the delivered entities. Answer with one plan: a short skill sequence that "
-    "makes progress towards the goal. Use only the listed skills, entity ids from records and "
-    "station ids from static. Set unused arguments to null. Carry one object at a time."
-)
+def load_system_prompt(path: str) -> str:
+    """The system prompt shared with the C++ transport (config/llm_system_prompt.txt)."""
+    with open(path, encoding="utf-8") as f:
+        return f.read().strip()
+
 
 SCHEMA_NAME = "adm_plan"
 
@@ -54,9 +52,9 @@ def user_message(query_json: str, feedback: List[str]) -> str:
             "Answer with a corrected plan.")
 
 
-def request_body(api: str, model: str, schema: Dict[str, Any], query_json: str,
-                 feedback: List[str], max_output_tokens: int) -> Dict[str, Any]:
-    messages = [{"role": "system", "content": SYSTEM_PROMPT},
+def request_body(api: str, model: str, schema: Dict[str, Any], system_prompt: str,
+                 query_json: str, feedback: List[str], max_output_tokens: int) -> Dict[str, Any]:
+    messages = [{"role": "system", "content": system_prompt},
                 {"role": "user", "content": user_message(query_json, feedback)}]
     if api == "responses":
         return {

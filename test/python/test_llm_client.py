@@ -12,7 +12,9 @@ import pytest
 from adm_llm.client import ClientConfig, PlanClient, retry_after_seconds
 from adm_llm.fake_server import FakeLlmServer
 
-SCHEMA = json.loads((Path(__file__).resolve().parents[2] / "config" / "plan.schema.json").read_text())
+CONFIG = Path(__file__).resolve().parents[2] / "config"
+SCHEMA = json.loads((CONFIG / "plan.schema.json").read_text())
+PROMPT = (CONFIG / "llm_system_prompt.txt").read_text().strip()
 QUERY = json.dumps({
     "goal": {"text": "deliver", "completion": "all delivered"},
     "robot": {"pose": [0, 0, 0], "holding": None, "last_outcome": None},
@@ -44,7 +46,7 @@ def make_client(server: FakeLlmServer, api: str = "responses", **overrides) -> t
     sleeps = Recorder()
     config = ClientConfig(api=api, base_url=server.base_url, timeout=2.0, backoff_base=0.1,
                           **overrides)
-    return PlanClient(config, SCHEMA, KEY, sleep=sleeps), sleeps
+    return PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps), sleeps
 
 
 @pytest.mark.parametrize("api", ["responses", "chat"])
@@ -106,7 +108,7 @@ def test_a_stall_past_the_timeout_is_retried(server):
     server.script(["stall"], stall_seconds=1.5)
     sleeps = Recorder()
     config = ClientConfig(base_url=server.base_url, timeout=0.5, backoff_base=0.01)
-    result = PlanClient(config, SCHEMA, KEY, sleep=sleeps).request_plan(QUERY, [])
+    result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
     assert result.success and result.attempts == 2
 
 
@@ -140,7 +142,7 @@ def test_a_client_error_is_not_retried(server):
     server.script([])
     sleeps = Recorder()
     config = ClientConfig(base_url=server.base_url + "/wrong", timeout=1.0)
-    result = PlanClient(config, SCHEMA, KEY, sleep=sleeps).request_plan(QUERY, [])
+    result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
     assert not result.success and result.attempts == 1 and not sleeps.sleeps
     assert "HTTP 404" in result.errors[0]
 
@@ -151,7 +153,7 @@ def test_connection_refused_is_retried_and_reported():
         port = s.getsockname()[1]
     sleeps = Recorder()
     config = ClientConfig(base_url=f"http://127.0.0.1:{port}", timeout=1.0, max_retries=2)
-    result = PlanClient(config, SCHEMA, KEY, sleep=sleeps).request_plan(QUERY, [])
+    result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
     assert not result.success and result.attempts == 3
     assert "connection error" in result.errors[0]
 

@@ -1,0 +1,300 @@
+#include "adm/planner/llm_transport.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <mutex>
+#include <thread>
+
+#include <curl/curl.h>
+
+#include "adm/memory/types.hpp"
+
+namespace adm::planner {
+namespace {
+
+using nlohmann::json;
+
+const char* kSchemaName = "adm_plan";
+
+std::string userMessage(const std::string& query, const std::vector<std::string>& feedback) {
+  if (feedback.empty()) return query;
+  std::string out = query + "\n\nYour previous plan was rejected for these reasons:\n";
+  for (const auto& line : feedback) out += "- " + line + "\n";
+  return out + "Answer with a corrected plan.";
+}
+
+long integer(const json& j, const char* key) {
+  return j.contains(key) && j[key].is_number_integer() ? j[key].get<long>() : 0;
+}
+
+std::size_t onBody(char* data, std::size_t size, std::size_t count, void* out) {
+  static_cast<std::string*>(out)->append(data, size * count);
+  return size * count;
+}
+
+std::size_t onHeader(char* data, std::size_t size, std::size_t count, void* out) {
+  const std::string line(data, size * count);
+  const auto colon = line.find(':');
+  if (colon != std::string::npos) {
+    std::string name = line.substr(0, colon);
+    std::transform(name.begin(), name.end(), name.begin(), ::tolower);
+    std::string value = line.substr(colon + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r\n") + 1);
+    (*static_cast<std::map<std::string, std::string>*>(out))[name] = value;
+  }
+  return size * count;
+}
+
+void initCurlOnce() {
+  static std::once_flag once;
+  std::call_once(once, [] { curl_global_init(CURL_GLOBAL_DEFAULT); });
+}
+
+}  // namespace
+
+WireApi wireApiFromBackend(const std::string& backend) {
+  if (backend == "openai_responses" || backend == "responses") return WireApi::kResponses;
+  if (backend == "openai_chat" || backend == "chat") return WireApi::kChat;
+  throw memory::MemoryError("unknown LLM backend '" + backend +
+                            "' (openai_responses, openai_chat)");
+}
+
+json requestBody(WireApi api, const std::string& model, const json& schema,
+                 const std::string& system_prompt, const std::string& query,
+                 const std::vector<std::string>& feedback, int max_output_tokens) {
+  const json messages =
+      json::array({{{"role", "system"}, {"content", system_prompt}},
+                   {{"role", "user"}, {"content", userMessage(query, feedback)}}});
+  if (api == WireApi::kResponses) {
+    return {{"model", model},
+            {"input", messages},
+            {"text",
+             {{"format",
+               {{"type", "json_schema"},
+                {"name", kSchemaName},
+                {"schema", schema},
+                {"strict", true}}}}},
+            {"store", false},
+            {"max_output_tokens", max_output_tokens}};
+  }
+  return {{"model", model},
+          {"messages", messages},
+          {"response_format",
+           {{"type", "json_schema"},
+            {"json_schema", {{"name", kSchemaName}, {"schema", schema}, {"strict", true}}}}},
+          {"max_tokens", max_output_tokens}};
+}
+
+std::string endpoint(WireApi api, const std::string& base_url) {
+  std::string base = base_url;
+  while (!base.empty() && base.back() == '/') base.pop_back();
+  return base + (api == WireApi::kResponses ? "/v1/responses" : "/v1/chat/completions");
+}
+
+TokenUsage usageOf(WireApi api, const json& body) {
+  const json usage = body.value("usage", json::object());
+  if (!usage.is_object()) return {};
+  if (api == WireApi::kResponses) {
+    return {integer(usage, "input_tokens"), integer(usage, "output_tokens"),
+            integer(usage, "total_tokens")};
+  }
+  return {integer(usage, "prompt_tokens"), integer(usage, "completion_tokens"),
+          integer(usage, "total_tokens")};
+}
+
+std::string planText(WireApi api, const json& body) {
+  if (api == WireApi::kResponses) {
+    if (body.value("status", "") == "incomplete") {
+      const json details = body.value("incomplete_details", json::object());
+      throw WireError("incomplete",
+                      "the response is incomplete (" +
+                          (details.is_object() ? details.value("reason", "unknown") : "unknown") +
+                          ")");
+    }
+    if (body.contains("error") && !body["error"].is_null())
+      throw WireError("api_error", body["error"].dump());
+    std::string text;
+    bool found = false;
+    // The message is not assumed to be output[0]: reasoning items may come first.
+    for (const auto& item : body.value("output", json::array())) {
+      if (item.value("type", "") != "message") continue;
+      for (const auto& part : item.value("content", json::array())) {
+        if (part.value("type", "") == "refusal")
+          throw WireError("refusal", part.value("refusal", ""));
+        if (part.value("type", "") == "output_text") {
+          text += part.value("text", "");
+          found = true;
+        }
+      }
+    }
+    if (!found) throw WireError("no_output", "the response holds no output_text message");
+    return text;
+  }
+  const json choices = body.value("choices", json::array());
+  if (!choices.is_array() || choices.empty())
+    throw WireError("no_output", "the completion has no choices");
+  const json& choice = choices[0];
+  const json message = choice.value("message", json::object());
+  if (message.contains("refusal") && message["refusal"].is_string() &&
+      !message["refusal"].get<std::string>().empty()) {
+    throw WireError("refusal", message["refusal"].get<std::string>());
+  }
+  if (choice.value("finish_reason", "") == "length") {
+    throw WireError("incomplete", "the completion hit the token limit");
+  }
+  if (!message.contains("content") || !message["content"].is_string() ||
+      message["content"].get<std::string>().empty()) {
+    throw WireError("no_output", "the completion message is empty");
+  }
+  return message["content"].get<std::string>();
+}
+
+double retryAfterSeconds(const std::string& value, double now_epoch) {
+  if (value.empty()) return -1.0;
+  char* end = nullptr;
+  const double seconds = std::strtod(value.c_str(), &end);
+  if (end != value.c_str() && *end == '\0') return std::max(0.0, seconds);
+  std::tm tm{};
+  if (strptime(value.c_str(), "%a, %d %b %Y %H:%M:%S", &tm) == nullptr) return -1.0;
+  return std::max(0.0, static_cast<double>(timegm(&tm)) - now_epoch);
+}
+
+LlmClient::LlmClient(LlmConfig config, JsonSchema schema, std::string system_prompt,
+                     std::string api_key, std::function<void(double)> sleep)
+    : config_(std::move(config)),
+      schema_(std::move(schema)),
+      system_prompt_(std::move(system_prompt)),
+      api_key_(std::move(api_key)),
+      sleep_(sleep ? std::move(sleep) : [](double s) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(s));
+      }) {
+  initCurlOnce();
+}
+
+double LlmClient::backoff(int retry) {
+  const double cap = std::min(config_.backoff_max, config_.backoff_base * std::pow(2.0, retry - 1));
+  return cap / 2 + std::uniform_real_distribution<double>(0.0, cap / 2)(rng_);
+}
+
+HttpResponse LlmClient::post(const std::string& url, const std::string& body) const {
+  HttpResponse response;
+  CURL* curl = curl_easy_init();
+  if (curl == nullptr) {
+    response.error = "curl_easy_init failed";
+    return response;
+  }
+  curl_slist* headers = curl_slist_append(nullptr, "Content-Type: application/json");
+  if (!api_key_.empty())
+    headers = curl_slist_append(headers, ("Authorization: Bearer " + api_key_).c_str());
+  curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+  curl_easy_setopt(curl, CURLOPT_HTTPHEADER, headers);
+  curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body.c_str());
+  curl_easy_setopt(curl, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
+  curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(config_.timeout * 1000));
+  curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
+  curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, onBody);
+  curl_easy_setopt(curl, CURLOPT_WRITEDATA, &response.body);
+  curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, onHeader);
+  curl_easy_setopt(curl, CURLOPT_HEADERDATA, &response.headers);
+  const CURLcode code = curl_easy_perform(curl);
+  if (code == CURLE_OK) {
+    curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &response.status);
+  } else {
+    response.error = curl_easy_strerror(code);
+  }
+  curl_slist_free_all(headers);
+  curl_easy_cleanup(curl);
+  return response;
+}
+
+json LlmClient::postWithRetries(const json& body, int& attempts) {
+  const std::string url = endpoint(config_.api, config_.base_url);
+  const std::string payload = body.dump();
+  const int tries = config_.max_retries + 1;
+  std::string last;
+  for (int attempt = 1; attempt <= tries; ++attempt) {
+    ++attempts;
+    const HttpResponse r = post(url, payload);
+    double wait = -1.0;
+    if (r.status == 0) {
+      last = "connection error: " + r.error;
+    } else if (r.status == 200) {
+      try {
+        return json::parse(r.body);
+      } catch (const json::parse_error&) {
+        throw memory::MemoryError("HTTP 200 with a body that is not JSON");
+      }
+    } else {
+      last = "HTTP " + std::to_string(r.status) + ": " + r.body.substr(0, 200);
+      const bool retryable =
+          r.status == 408 || r.status == 409 || r.status == 429 || r.status >= 500;
+      if (!retryable) throw memory::MemoryError(last);
+      const auto header = r.headers.find("retry-after");
+      if (header != r.headers.end()) {
+        wait = retryAfterSeconds(header->second, static_cast<double>(std::time(nullptr)));
+      }
+    }
+    if (attempt == tries) break;
+    double delay = backoff(attempt);
+    if (wait >= 0.0) delay = std::max(delay, std::min(wait, config_.max_retry_after));
+    sleep_(delay);
+  }
+  throw memory::MemoryError("gave up after " + std::to_string(tries) + " attempts, last: " + last);
+}
+
+std::string LlmClient::checkedPlan(const json& answer) const {
+  const std::string text = planText(config_.api, answer);
+  json plan;
+  try {
+    plan = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw WireError("malformed_json", std::string("the plan is not JSON (") + e.what() + ")");
+  }
+  const auto problems = schema_.validate(plan);
+  if (!problems.empty()) {
+    std::string joined;
+    for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
+      joined += (i ? "; " : "") + problems[i];
+    throw WireError("schema_invalid", joined);
+  }
+  return plan.dump();
+}
+
+LlmAnswer LlmClient::requestPlan(const std::string& query,
+                                 const std::vector<std::string>& feedback) {
+  const auto start = std::chrono::steady_clock::now();
+  LlmAnswer answer;
+  std::vector<std::string> asked_with = feedback;
+  for (int ask = 0; ask <= config_.max_reasks; ++ask) {
+    json reply;
+    try {
+      reply =
+          postWithRetries(requestBody(config_.api, config_.model, schema_.document(),
+                                      system_prompt_, query, asked_with, config_.max_output_tokens),
+                          answer.attempts);
+    } catch (const memory::MemoryError& e) {
+      answer.errors.push_back(e.what());
+      break;
+    }
+    const TokenUsage usage = usageOf(config_.api, reply);
+    answer.usage.input += usage.input;
+    answer.usage.output += usage.output;
+    answer.usage.total += usage.total;
+    try {
+      answer.plan_json = checkedPlan(reply);
+      answer.success = true;
+      break;
+    } catch (const WireError& e) {
+      answer.errors.push_back(e.what());
+      asked_with = feedback;
+      asked_with.push_back(e.what());
+    }
+  }
+  answer.latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return answer;
+}
+
+}  // namespace adm::planner
