@@ -3,6 +3,7 @@ set(SIM_CORE ${PROJECT_NAME}_sim_core)
 
 add_library(${SIM_CORE}
   src/episode.cpp
+  src/llm_chooser.cpp
   src/scenario.cpp
   src/stats.cpp
   src/tape.cpp
@@ -25,5 +26,7 @@ install(TARGETS ${SIM_CORE} adm_bench
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim test/test_main.cpp test/test_sim.cpp)
   target_link_libraries(test_sim ${SIM_CORE})
-  target_compile_definitions(test_sim PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/${PROJECT_NAME}_planner/test)
+  target_compile_definitions(test_sim PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+    ADM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

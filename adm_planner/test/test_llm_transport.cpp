@@ -2,13 +2,10 @@
 // real HTTP against the same loopback server (adm_llm.fake_server, started here).
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
-#include <thread>
 
 #include "adm/planner/llm_transport.hpp"
+#include "fake_llm_process.hpp"
 
 namespace adm::planner {
 namespace {
@@ -81,24 +78,8 @@ const char* kQuery =
 
 class LiveServer : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    const std::string command = "PYTHONPATH=" + std::string(ADM_SOURCE_DIR) +
-                                "/adm_planner /usr/bin/python3 -m adm_llm.fake_server --port " +
-                                std::to_string(kPort) + " > /dev/null 2>&1 & echo $!";
-    FILE* pipe = popen(command.c_str(), "r");
-    ASSERT_NE(pipe, nullptr);
-    ASSERT_EQ(std::fscanf(pipe, "%d", &pid_), 1);
-    pclose(pipe);
-    LlmClient probe(config(WireApi::kResponses), schema(), prompt(), "");
-    for (int i = 0; i < 100; ++i) {
-      if (probe.post(kBase + "/control", "{}").status == 200) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    FAIL() << "the fake server did not start";
-  }
-  static void TearDownTestSuite() {
-    if (pid_ > 0) std::system(("kill " + std::to_string(pid_)).c_str());
-  }
+  static void SetUpTestSuite() { server_ = new testing::FakeLlmProcess(kPort); }
+  static void TearDownTestSuite() { delete server_; }
   static LlmConfig config(WireApi api) {
     LlmConfig c;
     c.api = api;
@@ -107,20 +88,17 @@ class LiveServer : public ::testing::Test {
     c.backoff_base = 0.05;
     return c;
   }
-  void script(const std::string& control) {
-    LlmClient client(config(WireApi::kResponses), schema(), prompt(), "");
-    ASSERT_EQ(client.post(kBase + "/control", control).status, 200);
-  }
-  std::vector<double> sleeps_;
+  void script(const std::string& control) { ASSERT_TRUE(server_->control(control)); }
   LlmClient client(WireApi api, int max_retries = 4) {
     LlmConfig c = config(api);
     c.max_retries = max_retries;
     return LlmClient(c, schema(), prompt(), "test-key-not-real",
                      [this](double s) { sleeps_.push_back(s); });
   }
-  static int pid_;
+  std::vector<double> sleeps_;
+  static testing::FakeLlmProcess* server_;
 };
-int LiveServer::pid_ = 0;
+testing::FakeLlmProcess* LiveServer::server_ = nullptr;
 
 TEST_F(LiveServer, AValidPlanInBothFormats) {
   for (const WireApi api : {WireApi::kResponses, WireApi::kChat}) {

@@ -18,7 +18,9 @@
 #include <vector>
 
 #include "adm/memory/types.hpp"
+#include "adm/planner/llm_transport.hpp"
 #include "adm/sim/episode.hpp"
+#include "adm/sim/llm_chooser.hpp"
 #include "adm/sim/stats.hpp"
 
 namespace {
@@ -34,6 +36,12 @@ struct Options {
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   bool ablations = true;
   bool quiet = false;
+  // Live-LLM mode (the paper's pilot): planned through an OpenAI-compatible server.
+  std::string live_url;
+  std::string live_api = "openai_responses";
+  std::string live_model = "gpt-5-mini";
+  int live_seeds = 3;
+  bool live_only = false;
 };
 
 struct Row {
@@ -88,7 +96,7 @@ const auto kSuccess = [](const EpisodeResult& r) { return r.success ? 100.0 : 0.
 const auto kContext = [](const EpisodeResult& r) { return static_cast<double>(r.context); };
 
 void writeSummaryHeader(std::ofstream& csv) {
-  csv << "scenario,method,success,success_lo,success_hi,context,steps,planner_calls,"
+  csv << "scenario,method,success,context,success_lo,success_hi,steps,planner_calls,"
          "failed_actions,stale_visits,exposed_per_call,seeds,variant\n";
 }
 
@@ -96,10 +104,9 @@ void writeSummary(std::ofstream& csv, const Row& row) {
   const auto& e = row.episodes;
   const auto [lo, hi] = wilson(successes(e), static_cast<int>(e.size()));
   const double calls = mean(e, [](const auto& r) { return r.planner_calls; });
-  csv << row.scenario << ',' << row.method << ',' << mean(e, kSuccess) << ',' << 100 * lo << ','
-      << 100 * hi << ',' << mean(e, kContext) << ','
-      << mean(e, [](const auto& r) { return r.steps; }) << ',' << calls << ','
-      << mean(e, [](const auto& r) { return r.failed_actions; }) << ','
+  csv << row.scenario << ',' << row.method << ',' << mean(e, kSuccess) << ',' << mean(e, kContext)
+      << ',' << 100 * lo << ',' << 100 * hi << ',' << mean(e, [](const auto& r) { return r.steps; })
+      << ',' << calls << ',' << mean(e, [](const auto& r) { return r.failed_actions; }) << ','
       << mean(e, [](const auto& r) { return r.stale_visits; }) << ','
       << (calls > 0 ? mean(e, [](const auto& r) { return r.exposed_total; }) / calls : 0.0) << ','
       << e.size() << ',' << row.variant << '\n';
@@ -192,10 +199,24 @@ int parse(int argc, char** argv, Options& o) {
       o.plot.clear();
     else if (a == "--quiet")
       o.quiet = true;
+    else if (a == "--live-url")
+      o.live_url = value();
+    else if (a == "--live-api")
+      o.live_api = value();
+    else if (a == "--live-model")
+      o.live_model = value();
+    else if (a == "--live-seeds")
+      o.live_seeds = std::stoi(value());
+    else if (a == "--live-only")
+      o.live_only = true;
     else if (a == "--help" || a == "-h") {
       std::printf(
           "usage: adm_bench [--out DIR] [--seeds N] [--first-seed S] [--threads T]\n"
-          "                 [--config benchmark.yaml] [--no-ablations] [--no-plot] [--quiet]\n");
+          "                 [--config benchmark.yaml] [--no-ablations] [--no-plot] [--quiet]\n"
+          "                 [--live-url URL [--live-api openai_responses|openai_chat]\n"
+          "                  [--live-model M] [--live-seeds N] [--live-only]]\n"
+          "The live mode plans through an OpenAI-compatible server; the key comes from\n"
+          "OPENAI_API_KEY.\n");
       return 0;
     } else {
       throw std::runtime_error("unknown argument " + a + " (see --help)");
@@ -203,6 +224,54 @@ int parse(int argc, char** argv, Options& o) {
   }
   if (o.seeds < 1) throw std::runtime_error("--seeds must be >= 1");
   return -1;
+}
+
+/// The paper's live pilot: paired seeds planned by an LLM, ADM against unfiltered memory.
+int runLive(const Options& o, const BenchmarkConfig& config) {
+  using adm::planner::JsonSchema;
+  const std::string dir = ADM_CONFIG_DIR;
+  const JsonSchema schema = JsonSchema::load(dir + "/plan.schema.json");
+  const auto skills = adm::planner::loadSkillProfiles(dir + "/skills.yaml").at("default");
+  std::ifstream prompt_file(dir + "/llm_system_prompt.txt");
+  std::string prompt((std::istreambuf_iterator<char>(prompt_file)), {});
+  prompt.erase(prompt.find_last_not_of(" \n\r\t") + 1);
+  adm::planner::LlmConfig llm;
+  llm.api = adm::planner::wireApiFromBackend(o.live_api);
+  llm.base_url = o.live_url;
+  llm.model = o.live_model;
+  const char* key = std::getenv("OPENAI_API_KEY");
+  adm::planner::LlmClient client(llm, schema, prompt, key ? key : "");
+  const Scenario& s = config.live_pilot;
+  std::ofstream csv(o.out + "/live.csv");
+  csv << "scenario,method,seed,success,context,steps,planner_calls,llm_requests,fallbacks,"
+         "input_tokens,output_tokens,latency\n";
+  std::printf(
+      "\nLive-LLM pilot: %dx%d grid, %d containers, %d steps, K = %zu, beta = %.0f, %s via %s\n",
+      s.grid, s.grid, s.containers, s.budget, config.live_pilot_adm.k,
+      config.live_pilot_adm.decay_horizon, o.live_model.c_str(), o.live_api.c_str());
+  std::printf("  %-20s %5s %8s %6s %9s %9s %10s %11s\n", "method", "seed", "success", "calls",
+              "requests", "fallback", "in_tokens", "out_tokens");
+  for (const Method m : {Method::kAdm, Method::kUnfiltered}) {
+    double tokens = 0, calls = 0;
+    for (int i = 0; i < o.live_seeds; ++i) {
+      const int seed = o.first_seed + i;
+      const Tape tape = makeTape(s, static_cast<std::uint64_t>(seed));
+      LlmChooser chooser(client, schema, skills, tape, 2);
+      const EpisodeResult r = runEpisode(s, config.live_pilot_adm, m, tape, &chooser);
+      const auto& t = chooser.totals();
+      std::printf("  %-20s %5d %8s %6d %9d %9d %10ld %11ld\n", toString(m), seed,
+                  r.success ? "yes" : "no", r.planner_calls, t.requests, t.fallbacks,
+                  t.input_tokens, t.output_tokens);
+      csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
+          << ',' << r.steps << ',' << r.planner_calls << ',' << t.requests << ',' << t.fallbacks
+          << ',' << t.input_tokens << ',' << t.output_tokens << ',' << t.latency << '\n';
+      tokens += static_cast<double>(t.input_tokens);
+      calls += r.planner_calls;
+    }
+    std::printf("  %-20s mean input tokens %.0f, mean planner calls %.1f\n", toString(m),
+                tokens / o.live_seeds, calls / o.live_seeds);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -219,6 +288,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
+  if (!o.live_url.empty()) {
+    try {
+      runLive(o, config);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "adm_bench: live mode: %s\n", e.what());
+      return 2;
+    }
+    if (o.live_only) return 0;
+  }
   const std::vector<std::string> order{"S-6", "D-10", "DN-14"};
   std::ofstream summary(o.out + "/table2.csv"), episodes(o.out + "/episodes.csv");
   writeSummaryHeader(summary);

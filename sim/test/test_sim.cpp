@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "adm/sim/episode.hpp"
+#include "adm/sim/llm_chooser.hpp"
 #include "adm/sim/stats.hpp"
+#include "fake_llm_process.hpp"
 
 namespace adm::sim {
 namespace {
@@ -113,6 +117,36 @@ TEST(Episode, AChooserReplacesThePolicyAtEveryPlanningCall) {
   const EpisodeResult r = runEpisode(s, c.adm, Method::kAdm, makeTape(s, 1), &chooser);
   EXPECT_GT(chooser.calls, 0);
   EXPECT_LE(chooser.calls, r.planner_calls);
+}
+
+TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
+  planner::testing::FakeLlmProcess server(18196);
+  const auto c = config();
+  const std::string dir = ADM_CONFIG_DIR;
+  const auto schema = planner::JsonSchema::load(dir + "/plan.schema.json");
+  const auto skills = planner::loadSkillProfiles(dir + "/skills.yaml").at("default");
+  planner::LlmConfig llm;
+  llm.base_url = server.baseUrl();
+  llm.timeout = 2.0;
+  planner::LlmClient client(llm, schema, "plan", "", [](double) {});
+  const Tape tape = makeTape(c.live_pilot, 1);
+
+  ASSERT_TRUE(server.control(R"({"script": []})"));
+  LlmChooser chooser(client, schema, skills, tape, 2);
+  const EpisodeResult r = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &chooser);
+  EXPECT_TRUE(r.success);
+  EXPECT_GT(chooser.totals().requests, 0);
+  EXPECT_GT(chooser.totals().input_tokens, 0);
+  EXPECT_EQ(chooser.totals().fallbacks, 0);
+  EXPECT_LE(chooser.totals().calls, r.planner_calls);
+
+  // A server that names entities memory does not hold: re-asked, then the policy answers.
+  ASSERT_TRUE(server.control(R"({"script": [], "default": "hallucinated"})"));
+  LlmChooser fooled(client, schema, skills, tape, 2);
+  const EpisodeResult f = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &fooled);
+  EXPECT_TRUE(f.success);
+  EXPECT_EQ(fooled.totals().fallbacks, fooled.totals().calls);
+  EXPECT_EQ(fooled.totals().requests, 3 * fooled.totals().calls);
 }
 
 }  // namespace

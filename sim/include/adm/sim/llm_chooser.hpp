@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+
+#include "adm/memory/static_memory.hpp"
+#include "adm/planner/llm_transport.hpp"
+#include "adm/planner/skills.hpp"
+#include "adm/sim/episode.hpp"
+
+namespace adm::sim {
+
+/// Live-LLM mode: at each planning call the query u_t is built from the presented records
+/// with the product's query builder, sent through the C++ transport, parsed with the plan
+/// schema and checked by the validator. The first entity the plan fetches becomes the
+/// target. An invalid plan is re-asked with the validator's reasons; then the policy answers.
+class LlmChooser : public TargetChooser {
+ public:
+  struct Totals {
+    int calls = 0;  ///< planning calls that asked the LLM
+    int requests = 0;
+    int fallbacks = 0;
+    long input_tokens = 0;
+    long output_tokens = 0;
+    double latency = 0.0;
+  };
+
+  LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
+             const planner::SkillProfile& skills, const Tape& tape, int max_reasks);
+  int choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
+             int held_cls) override;
+  const Totals& totals() const { return totals_; }
+
+ private:
+  planner::LlmClient& client_;
+  const planner::JsonSchema& schema_;
+  const planner::SkillProfile& skills_;
+  memory::StaticMemory statics_;
+  int max_reasks_;
+  Totals totals_;
+};
+
+}  // namespace adm::sim

@@ -1,0 +1,95 @@
+#include "adm/sim/llm_chooser.hpp"
+
+#include <map>
+
+#include "adm/planner/query.hpp"
+#include "adm/planner/validator.hpp"
+
+namespace adm::sim {
+namespace {
+using memory::EntityId;
+const char* const kClass[2] = {"red", "blue"};
+}  // namespace
+
+LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
+                       const planner::SkillProfile& skills, const Tape& tape, int max_reasks)
+    : client_(client),
+      schema_(schema),
+      skills_(skills),
+      statics_({kClass[0], kClass[1]},
+               {{"bin_red",
+                 Eigen::Vector3d(tape.stations[0].x, tape.stations[0].y, 0),
+                 0.0,
+                 {kClass[0]}},
+                {"bin_blue",
+                 Eigen::Vector3d(tape.stations[1].x, tape.stations[1].y, 0),
+                 0.0,
+                 {kClass[1]}}},
+               {},
+               {"Carry at most one container at a time.",
+                "Deliver each container to the station that accepts its class."}),
+      max_reasks_(max_reasks) {}
+
+int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& robot, int step, int) {
+  auto policy = [&]() {
+    int best = -1;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (best < 0 || candidates[i].score > candidates[static_cast<std::size_t>(best)].score) {
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  };
+  if (candidates.empty()) return -1;  // nothing to plan over: explore without asking
+  ++totals_.calls;
+  // Memory ids start at 1; baseline keys may start at 0.
+  std::vector<planner::ScoredRecord> retrieved;
+  planner::ValidationContext context;
+  context.skills = &skills_;
+  context.statics = &statics_;
+  context.now = step;
+  context.sigma_min = 0.0;
+  std::map<EntityId, int> index_of;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const auto& c = candidates[i];
+    const EntityId id = static_cast<EntityId>(c.key + 1);
+    retrieved.push_back({id, kClass[c.cls], Eigen::Vector3d(c.cell.x, c.cell.y, 0),
+                         memory::Status::kObserved, c.confidence, c.score});
+    context.records[id] = {id,
+                           kClass[c.cls],
+                           Eigen::Vector3d(c.cell.x, c.cell.y, 0),
+                           memory::Status::kObserved,
+                           c.confidence,
+                           static_cast<double>(step),
+                           ""};
+    index_of[id] = static_cast<int>(i);
+  }
+  planner::ExecutionState state;
+  state.robot_position = Eigen::Vector3d(robot.x, robot.y, 0);
+  context.state = state;
+  const planner::Query query =
+      planner::buildQuery(planner::Goal{}, state, statics_, skills_, retrieved, {});
+  std::vector<std::string> feedback;
+  for (int ask = 0; ask <= max_reasks_; ++ask) {
+    const planner::LlmAnswer answer = client_.requestPlan(query.text, feedback);
+    ++totals_.requests;
+    totals_.input_tokens += answer.usage.input;
+    totals_.output_tokens += answer.usage.output;
+    totals_.latency += answer.latency;
+    if (!answer.success) break;
+    const planner::ParsedPlan parsed = planner::parsePlan(answer.plan_json, schema_);
+    const auto violations = parsed.ok() ? planner::validatePlan(parsed.plan, context)
+                                        : std::vector<planner::Violation>{};
+    if (parsed.ok() && violations.empty()) {
+      for (const auto& s : parsed.plan) {
+        if (s.entity != 0 && index_of.count(s.entity)) return index_of[s.entity];
+      }
+    }
+    feedback = parsed.ok() ? planner::describe(violations, parsed.plan) : parsed.errors;
+    if (feedback.empty()) feedback = {"the plan fetches no entity from records"};
+  }
+  ++totals_.fallbacks;
+  return policy();
+}
+
+}  // namespace adm::sim
