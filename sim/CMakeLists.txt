@@ -11,13 +11,13 @@ add_library(${SIM_CORE}
 target_include_directories(${SIM_CORE} PUBLIC include)
 target_link_libraries(${SIM_CORE} ${PROJECT_NAME}_planner_core ${YAML_CPP_LIBRARIES})
 
-add_executable(adm_bench src/adm_bench.cpp)
-target_link_libraries(adm_bench ${SIM_CORE} Threads::Threads)
-target_compile_definitions(adm_bench PRIVATE
+add_executable(${PROJECT_NAME}_bench src/adm_bench.cpp)
+target_link_libraries(${PROJECT_NAME}_bench ${SIM_CORE} Threads::Threads)
+target_compile_definitions(${PROJECT_NAME}_bench PRIVATE
   ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
   ADM_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/plot_bench.py")
 
-install(TARGETS ${SIM_CORE} adm_bench
+install(TARGETS ${PROJECT_NAME}_bench ${SIM_CORE}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
