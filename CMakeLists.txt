@@ -17,13 +17,17 @@ find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure
   geometry_msgs
   message_generation
+  move_base_msgs
+  nav_msgs
   roscpp
   rospy
+  sensor_msgs
   std_msgs
   std_srvs
   tf2
   tf2_geometry_msgs
   tf2_ros
+  trajectory_msgs
   visualization_msgs
 )
 find_package(Eigen3 REQUIRED)
@@ -52,6 +56,7 @@ add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
   SkillOutcome.msg
 )
 add_service_files(DIRECTORY ${ADM_MSGS_DIR}/srv FILES
+  ApplyOutcome.srv
   GetSnapshot.srv
   LoadStaticMemory.srv
   MarkAssigned.srv
@@ -68,8 +73,8 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_memory_core ${PROJECT_NAME}_planner_core
   CATKIN_DEPENDS
     actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure
-    geometry_msgs message_runtime
-    roscpp rospy std_msgs std_srvs tf2 tf2_geometry_msgs tf2_ros visualization_msgs
+    geometry_msgs message_runtime move_base_msgs nav_msgs roscpp rospy sensor_msgs std_msgs
+    std_srvs tf2 tf2_geometry_msgs tf2_ros trajectory_msgs visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
 
@@ -91,6 +96,7 @@ endforeach()
 
 add_subdirectory(${PROJECT_NAME}_memory)
 add_subdirectory(${PROJECT_NAME}_planner)
+add_subdirectory(${PROJECT_NAME}_manipulation)
 add_subdirectory(sim)
 
 catkin_install_python(PROGRAMS

@@ -48,6 +48,7 @@ MemoryServer::MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh)
   outcome_sub_ = nh_.subscribe(settings_.outcome_topic, 100, &MemoryServer::onOutcome, this);
   services_.push_back(pnh_.advertiseService("snapshot", &MemoryServer::onSnapshot, this));
   services_.push_back(pnh_.advertiseService("reset", &MemoryServer::onReset, this));
+  services_.push_back(pnh_.advertiseService("apply_outcome", &MemoryServer::onApplyOutcome, this));
   services_.push_back(pnh_.advertiseService("mark_assigned", &MemoryServer::onMarkAssigned, this));
   services_.push_back(
       pnh_.advertiseService("load_static_memory", &MemoryServer::onLoadStaticMemory, this));
@@ -247,16 +248,33 @@ void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
 
 void MemoryServer::onOutcome(const adm::SkillOutcome::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
+  applyOutcome(*msg);
+}
+
+bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req, adm::ApplyOutcome::Response& res) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const UpdateResult result = applyOutcome(req.outcome);
+  res.accepted = result.accepted;
+  res.reason = result.accepted ? "" : toString(*result.rejection);
+  for (const auto& change : result.changes) {
+    if (res.changed_entities.empty() || res.changed_entities.back() != change.entity) {
+      res.changed_entities.push_back(change.entity);
+    }
+  }
+  return true;
+}
+
+UpdateResult MemoryServer::applyOutcome(const adm::SkillOutcome& msg) {
   const ros::Time now = ros::Time::now();
-  const ros::Time stamp = msg->stamp.isZero() ? now : msg->stamp;
-  const UpdateResult result =
-      memory_->applyOutcome(conv::fromMessage(*msg, stamp.toSec()), now.toSec());
+  const ros::Time stamp = msg.stamp.isZero() ? now : msg.stamp;
+  const UpdateResult result = memory_->applyOutcome(conv::fromMessage(msg, stamp.toSec()), now.toSec());
   if (!result.accepted) {
-    ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg->skill << " for entity "
-                                                           << msg->entity_id << ": "
+    ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg.skill << " for entity "
+                                                           << msg.entity_id << ": "
                                                            << toString(*result.rejection));
   }
   publishChanges(result.changes, stamp);
+  return result;
 }
 
 void MemoryServer::publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp) {

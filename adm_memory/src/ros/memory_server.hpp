@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <adm/ApplyOutcome.h>
 #include <adm/GetSnapshot.h>
 #include <adm/LoadStaticMemory.h>
 #include <adm/MarkAssigned.h>
@@ -59,6 +60,9 @@ class MemoryServer {
   void restoreJournal();
   void onObservations(const adm::ObservationArray::ConstPtr& msg);
   void onOutcome(const adm::SkillOutcome::ConstPtr& msg);
+  bool onApplyOutcome(adm::ApplyOutcome::Request& req, adm::ApplyOutcome::Response& res);
+  /// Apply an outcome and publish its change set (caller holds the mutex).
+  UpdateResult applyOutcome(const adm::SkillOutcome& msg);
   bool onSnapshot(adm::GetSnapshot::Request& req, adm::GetSnapshot::Response& res);
   bool onReset(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
   bool onMarkAssigned(adm::MarkAssigned::Request& req, adm::MarkAssigned::Response& res);

@@ -33,6 +33,7 @@
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
   <depend>nlohmann-json3-dev</depend>
+  <depend>libcurl-dev</depend>
 
   <exec_depend>rviz</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

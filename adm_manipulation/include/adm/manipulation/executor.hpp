@@ -1,0 +1,101 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "adm/memory/static_memory.hpp"
+#include "adm/planner/types.hpp"
+
+namespace adm::manipulation {
+
+using planner::EntityId;
+
+/// A plan step with its targets resolved against memory and static memory.
+struct SkillRequest {
+  std::string skill;
+  EntityId entity = 0;
+  std::string entity_class;
+  Eigen::Vector3d entity_position = Eigen::Vector3d::Zero();
+  std::string station;
+  Eigen::Vector3d station_position = Eigen::Vector3d::Zero();
+  double station_yaw = 0.0;
+  std::optional<planner::Pose2D> pose;
+};
+
+/// What a skill did. `verified` means a sensor confirmed it (gripper servo, camera).
+struct SkillResult {
+  bool success = false;
+  bool verified = false;
+  std::string reason;
+};
+
+/// Returns true once the goal has been preempted; backends poll it while they work.
+using Preempted = std::function<bool()>;
+
+/// One robot's implementation of the exposed skills (nav_core style: an interface only).
+class SkillBackend {
+ public:
+  virtual ~SkillBackend() = default;
+  virtual SkillResult navigate(const SkillRequest& request, const Preempted& preempted) = 0;
+  virtual SkillResult approach(const SkillRequest& request, const Preempted& preempted) = 0;
+  virtual SkillResult grasp(const SkillRequest& request, const Preempted& preempted) = 0;
+  virtual SkillResult deliver(const SkillRequest& request, const Preempted& preempted) = 0;
+  virtual SkillResult verify(const SkillRequest& request, const Preempted& preempted) = 0;
+};
+
+/// A resolved request, or why the step cannot run.
+struct Resolution {
+  std::optional<SkillRequest> request;
+  std::string error;
+};
+
+/// Resolve a plan step: the entity's pose from the latest memory record, the station's from
+/// M^s. Unknown skills, entities and stations are refused with a reason.
+Resolution resolveStep(const planner::Step& step, const std::vector<planner::MemoryRecord>& records,
+                       const memory::StaticMemory& statics);
+
+/// Run a resolved request on a backend. A preempted skill reports failure "preempted".
+SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
+                         const Preempted& preempted);
+
+/// The navigation goal for reaching `target` from `robot`: `standoff` metres short of it on
+/// the line between them, facing the target.
+planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
+                             double standoff);
+
+/// One cycle of RGB-D centering: hold yaw and translate so the target sits `distance` ahead
+/// of the base on its x axis. The command is clipped to `max_speed` (m/s).
+struct ApproachCommand {
+  double vx = 0.0;
+  double vy = 0.0;
+  bool done = false;
+};
+ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
+                                double max_speed, double tolerance);
+
+/// An occupancy grid as nav_msgs/OccupancyGrid holds it (row-major, -1 unknown, 0-100).
+struct OccupancyGrid {
+  double resolution = 0.05;
+  double origin_x = 0.0;
+  double origin_y = 0.0;
+  int width = 0;
+  int height = 0;
+  std::vector<std::int8_t> data;
+};
+
+/// Whether a disc of `radius` around (x, y) touches an occupied (>= threshold) or unknown
+/// cell, or leaves the map.
+bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
+                  int occupied_threshold = 65);
+
+/// The standoff pose nearest to the direct one whose footprint is free: the direct pose
+/// first, then rotated about the target in 30 degree steps. nullopt when none is free.
+std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
+                                            const Eigen::Vector3d& target, double standoff,
+                                            double footprint_radius);
+
+}  // namespace adm::manipulation

@@ -1,0 +1,122 @@
+#include "adm/manipulation/executor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace adm::manipulation {
+
+Resolution resolveStep(const planner::Step& step, const std::vector<planner::MemoryRecord>& records,
+                       const memory::StaticMemory& statics) {
+  static const std::vector<std::string> kSkills{"navigate", "approach", "grasp", "deliver",
+                                                "verify"};
+  if (std::find(kSkills.begin(), kSkills.end(), step.skill) == kSkills.end()) {
+    return {std::nullopt, "unknown skill '" + step.skill + "'"};
+  }
+  SkillRequest request;
+  request.skill = step.skill;
+  request.pose = step.pose;
+  if (step.entity != 0) {
+    const auto record =
+        std::find_if(records.begin(), records.end(),
+                     [&](const planner::MemoryRecord& r) { return r.id == step.entity; });
+    if (record == records.end()) {
+      return {std::nullopt, "entity " + std::to_string(step.entity) + " is not in memory"};
+    }
+    request.entity = record->id;
+    request.entity_class = record->class_name;
+    request.entity_position = record->position;
+  }
+  if (!step.station.empty()) {
+    const memory::Station* station = statics.station(step.station);
+    if (station == nullptr) return {std::nullopt, "station '" + step.station + "' does not exist"};
+    request.station = station->id;
+    request.station_position = station->position;
+    request.station_yaw = station->yaw;
+  }
+  const bool needs_entity = step.skill == "approach" || step.skill == "grasp";
+  if (needs_entity && request.entity == 0) return {std::nullopt, step.skill + " needs an entity"};
+  if (step.skill == "deliver" && request.station.empty())
+    return {std::nullopt, "deliver needs a station"};
+  if ((step.skill == "navigate" || step.skill == "verify") && request.entity == 0 &&
+      request.station.empty() && !request.pose) {
+    return {std::nullopt, step.skill + " needs a target"};
+  }
+  return {request, ""};
+}
+
+SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
+                         const Preempted& preempted) {
+  SkillResult result;
+  if (request.skill == "navigate")
+    result = backend.navigate(request, preempted);
+  else if (request.skill == "approach")
+    result = backend.approach(request, preempted);
+  else if (request.skill == "grasp")
+    result = backend.grasp(request, preempted);
+  else if (request.skill == "deliver")
+    result = backend.deliver(request, preempted);
+  else if (request.skill == "verify")
+    result = backend.verify(request, preempted);
+  else
+    return {false, false, "unknown skill '" + request.skill + "'"};
+  if (preempted()) return {false, false, "preempted"};
+  return result;
+}
+
+planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
+                             double standoff) {
+  const Eigen::Vector2d delta = (target - robot).head<2>();
+  const double distance = delta.norm();
+  const double yaw = distance > 1e-9 ? std::atan2(delta.y(), delta.x()) : 0.0;
+  if (distance <= standoff) return {robot.x(), robot.y(), yaw};  // already close enough
+  const Eigen::Vector2d goal = target.head<2>() - delta / distance * standoff;
+  return {goal.x(), goal.y(), yaw};
+}
+
+bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
+                  int occupied_threshold) {
+  if (grid.width <= 0 || grid.height <= 0 || grid.resolution <= 0.0) return true;
+  const int cells = static_cast<int>(std::ceil(radius / grid.resolution));
+  const int cx = static_cast<int>(std::floor((x - grid.origin_x) / grid.resolution));
+  const int cy = static_cast<int>(std::floor((y - grid.origin_y) / grid.resolution));
+  for (int dy = -cells; dy <= cells; ++dy) {
+    for (int dx = -cells; dx <= cells; ++dx) {
+      if (std::hypot(dx, dy) * grid.resolution > radius + grid.resolution) continue;
+      const int gx = cx + dx, gy = cy + dy;
+      if (gx < 0 || gy < 0 || gx >= grid.width || gy >= grid.height) return true;
+      const std::int8_t v = grid.data[static_cast<std::size_t>(gy * grid.width + gx)];
+      if (v < 0 || v >= occupied_threshold) return true;
+    }
+  }
+  return false;
+}
+
+ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
+                                double max_speed, double tolerance) {
+  const Eigen::Vector2d error(target_in_base.x() - distance, target_in_base.y());
+  if (std::abs(error.x()) < tolerance && std::abs(error.y()) < tolerance) return {0.0, 0.0, true};
+  Eigen::Vector2d v = gain * error;
+  if (v.norm() > max_speed) v *= max_speed / v.norm();
+  return {v.x(), v.y(), false};
+}
+
+std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
+                                            const Eigen::Vector3d& target, double standoff,
+                                            double footprint_radius) {
+  const planner::Pose2D direct = standoffPose(robot, target, standoff);
+  if (!discCollides(grid, direct.x, direct.y, footprint_radius)) return direct;
+  const double base = std::atan2(direct.y - target.y(), direct.x - target.x());
+  for (int k = 1; k <= 6; ++k) {
+    for (const int sign : {1, -1}) {
+      const double angle = base + sign * k * M_PI / 6.0;
+      const double x = target.x() + standoff * std::cos(angle);
+      const double y = target.y() + standoff * std::sin(angle);
+      if (!discCollides(grid, x, y, footprint_radius)) {
+        return planner::Pose2D{x, y, std::atan2(target.y() - y, target.x() - x)};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace adm::manipulation

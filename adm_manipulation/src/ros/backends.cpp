@@ -1,0 +1,324 @@
+#include "backends.hpp"
+
+#include <cmath>
+
+#include <geometry_msgs/Pose2D.h>
+#include <geometry_msgs/Twist.h>
+#include <std_msgs/Empty.h>
+#include <std_msgs/Float64.h>
+#include <std_srvs/Trigger.h>
+#include <tf2/utils.h>
+#include <trajectory_msgs/JointTrajectory.h>
+
+namespace adm::manipulation {
+
+RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+    : nh_(nh), tf_listener_(tf_buffer_) {
+  pnh.param("map_frame", map_frame_, map_frame_);
+  pnh.param("base_frame", base_frame_, base_frame_);
+  pnh.param("entity_standoff", entity_standoff_, entity_standoff_);
+  pnh.param("station_standoff", station_standoff_, station_standoff_);
+  pnh.param("footprint_radius", footprint_radius_, footprint_radius_);
+  pnh.param("grasp_distance", grasp_distance_, grasp_distance_);
+  pnh.param("approach_gain", approach_gain_, approach_gain_);
+  pnh.param("approach_speed", approach_speed_, approach_speed_);
+  pnh.param("approach_timeout", approach_timeout_, approach_timeout_);
+  pnh.param("target_max_age", target_max_age_, target_max_age_);
+  pnh.param("navigation_timeout", navigation_timeout_, navigation_timeout_);
+  std::string target_topic = "perception/target";
+  pnh.param("target_topic", target_topic, target_topic);
+  map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+      "map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+        auto grid = std::make_unique<OccupancyGrid>();
+        grid->resolution = msg->info.resolution;
+        grid->origin_x = msg->info.origin.position.x;
+        grid->origin_y = msg->info.origin.position.y;
+        grid->width = static_cast<int>(msg->info.width);
+        grid->height = static_cast<int>(msg->info.height);
+        grid->data.assign(msg->data.begin(), msg->data.end());
+        std::lock_guard<std::mutex> lock(mutex_);
+        map_ = std::move(grid);
+      });
+  target_sub_ = nh_.subscribe<geometry_msgs::PointStamped>(
+      target_topic, 10, [this](const geometry_msgs::PointStamped::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        target_ = *msg;
+      });
+  cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+}
+
+bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {
+  try {
+    const auto t =
+        tf_buffer_.lookupTransform(map_frame_, base_frame_, ros::Time(0), ros::Duration(0.5));
+    position = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y, 0.0);
+    yaw = tf2::getYaw(t.transform.rotation);
+    return true;
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "executor", "no robot pose: " << e.what());
+    return false;
+  }
+}
+
+std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request,
+                                                       std::string& why) {
+  if (request.pose) return *request.pose;
+  Eigen::Vector3d robot;
+  double yaw = 0.0;
+  if (!robotPose(robot, yaw)) {
+    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ")";
+    return std::nullopt;
+  }
+  const bool to_entity = request.entity != 0 && request.station.empty();
+  const Eigen::Vector3d target = to_entity ? request.entity_position : request.station_position;
+  const double standoff = to_entity ? entity_standoff_ : station_standoff_;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!map_) return standoffPose(robot, target, standoff);  // no map yet: trust the planner's pose
+  const auto goal = freeStandoff(*map_, robot, target, standoff, footprint_radius_);
+  if (!goal) why = "every standoff pose around the target collides with the map";
+  return goal;
+}
+
+SkillResult RosBackendBase::centreOnTarget(const SkillRequest&, const Preempted& preempted) {
+  const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
+  ros::Rate rate(20.0);
+  geometry_msgs::Twist stop;
+  while (ros::ok() && !preempted() && ros::Time::now() < deadline) {
+    geometry_msgs::PointStamped target;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      target = target_;
+    }
+    if (target.header.stamp.isZero() ||
+        (ros::Time::now() - target.header.stamp).toSec() > target_max_age_) {
+      cmd_vel_pub_.publish(stop);  // lost sight: wait in place
+    } else {
+      const ApproachCommand c =
+          approachCommand(Eigen::Vector2d(target.point.x, target.point.y), grasp_distance_,
+                          approach_gain_, approach_speed_, 0.02);
+      if (c.done) {
+        cmd_vel_pub_.publish(stop);
+        return {true, true, "target centred " + std::to_string(grasp_distance_) + " m ahead"};
+      }
+      geometry_msgs::Twist cmd;
+      cmd.linear.x = c.vx;
+      cmd.linear.y = c.vy;  // omnidirectional base: yaw stays fixed
+      cmd_vel_pub_.publish(cmd);
+    }
+    rate.sleep();
+  }
+  cmd_vel_pub_.publish(stop);
+  return {false, false, preempted() ? "preempted" : "target not centred in time"};
+}
+
+// ---------------------------------------------------------------------------------------
+SimBackend::SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh) : RosBackendBase(nh, pnh) {
+  goal_pub_ = nh_.advertise<geometry_msgs::Pose2D>("sim_world/goal", 1);
+  stop_pub_ = nh_.advertise<std_msgs::Empty>("sim_world/stop", 1);
+  grasp_client_ = nh_.serviceClient<std_srvs::Trigger>("sim_world/grasp");
+  release_client_ = nh_.serviceClient<std_srvs::Trigger>("sim_world/release");
+  place_client_ = nh_.serviceClient<std_srvs::Trigger>("sim_world/place");
+}
+
+SkillResult SimBackend::driveTo(const planner::Pose2D& goal, const Preempted& preempted) {
+  geometry_msgs::Pose2D msg;
+  msg.x = goal.x;
+  msg.y = goal.y;
+  msg.theta = goal.yaw;
+  const ros::Time deadline = ros::Time::now() + ros::Duration(navigation_timeout_);
+  ros::Rate rate(20.0);
+  while (ros::ok() && !preempted() && ros::Time::now() < deadline) {
+    goal_pub_.publish(msg);
+    Eigen::Vector3d p;
+    double yaw = 0.0;
+    if (robotPose(p, yaw) && std::hypot(p.x() - goal.x, p.y() - goal.y) < 0.05 &&
+        std::abs(std::remainder(yaw - goal.yaw, 2 * M_PI)) < 0.08) {
+      return {true, true, "reached the goal"};
+    }
+    rate.sleep();
+  }
+  stop_pub_.publish(std_msgs::Empty());
+  return {false, false, preempted() ? "preempted" : "navigation timed out"};
+}
+
+SkillResult SimBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
+  std::string why;
+  const auto goal = goalFor(request, why);
+  if (!goal) return {false, false, why};
+  return driveTo(*goal, preempted);
+}
+
+SkillResult SimBackend::approach(const SkillRequest& request, const Preempted& preempted) {
+  stop_pub_.publish(std_msgs::Empty());  // hand the base over to cmd_vel
+  return centreOnTarget(request, preempted);
+}
+
+SkillResult SimBackend::grasp(const SkillRequest& request, const Preempted&) {
+  std_srvs::Trigger srv;
+  if (!grasp_client_.call(srv)) return {false, false, "sim_world/grasp unavailable"};
+  if (!srv.response.success) return {false, true, srv.response.message};
+  if (srv.response.message != request.entity_class) {
+    release_client_.call(srv);
+    return {false, true,
+            "grasped a " + srv.response.message + ", expected " + request.entity_class};
+  }
+  return {true, true, "gripper closed on a " + request.entity_class};
+}
+
+SkillResult SimBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
+  const SkillResult reached = navigate(request, preempted);
+  if (!reached.success) return reached;
+  std_srvs::Trigger srv;
+  if (!place_client_.call(srv)) return {false, false, "sim_world/place unavailable"};
+  return {static_cast<bool>(srv.response.success), true, srv.response.message};
+}
+
+SkillResult SimBackend::verify(const SkillRequest& request, const Preempted&) {
+  Eigen::Vector3d p;
+  double yaw = 0.0;
+  if (!robotPose(p, yaw)) return {false, false, "no robot pose"};
+  const Eigen::Vector3d target =
+      request.entity != 0 ? request.entity_position : request.station_position;
+  const bool near = (target - p).head<2>().norm() < 1.0;
+  return {near, true, near ? "target in view" : "target not in view"};
+}
+
+// ---------------------------------------------------------------------------------------
+JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+    : RosBackendBase(nh, pnh) {
+  std::string move_base = "move_base", arm_topic = "arm_controller/command",
+              gripper_topic = "gripper_controller/command";
+  pnh.param("move_base_action", move_base, move_base);
+  pnh.param("arm_command_topic", arm_topic, arm_topic);
+  pnh.param("gripper_command_topic", gripper_topic, gripper_topic);
+  pnh.param("arm_joints", arm_joints_, arm_joints_);
+  pnh.param("gripper_joint", gripper_joint_, gripper_joint_);
+  pnh.param("gripper_open", gripper_open_, gripper_open_);
+  pnh.param("gripper_closed", gripper_closed_, gripper_closed_);
+  pnh.param("capture_min", capture_min_, capture_min_);
+  pnh.param("capture_max", capture_max_, capture_max_);
+  pnh.param("arm_move_time", arm_move_time_, arm_move_time_);
+  XmlRpc::XmlRpcValue poses;
+  if (pnh.getParam("arm_poses", poses) && poses.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
+    for (auto& [name, values] : poses) {
+      std::vector<double> joints;
+      for (int i = 0; i < values.size(); ++i) joints.push_back(static_cast<double>(values[i]));
+      arm_poses_[name] = joints;
+    }
+  }
+  move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
+      nh_, move_base, true);
+  arm_pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>(arm_topic, 1);
+  gripper_pub_ = nh_.advertise<std_msgs::Float64>(gripper_topic, 1);
+  joint_sub_ = nh_.subscribe<sensor_msgs::JointState>(
+      "joint_states", 10, [this](const sensor_msgs::JointState::ConstPtr& msg) {
+        for (std::size_t i = 0; i < msg->name.size() && i < msg->position.size(); ++i) {
+          if (msg->name[i] != gripper_joint_) continue;
+          std::lock_guard<std::mutex> lock(mutex_);
+          gripper_position_ = msg->position[i];
+        }
+      });
+}
+
+SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempted& preempted) {
+  if (!move_base_->waitForServer(ros::Duration(2.0)))
+    return {false, false, "move_base is not running"};
+  move_base_msgs::MoveBaseGoal msg;
+  msg.target_pose.header.frame_id = map_frame_;
+  msg.target_pose.header.stamp = ros::Time::now();
+  msg.target_pose.pose.position.x = goal.x;
+  msg.target_pose.pose.position.y = goal.y;
+  msg.target_pose.pose.orientation.z = std::sin(goal.yaw / 2);
+  msg.target_pose.pose.orientation.w = std::cos(goal.yaw / 2);
+  move_base_->sendGoal(msg);
+  const ros::Time deadline = ros::Time::now() + ros::Duration(navigation_timeout_);
+  while (ros::ok() && !move_base_->waitForResult(ros::Duration(0.1))) {
+    if (preempted() || ros::Time::now() > deadline) {
+      move_base_->cancelGoal();
+      return {false, false, preempted() ? "preempted" : "move_base timed out"};
+    }
+  }
+  const auto state = move_base_->getState();
+  if (state == actionlib::SimpleClientGoalState::SUCCEEDED)
+    return {true, true, "move_base reached the goal"};
+  return {false, true, "move_base: " + state.toString() + " " + state.getText()};
+}
+
+SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
+  std::string why;
+  const auto goal = goalFor(request, why);
+  if (!goal) return {false, false, why};
+  return moveBase(*goal, preempted);
+}
+
+SkillResult JetroverBackend::approach(const SkillRequest& request, const Preempted& preempted) {
+  return centreOnTarget(request, preempted);
+}
+
+bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted) {
+  const auto joints = arm_poses_.find(pose);
+  if (joints == arm_poses_.end() || joints->second.size() != arm_joints_.size()) {
+    ROS_ERROR_STREAM_NAMED("executor",
+                           "arm pose `" << pose << "` is missing or has the wrong size");
+    return false;
+  }
+  trajectory_msgs::JointTrajectory trajectory;
+  trajectory.joint_names = arm_joints_;
+  trajectory_msgs::JointTrajectoryPoint point;
+  point.positions = joints->second;
+  point.time_from_start = ros::Duration(arm_move_time_);
+  trajectory.points.push_back(point);
+  arm_pub_.publish(trajectory);
+  const ros::Time done = ros::Time::now() + ros::Duration(arm_move_time_ + 0.2);
+  while (ros::ok() && ros::Time::now() < done) {
+    if (preempted()) return false;
+    ros::Duration(0.05).sleep();
+  }
+  return true;
+}
+
+double JetroverBackend::gripperPosition() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return gripper_position_;
+}
+
+bool JetroverBackend::gripper(bool close, const Preempted& preempted) {
+  std_msgs::Float64 command;
+  command.data = close ? gripper_closed_ : gripper_open_;
+  gripper_pub_.publish(command);
+  const ros::Time done = ros::Time::now() + ros::Duration(1.0);
+  while (ros::ok() && ros::Time::now() < done) {
+    if (preempted()) return false;
+    ros::Duration(0.05).sleep();
+  }
+  return true;
+}
+
+SkillResult JetroverBackend::grasp(const SkillRequest&, const Preempted& preempted) {
+  // The approach skill leaves the can at a fixed spot ahead, so fixed joint poses reach it.
+  if (!gripper(false, preempted) || !armTo("pre_grasp", preempted) || !armTo("grasp", preempted) ||
+      !gripper(true, preempted) || !armTo("carry", preempted)) {
+    return {false, false, preempted() ? "preempted" : "arm pose missing"};
+  }
+  const double servo = gripperPosition();
+  const bool captured = servo > capture_min_ && servo < capture_max_;
+  return {captured, true,
+          captured ? "gripper servo stopped on the can" : "gripper closed on nothing"};
+}
+
+SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
+  const SkillResult reached = navigate(request, preempted);
+  if (!reached.success) return reached;
+  if (!armTo("place", preempted) || !gripper(false, preempted) || !armTo("carry", preempted)) {
+    return {false, false, preempted() ? "preempted" : "arm pose missing"};
+  }
+  const bool released = std::abs(gripperPosition() - gripper_open_) < 0.2;
+  return {released, true, released ? "gripper opened over the bin" : "gripper did not open"};
+}
+
+SkillResult JetroverBackend::verify(const SkillRequest& request, const Preempted& preempted) {
+  const SkillResult seen = centreOnTarget(request, preempted);
+  return {seen.success, true, seen.success ? "target seen by the RGB-D camera" : seen.reason};
+}
+
+}  // namespace adm::manipulation

@@ -1,0 +1,104 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <actionlib/client/simple_action_client.h>
+#include <geometry_msgs/PointStamped.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "adm/manipulation/executor.hpp"
+
+namespace adm::manipulation {
+
+/// What both ROS backends share: the robot pose from tf, the map for standoff checks, and
+/// RGB-D centering on the perception target topic through cmd_vel.
+class RosBackendBase : public SkillBackend {
+ public:
+  RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+
+ protected:
+  bool robotPose(Eigen::Vector3d& position, double& yaw);
+  /// A collision-free standoff goal for the request's target (entity, station or pose).
+  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why);
+  /// Centre the target `grasp_distance_` ahead with yaw held (approach skill).
+  SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
+
+  ros::NodeHandle nh_;
+  std::string map_frame_ = "map";
+  std::string base_frame_ = "base_link";
+  double entity_standoff_ = 0.45;
+  double station_standoff_ = 0.35;
+  double footprint_radius_ = 0.2;
+  double grasp_distance_ = 0.35;
+  double approach_gain_ = 1.5;
+  double approach_speed_ = 0.25;
+  double approach_timeout_ = 15.0;
+  double target_max_age_ = 0.5;
+  double navigation_timeout_ = 60.0;
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::mutex mutex_;  // guards the latest map and target
+  std::unique_ptr<OccupancyGrid> map_;
+  geometry_msgs::PointStamped target_;
+  ros::Subscriber map_sub_;
+  ros::Subscriber target_sub_;
+  ros::Publisher cmd_vel_pub_;
+};
+
+/// Executes against sim_world: goals on sim_world/goal, grasp and place through its services.
+class SimBackend : public RosBackendBase {
+ public:
+  SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  SkillResult navigate(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult approach(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult deliver(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult verify(const SkillRequest& request, const Preempted& preempted) override;
+
+ private:
+  SkillResult driveTo(const planner::Pose2D& goal, const Preempted& preempted);
+  ros::Publisher goal_pub_;
+  ros::Publisher stop_pub_;
+  ros::ServiceClient grasp_client_, release_client_, place_client_;
+};
+
+/// The JetRover: move_base (TEB) for navigation, RGB-D centering for approach, and the
+/// arm's joint-trajectory controller and gripper servo for grasp and place.
+class JetroverBackend : public RosBackendBase {
+ public:
+  JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  SkillResult navigate(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult approach(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult deliver(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult verify(const SkillRequest& request, const Preempted& preempted) override;
+
+ private:
+  SkillResult moveBase(const planner::Pose2D& goal, const Preempted& preempted);
+  /// Send one named arm pose from ~arm_poses and wait for it.
+  bool armTo(const std::string& pose, const Preempted& preempted);
+  bool gripper(bool close, const Preempted& preempted);
+  double gripperPosition();
+
+  std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
+  ros::Publisher arm_pub_;
+  ros::Publisher gripper_pub_;
+  ros::Subscriber joint_sub_;
+  std::vector<std::string> arm_joints_;
+  std::map<std::string, std::vector<double>> arm_poses_;
+  std::string gripper_joint_ = "r_joint";
+  double gripper_open_ = 0.0, gripper_closed_ = 1.5;
+  double capture_min_ = 0.3, capture_max_ = 1.3;  ///< servo range that means "closed on a can"
+  double arm_move_time_ = 1.5;
+  double gripper_position_ = 0.0;
+};
+
+}  // namespace adm::manipulation

@@ -1,0 +1,133 @@
+// skill_executor: the ExecuteSkill action server. It resolves each step against the latest
+// memory, runs it on the configured backend (sim or jetrover), writes the outcome to memory
+// (verified or not, with a reason) and only then finishes the goal.
+#include <actionlib/server/simple_action_server.h>
+#include <adm/ApplyOutcome.h>
+#include <adm/ExecuteSkillAction.h>
+#include <adm/GetSnapshot.h>
+#include <ros/ros.h>
+
+#include <memory>
+
+#include "adm/memory/static_memory.hpp"
+#include "backends.hpp"
+
+namespace adm::manipulation {
+namespace {
+
+planner::MemoryRecord fromMessage(const adm::EntityRecord& msg) {
+  planner::MemoryRecord r;
+  r.id = msg.id;
+  r.class_name = msg.class_name;
+  r.position = Eigen::Vector3d(msg.pose.position.x, msg.pose.position.y, msg.pose.position.z);
+  r.status = msg.status == adm::EntityRecord::GRASPED ? memory::Status::kGrasped
+                                                      : memory::Status::kObserved;
+  return r;
+}
+
+}  // namespace
+
+class SkillExecutorNode {
+ public:
+  SkillExecutorNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(nh),
+        server_(
+            nh_, "execute_skill", [this](const auto& goal) { execute(goal); }, false) {
+    std::string backend = "sim", static_path;
+    pnh.param("backend", backend, backend);
+    if (!pnh.getParam("static_memory", static_path)) {
+      throw memory::MemoryError(
+          "skill_executor: parameter `static_memory` (a YAML path) is missing");
+    }
+    statics_ = memory::loadStaticMemory(static_path);
+    if (backend == "sim") {
+      backend_ = std::make_unique<SimBackend>(nh_, pnh);
+    } else if (backend == "jetrover") {
+      backend_ = std::make_unique<JetroverBackend>(nh_, pnh);
+    } else {
+      throw memory::MemoryError("skill_executor: backend must be sim or jetrover, not " + backend);
+    }
+    snapshot_ = nh_.serviceClient<adm::GetSnapshot>("memory_server/snapshot");
+    apply_ = nh_.serviceClient<adm::ApplyOutcome>("memory_server/apply_outcome");
+    server_.start();
+    ROS_INFO_STREAM_NAMED("executor", "skill_executor ready with the " << backend << " backend");
+  }
+
+ private:
+  void execute(const adm::ExecuteSkillGoalConstPtr& goal) {
+    const adm::PlanStep& msg = goal->step;
+    planner::Step step{msg.skill, msg.entity_id, msg.station_id, std::nullopt};
+    if (msg.has_pose) step.pose = planner::Pose2D{msg.pose.x, msg.pose.y, msg.pose.theta};
+
+    std::vector<planner::MemoryRecord> records;
+    EntityId held = 0;
+    adm::GetSnapshot snapshot;
+    if (snapshot_.call(snapshot)) {
+      for (const auto& r : snapshot.response.snapshot.records) {
+        records.push_back(fromMessage(r));
+        if (r.status == adm::EntityRecord::GRASPED) held = r.id;
+      }
+    }
+    SkillResult result;
+    const Resolution resolution = resolveStep(step, records, statics_);
+    if (!resolution.request) {
+      result = {false, false, "refused: " + resolution.error};
+    } else {
+      adm::ExecuteSkillFeedback feedback;
+      feedback.phase = "running";
+      server_.publishFeedback(feedback);
+      result = executeSkill(*resolution.request, *backend_,
+                            [this] { return server_.isPreemptRequested() || !ros::ok(); });
+    }
+    adm::SkillOutcome outcome;
+    outcome.skill = step.skill;
+    outcome.entity_id = step.skill == "deliver" && step.entity == 0 ? held : step.entity;
+    outcome.station_id = step.station;
+    outcome.success = result.success;
+    outcome.verified = result.verified;
+    outcome.reason = result.reason;
+    outcome.stamp = ros::Time::now();
+    // Memory first: the planner reads it back as soon as the goal finishes.
+    adm::ApplyOutcome apply;
+    apply.request.outcome = outcome;
+    if (!apply_.call(apply)) {
+      ROS_ERROR_STREAM_NAMED("executor", "memory_server/apply_outcome unavailable: outcome of "
+                                             << step.skill << " not written");
+    } else if (!apply.response.accepted) {
+      ROS_WARN_STREAM_NAMED("executor", "memory refused the outcome of " << step.skill << ": "
+                                                                         << apply.response.reason);
+    }
+    adm::ExecuteSkillResult action_result;
+    action_result.outcome = outcome;
+    ROS_INFO_STREAM_NAMED(
+        "executor", step.skill << (result.success ? " succeeded: " : " failed: ") << result.reason);
+    if (result.reason == "preempted") {
+      server_.setPreempted(action_result, result.reason);
+    } else {
+      server_.setSucceeded(action_result, result.reason);
+    }
+  }
+
+  ros::NodeHandle nh_;
+  actionlib::SimpleActionServer<adm::ExecuteSkillAction> server_;
+  memory::StaticMemory statics_;
+  std::unique_ptr<SkillBackend> backend_;
+  ros::ServiceClient snapshot_;
+  ros::ServiceClient apply_;
+};
+
+}  // namespace adm::manipulation
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "skill_executor");
+  try {
+    adm::manipulation::SkillExecutorNode node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::AsyncSpinner spinner(2);  // the action callback blocks; subscriptions keep flowing
+    spinner.start();
+    ros::waitForShutdown();
+  } catch (const adm::memory::MemoryError& e) {
+    ROS_FATAL_STREAM_NAMED("executor", e.what());
+    return 1;
+  }
+  return 0;
+}

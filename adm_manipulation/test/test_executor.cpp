@@ -1,0 +1,124 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adm/manipulation/executor.hpp"
+
+namespace adm::manipulation {
+namespace {
+
+memory::StaticMemory statics() {
+  return memory::StaticMemory({"red_can"},
+                              {{"bin_red", Eigen::Vector3d(3, 1, 0), 0.5, {"red_can"}}});
+}
+
+planner::MemoryRecord record() {
+  planner::MemoryRecord r;
+  r.id = 4;
+  r.class_name = "red_can";
+  r.position = Eigen::Vector3d(1, 2, 0);
+  return r;
+}
+
+TEST(ResolveStep, FillsTargetsFromMemoryAndStaticMemory) {
+  const Resolution r = resolveStep({"navigate", 4, "", std::nullopt}, {record()}, statics());
+  ASSERT_TRUE(r.request) << r.error;
+  EXPECT_EQ(r.request->entity_position, Eigen::Vector3d(1, 2, 0));
+  const Resolution d = resolveStep({"deliver", 0, "bin_red", std::nullopt}, {record()}, statics());
+  ASSERT_TRUE(d.request);
+  EXPECT_DOUBLE_EQ(d.request->station_yaw, 0.5);
+}
+
+TEST(ResolveStep, RefusesWhatCannotRun) {
+  EXPECT_EQ(resolveStep({"dance", 4, "", std::nullopt}, {record()}, statics()).error,
+            "unknown skill 'dance'");
+  EXPECT_EQ(resolveStep({"grasp", 9, "", std::nullopt}, {record()}, statics()).error,
+            "entity 9 is not in memory");
+  EXPECT_EQ(resolveStep({"deliver", 0, "bin_x", std::nullopt}, {}, statics()).error,
+            "station 'bin_x' does not exist");
+  EXPECT_EQ(resolveStep({"grasp", 0, "", std::nullopt}, {}, statics()).error,
+            "grasp needs an entity");
+  EXPECT_EQ(resolveStep({"navigate", 0, "", std::nullopt}, {}, statics()).error,
+            "navigate needs a target");
+}
+
+TEST(StandoffPose, StopsShortOnTheLineFacingTheTarget) {
+  // robot (0,0), target (3,4): 5 m away; 0.5 m short is (3,4) - (0.6,0.8) * 0.5 = (2.7, 3.6)
+  const planner::Pose2D p = standoffPose(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 4, 0), 0.5);
+  EXPECT_NEAR(p.x, 2.7, 1e-12);
+  EXPECT_NEAR(p.y, 3.6, 1e-12);
+  EXPECT_NEAR(p.yaw, std::atan2(4.0, 3.0), 1e-12);
+  const planner::Pose2D here =
+      standoffPose(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0, 0), 0.5);
+  EXPECT_DOUBLE_EQ(here.x, 0.0);
+}
+
+TEST(ApproachCommand, CentresTheTargetAtTheGraspDistanceWithYawHeld) {
+  // target 0.55 ahead and 0.1 left: error (0.2, 0.1), gain 1 -> (0.2, 0.1), under the limit
+  ApproachCommand c = approachCommand(Eigen::Vector2d(0.55, 0.1), 0.35, 1.0, 0.3, 0.02);
+  EXPECT_NEAR(c.vx, 0.2, 1e-12);
+  EXPECT_NEAR(c.vy, 0.1, 1e-12);
+  EXPECT_FALSE(c.done);
+  c = approachCommand(Eigen::Vector2d(1.35, 0.0), 0.35, 1.0, 0.3, 0.02);  // clipped to 0.3
+  EXPECT_NEAR(c.vx, 0.3, 1e-12);
+  EXPECT_TRUE(approachCommand(Eigen::Vector2d(0.36, -0.01), 0.35, 1.0, 0.3, 0.02).done);
+}
+
+OccupancyGrid grid() {
+  OccupancyGrid g;
+  g.resolution = 0.1;
+  g.width = g.height = 40;  // 4 m x 4 m from (0, 0)
+  g.data.assign(1600, 0);
+  g.data[static_cast<std::size_t>(20 * 40 + 25)] = 100;  // occupied cell around (2.55, 2.05)
+  return g;
+}
+
+TEST(DiscCollides, SeesObstaclesUnknownCellsAndTheMapEdge) {
+  OccupancyGrid g = grid();
+  EXPECT_TRUE(discCollides(g, 2.55, 2.05, 0.1));
+  EXPECT_FALSE(discCollides(g, 1.0, 1.0, 0.2));
+  EXPECT_TRUE(discCollides(g, 0.05, 1.0, 0.2));  // leaves the map
+  g.data[static_cast<std::size_t>(10 * 40 + 10)] = -1;
+  EXPECT_TRUE(discCollides(g, 1.05, 1.05, 0.1));  // unknown
+}
+
+TEST(FreeStandoff, RotatesAroundTheTargetWhenTheDirectPoseIsBlocked) {
+  const OccupancyGrid g = grid();
+  // Target (3.05, 2.05); robot straight to its -x side: direct standoff (2.55, 2.05) is blocked.
+  const auto p =
+      freeStandoff(g, Eigen::Vector3d(1.0, 2.05, 0), Eigen::Vector3d(3.05, 2.05, 0), 0.5, 0.15);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(std::hypot(p->x - 3.05, p->y - 2.05), 0.5, 1e-9);
+  EXPECT_FALSE(discCollides(g, p->x, p->y, 0.15));
+  EXPECT_GT(std::hypot(p->x - 2.55, p->y - 2.05), 0.2);  // not the blocked direct pose
+}
+
+class Recorder : public SkillBackend {
+ public:
+  SkillResult navigate(const SkillRequest&, const Preempted&) override { return hit("navigate"); }
+  SkillResult approach(const SkillRequest&, const Preempted&) override { return hit("approach"); }
+  SkillResult grasp(const SkillRequest&, const Preempted&) override { return hit("grasp"); }
+  SkillResult deliver(const SkillRequest&, const Preempted&) override { return hit("deliver"); }
+  SkillResult verify(const SkillRequest&, const Preempted&) override { return hit("verify"); }
+  std::string last;
+
+ private:
+  SkillResult hit(const std::string& name) {
+    last = name;
+    return {true, true, "ok"};
+  }
+};
+
+TEST(ExecuteSkill, DispatchesByNameAndReportsPreemption) {
+  Recorder backend;
+  SkillRequest request;
+  request.skill = "grasp";
+  EXPECT_TRUE(executeSkill(request, backend, [] { return false; }).success);
+  EXPECT_EQ(backend.last, "grasp");
+  const SkillResult preempted = executeSkill(request, backend, [] { return true; });
+  EXPECT_FALSE(preempted.success);
+  EXPECT_EQ(preempted.reason, "preempted");
+}
+
+}  // namespace
+}  // namespace adm::manipulation

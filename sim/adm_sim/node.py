@@ -1,0 +1,218 @@
+"""sim_world: the simulated JetRover world on ROS. It publishes TF map -> odom -> base_link,
+aerial and onboard observations (with noise, latency, false reports, relocations and
+verified absences), the approach target in the base frame and an occupancy map, and it
+carries out what the executor's sim backend commands."""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import threading
+from typing import List
+
+import rospy
+import tf2_ros
+import yaml
+from adm.msg import EntityRecord, MemorySnapshot, Observation, ObservationArray
+from geometry_msgs.msg import PointStamped, Pose2D, TransformStamped, Twist
+from nav_msgs.msg import OccupancyGrid
+from std_msgs.msg import Empty
+from std_srvs.srv import Trigger, TriggerResponse
+
+from adm_sim.world import Container, Station, World, WorldConfig
+
+
+def load_world(mission_path: str, static_path: str, seed: int, speed: float) -> World:
+    with open(mission_path, encoding="utf-8") as f:
+        mission = yaml.safe_load(f)
+    with open(static_path, encoding="utf-8") as f:
+        statics = yaml.safe_load(f)
+    containers = [Container(c["name"], c["class"], float(c["position"][0]), float(c["position"][1]),
+                            float(c.get("reveal_at", 0.0))) for c in mission["containers"]]
+    stations = [Station(s["id"], float(s["position"][0]), float(s["position"][1]), list(s["accepts"]))
+                for s in statics["stations"]]
+    sensors = mission.get("sensors", {})
+    config = WorldConfig(robot_speed=speed if speed > 0 else float(mission.get("robot_speed", 1.0)),
+                         relocations=[(float(r["at"]), r["name"], float(r["to"][0]), float(r["to"][1]))
+                                      for r in mission.get("relocations", [])])
+    for key, value in sensors.items():
+        if not hasattr(config, key):
+            raise ValueError(f"unknown sensors key {key!r} in {mission_path}")
+        setattr(config, key, tuple(value) if isinstance(value, list) else value)
+    obstacles = [(float(o[0]), float(o[1]), float(o[2])) for o in mission.get("obstacles", [])]
+    world = World(containers, stations, obstacles, config, seed)
+    start = mission.get("robot_start", [0.0, 0.0, 0.0])
+    world.x, world.y, world.yaw = (float(v) for v in start)
+    return world
+
+
+class SimWorldNode:
+    def __init__(self, world: World, rate: float) -> None:
+        self.world = world
+        self.lock = threading.Lock()
+        self.rate = rate
+        self.records: List[EntityRecord] = []
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
+        self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=10)
+        self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
+        self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        rospy.Subscriber("sim_world/goal", Pose2D, self.on_goal)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
+        rospy.Subscriber("sim_world/stop", Empty, self.on_stop)
+        rospy.Subscriber("memory/records", MemorySnapshot, self.on_records)
+        rospy.Service("sim_world/grasp", Trigger, self.on_grasp)
+        rospy.Service("sim_world/release", Trigger, self.on_release)
+        rospy.Service("sim_world/place", Trigger, self.on_place)
+        self.publish_map()
+        self.last_onboard = rospy.Time(0)
+
+    # --- commands -----------------------------------------------------------------------
+    def on_goal(self, msg: Pose2D) -> None:
+        with self.lock:
+            self.world.goal = (msg.x, msg.y, msg.theta)
+
+    def on_cmd_vel(self, msg: Twist) -> None:
+        with self.lock:
+            self.world.goal = None
+            self.world.velocity = (msg.linear.x, msg.linear.y)
+
+    def on_stop(self, _msg: Empty) -> None:
+        with self.lock:
+            self.world.goal = None
+            self.world.velocity = (0.0, 0.0)
+
+    def on_records(self, msg: MemorySnapshot) -> None:
+        with self.lock:
+            self.records = list(msg.records)
+
+    def on_grasp(self, _req) -> TriggerResponse:
+        with self.lock:
+            ok, message = self.world.grasp()
+        return TriggerResponse(success=ok, message=message)
+
+    def on_release(self, _req) -> TriggerResponse:
+        with self.lock:
+            self.world.release()
+        return TriggerResponse(success=True, message="released")
+
+    def on_place(self, _req) -> TriggerResponse:
+        with self.lock:
+            ok, message = self.world.place()
+        return TriggerResponse(success=ok, message=message)
+
+    # --- outputs ------------------------------------------------------------------------
+    def publish_map(self) -> None:
+        grid = OccupancyGrid()
+        grid.header.frame_id = "map"
+        grid.header.stamp = rospy.Time.now()
+        grid.info.resolution = 0.05
+        grid.info.width, grid.info.height = 140, 120
+        grid.info.origin.position.x, grid.info.origin.position.y = -1.5, -3.0
+        grid.info.origin.orientation.w = 1.0
+        data = []
+        for j in range(grid.info.height):
+            for i in range(grid.info.width):
+                x = grid.info.origin.position.x + (i + 0.5) * grid.info.resolution
+                y = grid.info.origin.position.y + (j + 0.5) * grid.info.resolution
+                occupied = any(math.hypot(x - ox, y - oy) <= r for ox, oy, r in self.world.obstacles)
+                data.append(100 if occupied else 0)
+        grid.data = data
+        self.map_pub.publish(grid)
+
+    def observation(self, cls: str, x: float, y: float, confidence: float, source: str,
+                    frame: str, stamp: rospy.Time, absent: bool = False) -> Observation:
+        obs = Observation()
+        obs.class_name = cls
+        obs.pose.header.frame_id = frame
+        obs.pose.header.stamp = stamp
+        obs.pose.pose.position.x = x
+        obs.pose.pose.position.y = y
+        obs.pose.pose.orientation.w = 1.0
+        obs.confidence = confidence
+        obs.source = source
+        obs.sensor_id = "tello_sim" if source == "aerial" else "d435i_sim"
+        obs.absent = absent
+        return obs
+
+    def publish_tf(self, now: rospy.Time) -> None:
+        w = self.world
+        odom = TransformStamped()
+        odom.header.stamp = now
+        odom.header.frame_id = "map"
+        odom.child_frame_id = "odom"
+        odom.transform.rotation.w = 1.0
+        base = TransformStamped()
+        base.header.stamp = now
+        base.header.frame_id = "odom"
+        base.child_frame_id = "base_link"
+        base.transform.translation.x, base.transform.translation.y = w.x, w.y
+        base.transform.rotation.z, base.transform.rotation.w = math.sin(w.yaw / 2), math.cos(w.yaw / 2)
+        self.tf.sendTransform([odom, base])
+
+    def tick(self, now: rospy.Time) -> None:
+        with self.lock:
+            w = self.world
+            w.step(1.0 / self.rate)
+            self.publish_tf(now)
+            reports = w.aerial_reports()
+            if reports:
+                msg = ObservationArray()
+                msg.header.stamp = now
+                # Each report carries the time the drone saw it: memory discounts the delay.
+                msg.observations = [self.observation(d.cls, d.x, d.y, d.confidence, "aerial", "map",
+                                                     now - rospy.Duration(w.time - d.made))
+                                    for d in reports]
+                self.aerial.publish(msg)
+            if (now - self.last_onboard).to_sec() < 0.2:
+                return
+            self.last_onboard = now
+            seen = w.onboard_detections()
+            observations = []
+            for c in seen:
+                bx, by = w.to_base(c.x + w.rng.gauss(0, 0.01), c.y + w.rng.gauss(0, 0.01))
+                observations.append(self.observation(c.cls, bx, by, 0.9, "onboard", "base_link", now))
+            # Verified absence: a memory candidate in view with no container of its class there.
+            for r in self.records:
+                if r.status in (EntityRecord.GRASPED, EntityRecord.DELIVERED) or r.num_candidates == 0:
+                    continue
+                px, py = r.pose.position.x, r.pose.position.y
+                if not w.in_camera(px, py) or math.hypot(px - w.x, py - w.y) > w.config.camera_range - 0.2:
+                    continue
+                if any(c.cls == r.class_name and math.hypot(c.x - px, c.y - py) < 0.3 for c in seen):
+                    continue
+                bx, by = w.to_base(px, py)
+                observations.append(self.observation(r.class_name, bx, by, 0.9, "onboard", "base_link",
+                                                     now, absent=True))
+            if observations:
+                msg = ObservationArray()
+                msg.header.stamp = now
+                msg.observations = observations
+                self.onboard.publish(msg)
+            if seen:
+                nearest = min(seen, key=lambda c: math.hypot(c.x - w.x, c.y - w.y))
+                target = PointStamped()
+                target.header.stamp = now
+                target.header.frame_id = "base_link"
+                target.point.x, target.point.y = w.to_base(nearest.x, nearest.y)
+                self.target.publish(target)
+
+    def spin(self) -> None:
+        rate = rospy.Rate(self.rate)
+        while not rospy.is_shutdown():
+            self.tick(rospy.Time.now())
+            try:
+                rate.sleep()
+            except rospy.ROSInterruptException:
+                break
+
+
+def main(argv: List[str] = sys.argv) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.parse_args(rospy.myargv(argv)[1:])
+    rospy.init_node("sim_world")
+    world = load_world(rospy.get_param("~mission"), rospy.get_param("~static_memory"),
+                       int(rospy.get_param("~seed", 1)), float(rospy.get_param("~robot_speed", 0.0)))
+    rospy.loginfo("sim_world: %d containers, %d stations", len(world.containers), len(world.stations))
+    SimWorldNode(world, float(rospy.get_param("~rate", 50.0))).spin()
+    return 0
