@@ -102,7 +102,9 @@ add_subdirectory(sim)
 catkin_install_python(PROGRAMS
   ${PROJECT_NAME}_planner/scripts/fake_llm_server
   ${PROJECT_NAME}_planner/scripts/llm_client
+  scripts/mission_report.py
   scripts/scripted_observations.py
+  sim/scripts/sim_world
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY config launch

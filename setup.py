@@ -3,4 +3,7 @@ from setuptools import setup
 
 from catkin_pkg.python_setup import generate_distutils_setup
 
-setup(**generate_distutils_setup(packages=["adm_llm"], package_dir={"": "adm_planner"}))
+setup(**generate_distutils_setup(
+    packages=["adm_llm", "adm_sim"],
+    package_dir={"adm_llm": "adm_planner/adm_llm", "adm_sim": "sim/adm_sim"},
+))

@@ -3,6 +3,7 @@ Header header
 string state                 # planning, executing, waiting, done
 uint32 delivered
 uint32 total                 # expected containers (0: unknown)
+uint32 skills_executed       # skills dispatched to the executor and finished
 uint32 planner_calls         # planning events (Algorithm 1, line 5)
 uint32 backend_calls         # requests to the configured backend, re-asks included
 uint32 reasks                # re-asks with the validator's reasons

@@ -23,9 +23,12 @@ Dependencies dependencies(const Plan& remaining, const SkillProfile& skills, Ent
   return deps;
 }
 
-bool affects(const std::vector<FieldChange>& changes, const Dependencies& deps) {
+bool affects(const std::vector<FieldChange>& changes, const Dependencies& deps,
+             const ConfidenceOf& confidence, double sigma_min) {
   for (const auto& change : changes) {
-    if (deps.count({change.entity, change.field})) return true;
+    if (!deps.count({change.entity, change.field})) continue;
+    if (change.field == Field::kConfidence && confidence(change.entity) >= sigma_min) continue;
+    return true;
   }
   return false;
 }

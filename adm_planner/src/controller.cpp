@@ -52,7 +52,7 @@ void RecedingHorizon::setPlan(Plan plan) {
   // The plan was made from memory as it was when planning started.
   std::vector<FieldChange> late;
   late.swap(changed_while_planning_);
-  if (affects(late, dependencies(plan_, skills_, held_while_planning_))) {
+  if (affectsPlan(late, view_while_planning_)) {
     requestReplan(ReplanReason::kMemoryChange, "memory changed under the plan while planning");
   }
 }
@@ -75,8 +75,17 @@ void RecedingHorizon::expectStatus(EntityId entity, Status status) {
   expected_[entity].insert(status);
 }
 
-void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes,
-                                const std::map<EntityId, Status>& statuses, EntityId held) {
+bool RecedingHorizon::affectsPlan(const std::vector<FieldChange>& changes,
+                                  const MemoryView& view) const {
+  const auto confidence = [&view](EntityId id) {
+    const auto found = view.confidence.find(id);
+    return found == view.confidence.end() ? 0.0 : found->second;
+  };
+  return affects(changes, dependencies(plan_, skills_, view.held), confidence, view.sigma_min);
+}
+
+void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const MemoryView& view) {
+  const auto& statuses = view.status;
   std::vector<FieldChange> surprising;
   for (const auto& change : changes) {
     if (change.field == Field::kStatus) {
@@ -93,7 +102,7 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes,
   if (planning_) {
     changed_while_planning_.insert(changed_while_planning_.end(), surprising.begin(),
                                    surprising.end());
-    held_while_planning_ = held;
+    view_while_planning_ = view;
     return;
   }
   if (waiting_for_evidence_) {
@@ -102,7 +111,7 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes,
     return;
   }
   if (plan_.empty()) return;
-  if (!affects(surprising, dependencies(plan_, skills_, held))) return;
+  if (!affectsPlan(surprising, view)) return;
   const FieldChange& first = surprising.front();
   requestReplan(ReplanReason::kMemoryChange, "entity " + std::to_string(first.entity) + " " +
                                                  memory::toString(first.field) +

@@ -31,7 +31,13 @@ class AffectsTest : public ::testing::Test {
 
   bool affectsPlan(const memory::Observation& obs) {
     const auto changes = memory_.observe(obs, obs.stamp).changes;
-    return affects(changes, dependencies(plan_, profiles_.at("default"), 0));
+    const auto confidence = [this](EntityId id) { return plannerEstimateOf(id); };
+    return affects(changes, dependencies(plan_, profiles_.at("default"), 0), confidence, 0.1);
+  }
+
+  double plannerEstimateOf(EntityId id) const {
+    const memory::EntityRecord* r = memory_.record(id);
+    return r == nullptr ? 0.0 : memory::plannerEstimate(r->belief, 1.0, 18.0).confidence;
   }
 
   std::map<std::string, SkillProfile> profiles_;
@@ -52,6 +58,12 @@ TEST_F(AffectsTest, AnUnrelatedDetectionDoesNot) {
 
 TEST_F(AffectsTest, APoseChangeInsideTheToleranceDoesNot) {
   EXPECT_FALSE(affectsPlan(onboard("red_can", 1.05, 0.96, 1.0)));
+}
+
+TEST_F(AffectsTest, AVerifiedAbsenceOfTheTargetInvalidatesThePlan) {
+  memory::Observation absent = onboard("red_can", 1.0, 1.0, 1.0);
+  absent.absent = true;
+  EXPECT_TRUE(affectsPlan(absent));  // confidence 0 < sigma_min
 }
 
 TEST_F(AffectsTest, DependenciesFollowTheHeldEntityIntoThePlaceStep) {

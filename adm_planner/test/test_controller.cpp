@@ -9,6 +9,13 @@ namespace {
 using testing::step;
 using Action = Decision::Action;
 
+MemoryView view(std::map<EntityId, Status> statuses, double confidence = 0.9) {
+  MemoryView v;
+  for (const auto& [id, s] : statuses) v.confidence[id] = confidence;
+  v.status = std::move(statuses);
+  return v;
+}
+
 class ControllerTest : public ::testing::Test {
  protected:
   ControllerTest() : profiles_(testing::profiles()), loop_(profiles_.at("default")) {}
@@ -48,7 +55,7 @@ TEST_F(ControllerTest, AFailedSkillReplans) {
 TEST_F(ControllerTest, AChangeUnderTheSkillInFlightPreemptsAndReplans) {
   givePlan();
   loop_.decide();
-  loop_.onChanges({{1, Field::kPose}}, {{1, Status::kAssigned}}, 0);
+  loop_.onChanges({{1, Field::kPose}}, view({{1, Status::kAssigned}}));
   EXPECT_EQ(loop_.decide().action, Action::kPreempt);
   loop_.onOutcome(false, "preempted");
   const Decision d = loop_.decide();
@@ -59,10 +66,18 @@ TEST_F(ControllerTest, AChangeUnderTheSkillInFlightPreemptsAndReplans) {
 TEST_F(ControllerTest, UnrelatedAndExpectedChangesDoNotReplan) {
   givePlan();
   loop_.expectStatus(1, Status::kAssigned);
-  loop_.onChanges({{2, Field::kPose}, {1, Field::kStatus}}, {{1, Status::kAssigned}}, 0);
+  loop_.onChanges({{2, Field::kPose}, {1, Field::kStatus}}, view({{1, Status::kAssigned}}));
   EXPECT_EQ(loop_.decide().action, Action::kDispatch);
   // The same status change to an unexpected value does.
-  loop_.onChanges({{1, Field::kStatus}}, {{1, Status::kDelivered}}, 0);
+  loop_.onChanges({{1, Field::kStatus}}, view({{1, Status::kDelivered}}));
+  EXPECT_EQ(loop_.decide().action, Action::kPreempt);
+}
+
+TEST_F(ControllerTest, AConfidenceChangeMattersOnlyBelowSigmaMin) {
+  givePlan();
+  loop_.onChanges({{1, Field::kConfidence}}, view({{1, Status::kObserved}}, 0.7));
+  EXPECT_EQ(loop_.decide().action, Action::kDispatch);
+  loop_.onChanges({{1, Field::kConfidence}}, view({{1, Status::kObserved}}, 0.05));  // absence
   EXPECT_EQ(loop_.decide().action, Action::kPreempt);
 }
 
@@ -70,7 +85,7 @@ TEST_F(ControllerTest, AnEmptyOrRejectedPlanWaitsForNewEvidence) {
   loop_.decide();
   loop_.planRejected("no retrieved entity");
   EXPECT_EQ(loop_.decide().action, Action::kWait);
-  loop_.onChanges({{9, Field::kClass}}, {}, 0);
+  loop_.onChanges({{9, Field::kClass}}, view({}));
   const Decision d = loop_.decide();
   EXPECT_EQ(d.action, Action::kReplan);
   EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
@@ -78,11 +93,11 @@ TEST_F(ControllerTest, AnEmptyOrRejectedPlanWaitsForNewEvidence) {
 
 TEST_F(ControllerTest, EvidenceThatArrivesWhilePlanningIsNotLost) {
   ASSERT_EQ(loop_.decide().action, Action::kReplan);
-  loop_.onChanges({{3, Field::kClass}}, {}, 0);  // a new entity while the backend thinks
+  loop_.onChanges({{3, Field::kClass}}, view({}));  // a new entity while the backend thinks
   loop_.planRejected("no retrieved entity");
   EXPECT_EQ(loop_.decide().action, Action::kReplan);
   // A change under the new plan that arrived during planning invalidates it at once.
-  loop_.onChanges({{1, Field::kPose}}, {}, 0);
+  loop_.onChanges({{1, Field::kPose}}, view({}));
   loop_.setPlan({step("navigate", 1), step("approach", 1)});
   const Decision d = loop_.decide();
   EXPECT_EQ(d.action, Action::kReplan);

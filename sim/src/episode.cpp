@@ -132,7 +132,14 @@ class AdmMemory : public MethodMemory {
       deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kStatus});
       deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kClass});
     }
-    return planner::affects(changes, deps);
+    const auto confidence = [this](memory::EntityId id) {
+      const memory::EntityRecord* r = memory_.record(id);
+      return r == nullptr
+                 ? 0.0
+                 : memory::plannerEstimate(r->belief, r->belief.stamp(), params_.decay_horizon)
+                       .confidence;
+    };
+    return planner::affects(changes, deps, confidence, params_.sigma_min);
   }
 
  private:

@@ -251,7 +251,8 @@ void MemoryServer::onOutcome(const adm::SkillOutcome::ConstPtr& msg) {
   applyOutcome(*msg);
 }
 
-bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req, adm::ApplyOutcome::Response& res) {
+bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req,
+                                  adm::ApplyOutcome::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
   const UpdateResult result = applyOutcome(req.outcome);
   res.accepted = result.accepted;
@@ -267,7 +268,8 @@ bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req, adm::ApplyOut
 UpdateResult MemoryServer::applyOutcome(const adm::SkillOutcome& msg) {
   const ros::Time now = ros::Time::now();
   const ros::Time stamp = msg.stamp.isZero() ? now : msg.stamp;
-  const UpdateResult result = memory_->applyOutcome(conv::fromMessage(msg, stamp.toSec()), now.toSec());
+  const UpdateResult result =
+      memory_->applyOutcome(conv::fromMessage(msg, stamp.toSec()), now.toSec());
   if (!result.accepted) {
     ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg.skill << " for entity "
                                                            << msg.entity_id << ": "

@@ -172,17 +172,19 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
     const auto field = fieldFromName(c.field);
     if (!field) continue;
     changes.push_back({c.entity_id, *field});
-    status_changed = status_changed || *field == Field::kStatus;
+    status_changed = status_changed || *field == Field::kStatus || *field == Field::kConfidence;
   }
-  // Whether a status change was our own expected effect needs the status it changed to.
+  // Whether a change matters depends on the values it changed to: refresh them.
   if (status_changed) refreshRecords();
-  std::map<EntityId, Status> statuses;
-  EntityId held = 0;
+  MemoryView view;
+  view.sigma_min = retrieval_.sigma_min;
+  const double now = ros::Time::now().toSec();
   for (const auto& [id, r] : records_) {
-    statuses[id] = r.status;
-    if (r.status == Status::kGrasped) held = id;
+    view.status[id] = r.status;
+    view.confidence[id] = decayedConfidence(r, now, retrieval_.decay_horizon);
+    if (r.status == Status::kGrasped) view.held = id;
   }
-  loop_->onChanges(changes, statuses, held);
+  loop_->onChanges(changes, view);
 }
 
 bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
@@ -458,6 +460,7 @@ void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
   const bool success =
       state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->outcome.success;
   const std::string reason = result ? result->outcome.reason : state.toString();
+  ++skills_executed_;
   last_outcome_.last_skill = step.skill;
   last_outcome_.last_entity = step.entity;
   last_outcome_.last_station = step.station;
@@ -487,6 +490,7 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
           : "waiting";
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
   msg.total = static_cast<std::uint32_t>(std::max(0, expected_entities_));
+  msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
   msg.backend_calls = backend_calls_;
   msg.reasks = reasks_;

@@ -91,8 +91,8 @@ class PlannerNode {
   ExecutionState last_outcome_;
   std::size_t announced_delivered_ = 0;
   // Counters for the status topic.
-  std::uint32_t planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0, fallbacks_ = 0,
-                rejected_plans_ = 0;
+  std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0,
+                fallbacks_ = 0, rejected_plans_ = 0;
   std::uint32_t last_query_bytes_ = 0, last_exposed_ = 0;
   std::uint64_t context_proxy_total_ = 0, input_tokens_ = 0, output_tokens_ = 0, total_tokens_ = 0;
 

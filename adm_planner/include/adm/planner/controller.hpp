@@ -10,6 +10,14 @@
 
 namespace adm::planner {
 
+/// What the controller needs to know about memory when a change set arrives.
+struct MemoryView {
+  std::map<EntityId, Status> status;
+  std::map<EntityId, double> confidence;  ///< decayed sigma-bar now
+  double sigma_min = 0.1;
+  EntityId held = 0;
+};
+
 /// Why the controller asks for a new plan (rule 11).
 enum class ReplanReason { kNoPlan, kExecutionFailed, kMemoryChange, kPlanRejected };
 const char* toString(ReplanReason reason);
@@ -39,8 +47,7 @@ class RecedingHorizon {
   void expectStatus(EntityId entity, Status status);
   /// A change set arrived, with the current statuses; drops the plan when the change
   /// affects the remaining steps (including the one in flight, which is then preempted).
-  void onChanges(const std::vector<FieldChange>& changes,
-                 const std::map<EntityId, Status>& statuses, EntityId held);
+  void onChanges(const std::vector<FieldChange>& changes, const MemoryView& view);
   /// The in-flight skill finished.
   void onOutcome(bool success, const std::string& why);
   /// The plan no longer holds against the latest memory (recheck before dispatch).
@@ -60,6 +67,7 @@ class RecedingHorizon {
 
  private:
   void requestReplan(ReplanReason reason, const std::string& why);
+  bool affectsPlan(const std::vector<FieldChange>& changes, const MemoryView& view) const;
 
   const SkillProfile& skills_;
   Plan plan_;
@@ -69,7 +77,7 @@ class RecedingHorizon {
   bool waiting_for_evidence_ = false;
   bool planning_ = false;  ///< between a kReplan decision and setPlan / planRejected
   std::vector<FieldChange> changed_while_planning_;
-  EntityId held_while_planning_ = 0;
+  MemoryView view_while_planning_;
   std::string rejected_why_;
   std::map<EntityId, std::set<Status>> expected_;
   bool pending_replan_ = true;

@@ -1,0 +1,41 @@
+<launch>
+  <!-- The whole graph against the simulated world: memory_server, planner, llm_client,
+       skill_executor (sim backend) and sim_world. Headless unless rviz:=true. -->
+  <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
+  <arg name="base_url" default="https://api.openai.com"/>
+  <arg name="model" default="gpt-5-mini"/>
+  <arg name="mission" default="$(find adm)/config/sim_mission.yaml"/>
+  <arg name="robot_speed" default="0.0" doc="m/s; 0 takes the mission file's"/>
+  <arg name="journal_path" default=""/>
+  <arg name="respawn_memory" default="false"/>
+  <arg name="report" default="true" doc="print the mission summary and end the launch"/>
+  <arg name="timeout" default="300"/>
+  <arg name="rviz" default="false"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find adm)/launch/memory.launch">
+    <arg name="journal_path" value="$(arg journal_path)"/>
+    <arg name="respawn" value="$(arg respawn_memory)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find adm)/launch/planner.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="expected_entities" value="5"/>
+    <arg name="base_url" value="$(arg base_url)"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
+    <param name="backend" value="sim"/>
+    <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
+  </node>
+  <node pkg="adm" type="sim_world" name="sim_world" output="$(arg output)">
+    <param name="mission" value="$(arg mission)"/>
+    <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
+    <param name="robot_speed" value="$(arg robot_speed)"/>
+  </node>
+  <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
+        output="screen" required="true" args="--timeout $(arg timeout)"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find adm)/config/memory.rviz"/>
+</launch>

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""Follow a mission on planner/status, log its progress, and print a summary when it is
+complete or the time limit passes. Exit status 0 only for a completed mission."""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from typing import List, Optional
+
+import rospy
+from adm.msg import PlannerStatus
+
+
+class MissionReport:
+    def __init__(self) -> None:
+        self.status: Optional[PlannerStatus] = None
+        self.delivered = -1
+        rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
+
+    def on_status(self, msg: PlannerStatus) -> None:
+        self.status = msg
+        if msg.delivered != self.delivered:
+            self.delivered = msg.delivered
+            rospy.loginfo("mission progress: delivered %d/%d", msg.delivered, msg.total)
+
+    def summary(self, elapsed: float) -> str:
+        s = self.status
+        if s is None:
+            return "mission: no planner status received"
+        replans = ", ".join(f"{r} {c}" for r, c in zip(s.replan_reasons, s.replan_counts)) or "none"
+        return "\n".join([
+            f"mission {'complete' if s.state == 'done' else 'NOT complete'}: delivered {s.delivered}/{s.total}",
+            f"  skills executed {s.skills_executed}, time {elapsed:.1f} s",
+            f"  planner calls {s.planner_calls} (backend calls {s.backend_calls}, re-asks {s.reasks}, "
+            f"fallbacks {s.fallbacks}, rejected plans {s.rejected_plans})",
+            f"  context: last query {s.last_query_bytes} bytes, n_t {s.last_exposed}, "
+            f"proxy {s.last_context_proxy}; total proxy {s.context_proxy_total}",
+            f"  tokens: input {s.input_tokens}, output {s.output_tokens}",
+            f"  replans by reason: {replans}",
+        ])
+
+
+def main(argv: List[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--timeout", type=float, default=300.0, help="seconds")
+    args = parser.parse_args(rospy.myargv(argv)[1:])
+    rospy.init_node("mission_report")
+    report = MissionReport()
+    start = time.monotonic()
+    while not rospy.is_shutdown() and time.monotonic() - start < args.timeout:
+        if report.status is not None and report.status.state == "done":
+            break
+        time.sleep(0.2)
+    rospy.loginfo("\n%s", report.summary(time.monotonic() - start))
+    return 0 if report.status is not None and report.status.state == "done" else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
