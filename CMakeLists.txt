@@ -113,6 +113,20 @@ install(DIRECTORY config launch
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  foreach(launch_file bench_memory_latency memory memory_demo planner sim)
+    roslaunch_add_file_check(launch/${launch_file}.launch)
+  endforeach()
+  # jetrover.launch runs hector_mapping, move_base and TEB, which Debian does not ship:
+  # check it only where they are installed.
+  find_package(hector_mapping QUIET)
+  find_package(teb_local_planner QUIET)
+  find_package(move_base QUIET)
+  if(hector_mapping_FOUND AND teb_local_planner_FOUND AND move_base_FOUND)
+    roslaunch_add_file_check(launch/jetrover.launch)
+  else()
+    message(STATUS "hector_mapping, move_base or teb_local_planner missing: jetrover.launch not checked")
+  endif()
   add_rostest(test/memory_server_inputs.test)
   add_rostest(test/memory_server_restart.test)
   add_rostest(test/planner_fallback.test)
