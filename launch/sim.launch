@@ -12,6 +12,7 @@
   <arg name="timeout" default="300"/>
   <arg name="rviz" default="false"/>
   <arg name="output" default="log"/>
+  <arg name="record" default="" doc="bag file to record the inputs of memory and planner to"/>
 
   <include file="$(find adm)/launch/memory.launch">
     <arg name="journal_path" value="$(arg journal_path)"/>
@@ -36,6 +37,8 @@
   </node>
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
         output="screen" required="true" args="--timeout $(arg timeout)"/>
+  <node unless="$(eval record == '')" pkg="rosbag" type="record" name="record"
+        args="--lz4 -O $(arg record) /tf /observations/aerial /observations/onboard /skill_outcomes/executed"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find adm)/config/memory.rviz"/>
 </launch>

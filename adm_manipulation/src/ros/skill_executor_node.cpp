@@ -49,6 +49,9 @@ class SkillExecutorNode {
     }
     snapshot_ = nh_.serviceClient<adm::GetSnapshot>("memory_server/snapshot");
     apply_ = nh_.serviceClient<adm::ApplyOutcome>("memory_server/apply_outcome");
+    // Every outcome also goes on a topic: for logs, rqt and bags (replay.launch feeds it to
+    // memory). Memory itself takes it through the service, to confirm it before the goal ends.
+    executed_pub_ = nh_.advertise<adm::SkillOutcome>("skill_outcomes/executed", 10);
     server_.start();
     ROS_INFO_STREAM_NAMED("executor", "skill_executor ready with the " << backend << " backend");
   }
@@ -97,6 +100,7 @@ class SkillExecutorNode {
       ROS_WARN_STREAM_NAMED("executor", "memory refused the outcome of " << step.skill << ": "
                                                                          << apply.response.reason);
     }
+    executed_pub_.publish(outcome);
     adm::ExecuteSkillResult action_result;
     action_result.outcome = outcome;
     ROS_INFO_STREAM_NAMED(
@@ -114,6 +118,7 @@ class SkillExecutorNode {
   std::unique_ptr<SkillBackend> backend_;
   ros::ServiceClient snapshot_;
   ros::ServiceClient apply_;
+  ros::Publisher executed_pub_;
 };
 
 }  // namespace adm::manipulation

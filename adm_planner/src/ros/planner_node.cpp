@@ -119,6 +119,7 @@ bool PlannerNode::readParameters() {
   pnh_.param("robot_frame", robot_frame_, robot_frame_);
   pnh_.param("llm_service", llm_service_, llm_service_);
   pnh_.param("expected_entities", expected_entities_, expected_entities_);
+  pnh_.param("dry_run", dry_run_, dry_run_);
   pnh_.param("decay_horizon", retrieval_.decay_horizon, retrieval_.decay_horizon);
   pnh_.param("use_distance", retrieval_.use_distance, retrieval_.use_distance);
   pnh_.param("goal", goal_.text, goal_.text);
@@ -239,7 +240,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   Eigen::Vector3d position;
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
-  if (!executor_->isServerConnected()) {
+  if (!dry_run_ && !executor_->isServerConnected()) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
     return;
   }
@@ -259,7 +260,11 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       return;
     case Decision::Action::kPreempt:
       ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
-      executor_->cancelGoal();
+      if (dry_run_) {
+        loop_->onOutcome(false, "preempted (dry run)");
+      } else {
+        executor_->cancelGoal();
+      }
       return;
     case Decision::Action::kDispatch: {
       refreshRecords();
@@ -448,6 +453,7 @@ void PlannerNode::dispatch(const Step& step) {
   current_skill_ = step.skill;
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);
+  if (dry_run_) return;  // the step stays in flight until a change preempts it
   executor_->sendGoal(goal, [this, step](const actionlib::SimpleClientGoalState& state,
                                          const adm::ExecuteSkillResultConstPtr& result) {
     onSkillDone(state, result, step);

@@ -73,6 +73,7 @@ class PlannerNode {
   std::string robot_frame_ = "base_link";
   std::string llm_service_ = "llm_client/request_plan";
   int expected_entities_ = 0;
+  bool dry_run_ = false;  ///< replay: plan and decide, but dispatch nothing
   Goal goal_;
   memory::StaticMemory statics_;
   SkillProfile skills_;
