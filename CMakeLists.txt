@@ -100,8 +100,10 @@ add_subdirectory(${PROJECT_NAME}_manipulation)
 add_subdirectory(sim)
 
 catkin_install_python(PROGRAMS
+  ${PROJECT_NAME}_drone_bridge/scripts/tello_bridge
   ${PROJECT_NAME}_planner/scripts/fake_llm_server
   ${PROJECT_NAME}_planner/scripts/llm_client
+  scripts/make_perception_bags.py
   scripts/mission_report.py
   scripts/scripted_observations.py
   sim/scripts/sim_world
@@ -134,6 +136,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/planner_policy.test)
   add_rostest(test/replay.test)
   add_rostest(test/sim_mission_llm.test)
+  add_rostest(test/tello_bridge.test)
   add_rostest(test/sim_mission_policy.test)
   add_rostest(test/sim_mission_restart.test)
 endif()

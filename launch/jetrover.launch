@@ -1,6 +1,7 @@
 <launch>
   <!-- The graph on the JetRover: HECTOR SLAM, move_base with TEB, memory, planner,
-       llm_client and the skill executor; the Tello bridge may run on a ground station.
+       llm_client, the skill executor and the Tello bridge (on the ground station machine).
+       The onboard detector is not part of this release yet.
        Needs hector_mapping, move_base and teb_local_planner from the ROS apt repository. -->
   <arg name="backend" default="policy"/>
   <arg name="expected_entities" default="5"/>
@@ -31,6 +32,12 @@
     <arg name="backend" value="$(arg backend)"/>
     <arg name="expected_entities" value="$(arg expected_entities)"/>
   </include>
+  <!-- The Tello link: on the ground station that runs the Tello driver. -->
+  <node machine="ground_station" pkg="adm" type="tello_bridge" name="tello_bridge" output="log">
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
+    <param name="image_topic" value="tello/image_raw"/>
+    <param name="camera_info_topic" value="tello/camera_info"/>
+  </node>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="screen">
     <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>
     <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>

@@ -1,0 +1,1 @@
+"""Tello detection bridge: drone frames to aerial observations in the map frame."""

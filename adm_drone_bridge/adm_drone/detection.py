@@ -1,0 +1,100 @@
+"""Colour-blob detection and ground-plane projection for the Tello camera. ROS-free."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
+
+import cv2
+import numpy as np
+import yaml
+
+
+@dataclass
+class ColourClass:
+    name: str
+    ranges: List[Tuple[Tuple[int, int, int], Tuple[int, int, int]]]
+    diameter: float
+
+
+@dataclass
+class Blob:
+    cls: ColourClass
+    u: float          # centroid, pixels
+    v: float
+    area: float       # pixels
+    fill: float       # area / enclosing-circle area: 1 for a disc
+
+
+@dataclass
+class GroundDetection:
+    cls: str
+    x: float
+    y: float
+    diameter: float   # metres, measured
+    confidence: float
+
+
+def load_classes(path: str) -> Tuple[List[ColourClass], float]:
+    with open(path, encoding="utf-8") as f:
+        table = yaml.safe_load(f)
+    classes = []
+    for c in table["classes"]:
+        ranges = [tuple(map(tuple, c["hsv"]))]
+        if "hsv_wrap" in c:
+            ranges.append(tuple(map(tuple, c["hsv_wrap"])))
+        classes.append(ColourClass(c["name"], ranges, float(c["diameter"])))
+    return classes, float(table.get("size_tolerance", 0.5))
+
+
+def detect_blobs(bgr: np.ndarray, classes: Sequence[ColourClass], min_area: float = 12.0) -> List[Blob]:
+    """Connected regions of each class's colour, larger than min_area pixels."""
+    hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
+    blobs = []
+    for cls in classes:
+        mask = np.zeros(hsv.shape[:2], np.uint8)
+        for low, high in cls.ranges:
+            mask |= cv2.inRange(hsv, np.array(low, np.uint8), np.array(high, np.uint8))
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        for contour in contours:
+            area = cv2.contourArea(contour)
+            if area < min_area:
+                continue
+            m = cv2.moments(contour)
+            (_, _), radius = cv2.minEnclosingCircle(contour)
+            fill = area / max(1e-9, np.pi * radius * radius)
+            blobs.append(Blob(cls, m["m10"] / m["m00"], m["m01"] / m["m00"], area, min(1.0, fill)))
+    return blobs
+
+
+def pixel_ray(u: float, v: float, K: np.ndarray) -> np.ndarray:
+    """Unit ray through pixel (u, v) in the optical frame (z forward, x right, y down)."""
+    ray = np.array([(u - K[0, 2]) / K[0, 0], (v - K[1, 2]) / K[1, 1], 1.0])
+    return ray / np.linalg.norm(ray)
+
+
+def ground_point(u: float, v: float, K: np.ndarray, R: np.ndarray, t: np.ndarray,
+                 ground_z: float = 0.0) -> Optional[np.ndarray]:
+    """Where the ray through (u, v) meets the plane z = ground_z of map; R, t map the optical
+    frame into map. None when the ray does not point down to the plane."""
+    direction = R @ pixel_ray(u, v, K)
+    if direction[2] >= -1e-6:
+        return None
+    s = (ground_z - t[2]) / direction[2]
+    return t + s * direction if s > 0 else None
+
+
+def to_ground(blob: Blob, K: np.ndarray, R: np.ndarray, t: np.ndarray,
+              size_tolerance: float) -> Tuple[Optional[GroundDetection], str]:
+    """Project a blob onto the ground; reject it with a reason when its size is wrong."""
+    centre = ground_point(blob.u, blob.v, K, R, t)
+    if centre is None:
+        return None, "above_horizon"
+    # Metric diameter from the pixel area at the blob's range.
+    distance = float(np.linalg.norm(centre - t))
+    pixels = 2.0 * np.sqrt(blob.area / np.pi)
+    diameter = pixels * distance / K[0, 0]
+    ratio = diameter / blob.cls.diameter
+    if abs(ratio - 1.0) > size_tolerance:
+        return None, "wrong_size"
+    confidence = float(np.clip(0.55 + 0.4 * blob.fill * (1.0 - abs(ratio - 1.0)), 0.0, 0.95))
+    return GroundDetection(blob.cls.name, float(centre[0]), float(centre[1]), diameter, confidence), ""

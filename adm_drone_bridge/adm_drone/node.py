@@ -1,0 +1,153 @@
+"""tello_bridge: Tello camera frames -> colour detections -> ground-plane projection with the
+drone camera pose from TF -> observations with source `aerial`. A watchdog reports stale
+frames or pose on /diagnostics and then publishes nothing; memory decay handles the rest."""
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+from typing import Dict, List, Optional
+
+import numpy as np
+import rospy
+import tf2_ros
+from adm.msg import Observation, ObservationArray
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from sensor_msgs.msg import CameraInfo, Image
+
+from adm_drone.detection import detect_blobs, load_classes, to_ground
+
+ENCODINGS = {"bgr8": False, "rgb8": True}
+
+
+def quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+class TelloBridge:
+    def __init__(self) -> None:
+        self.classes, self.size_tolerance = load_classes(rospy.get_param("~classes"))
+        self.map_frame = rospy.get_param("~map_frame", "map")
+        self.max_rate = float(rospy.get_param("~max_rate", 5.0))
+        self.frame_timeout = float(rospy.get_param("~frame_timeout", 1.0))
+        self.pose_timeout = float(rospy.get_param("~pose_timeout", 0.5))
+        self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.1))
+        self.sensor_id = rospy.get_param("~sensor_id", "tello0")
+        self.lock = threading.Lock()
+        self.info: Optional[CameraInfo] = None
+        self.last_frame = rospy.Time(0)
+        self.last_pose = rospy.Time(0)
+        self.last_processed = rospy.Time(0)
+        self.counters: Dict[str, int] = {"frames": 0, "published": 0}
+        self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.pub = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
+        self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        rospy.Subscriber(rospy.get_param("~camera_info_topic", "tello/camera_info"), CameraInfo,
+                         self.on_info, queue_size=1)
+        rospy.Subscriber(rospy.get_param("~image_topic", "tello/image_raw"), Image, self.on_image,
+                         queue_size=1, buff_size=2 ** 24)
+        rospy.Timer(rospy.Duration(0.5), self.watchdog)
+
+    def reject(self, reason: str) -> None:
+        with self.lock:
+            self.counters["rejected/" + reason] = self.counters.get("rejected/" + reason, 0) + 1
+        rospy.logwarn_throttle(5.0, f"tello_bridge: skipped a frame ({reason})")
+
+    def on_info(self, msg: CameraInfo) -> None:
+        with self.lock:
+            self.info = msg
+
+    def stale(self, now: rospy.Time) -> Optional[str]:
+        if (now - self.last_frame).to_sec() > self.frame_timeout:
+            return "stale frames"
+        if (now - self.last_pose).to_sec() > self.pose_timeout:
+            return "stale pose"
+        return None
+
+    def on_image(self, msg: Image) -> None:
+        now = rospy.Time.now()
+        with self.lock:
+            self.counters["frames"] += 1
+            self.last_frame = msg.header.stamp
+            info = self.info
+        # Rate limit: a Tello streams 30 fps; memory needs a few reports a second.
+        if (msg.header.stamp - self.last_processed).to_sec() < 1.0 / self.max_rate:
+            return
+        self.last_processed = msg.header.stamp
+        if info is None:
+            self.reject("no_camera_info")
+            return
+        if msg.encoding not in ENCODINGS or msg.height * msg.step != len(msg.data) or msg.width == 0:
+            self.reject("bad_image")
+            return
+        if (info.width, info.height) != (msg.width, msg.height):
+            self.reject("size_mismatch")
+            return
+        frame = msg.header.frame_id or info.header.frame_id
+        try:
+            transform = self.tf_buffer.lookup_transform(self.map_frame, frame, msg.header.stamp,
+                                                        rospy.Duration(self.tf_timeout))
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as error:
+            self.reject("no_pose")
+            rospy.logwarn_throttle(5.0, f"tello_bridge: no camera pose: {error}")
+            return
+        with self.lock:
+            self.last_pose = transform.header.stamp
+        if self.stale(now) is not None:
+            return
+        image = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, : msg.width * 3]
+        image = image.reshape(msg.height, msg.width, 3)
+        if ENCODINGS[msg.encoding]:
+            image = image[:, :, ::-1]
+        K = np.array(info.K, dtype=float).reshape(3, 3)
+        q, p = transform.transform.rotation, transform.transform.translation
+        R = quaternion_matrix(q.x, q.y, q.z, q.w)
+        t = np.array([p.x, p.y, p.z])
+        out = ObservationArray()
+        out.header.stamp = msg.header.stamp
+        for blob in detect_blobs(np.ascontiguousarray(image), self.classes):
+            detection, reason = to_ground(blob, K, R, t, self.size_tolerance)
+            if detection is None:
+                self.reject(reason)
+                continue
+            obs = Observation()
+            obs.class_name = detection.cls
+            obs.pose.header.frame_id = self.map_frame
+            obs.pose.header.stamp = msg.header.stamp
+            obs.pose.pose.position.x, obs.pose.pose.position.y = detection.x, detection.y
+            obs.pose.pose.orientation.w = 1.0
+            obs.confidence = detection.confidence
+            obs.source = "aerial"
+            obs.sensor_id = self.sensor_id
+            out.observations.append(obs)
+        if out.observations:
+            self.pub.publish(out)
+            with self.lock:
+                self.counters["published"] += len(out.observations)
+
+    def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
+        now = rospy.Time.now()
+        with self.lock:
+            problem = self.stale(now)
+            values = [KeyValue(k, str(v)) for k, v in sorted(self.counters.items())]
+        status = DiagnosticStatus(name="tello_bridge: link", hardware_id=self.sensor_id,
+                                  level=DiagnosticStatus.ERROR if problem else DiagnosticStatus.OK,
+                                  message=problem or "frames and pose are fresh", values=values)
+        array = DiagnosticArray()
+        array.header.stamp = now
+        array.status = [status]
+        self.diagnostics.publish(array)
+
+
+def main(argv: List[str] = sys.argv) -> int:
+    argparse.ArgumentParser(description=__doc__).parse_args(rospy.myargv(argv)[1:])
+    rospy.init_node("tello_bridge")
+    TelloBridge()
+    rospy.spin()
+    return 0
