@@ -12,10 +12,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 find_package(catkin REQUIRED COMPONENTS
   actionlib
   actionlib_msgs
+  cv_bridge
   diagnostic_msgs
   diagnostic_updater
   dynamic_reconfigure
   geometry_msgs
+  message_filters
   message_generation
   move_base_msgs
   nav_msgs
@@ -37,6 +39,8 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
 find_package(CURL REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(PCL REQUIRED COMPONENTS common filters)
 
 catkin_python_setup()
 
@@ -72,8 +76,8 @@ catkin_package(
   INCLUDE_DIRS ${PROJECT_NAME}_memory/include ${PROJECT_NAME}_planner/include
   LIBRARIES ${PROJECT_NAME}_memory_core ${PROJECT_NAME}_planner_core
   CATKIN_DEPENDS
-    actionlib actionlib_msgs diagnostic_msgs diagnostic_updater dynamic_reconfigure
-    geometry_msgs message_runtime move_base_msgs nav_msgs roscpp rospy sensor_msgs std_msgs
+    actionlib actionlib_msgs cv_bridge diagnostic_msgs diagnostic_updater dynamic_reconfigure
+    geometry_msgs message_filters message_runtime move_base_msgs nav_msgs roscpp rospy sensor_msgs std_msgs
     std_srvs tf2 tf2_geometry_msgs tf2_ros trajectory_msgs visualization_msgs
   DEPENDS EIGEN3 YAML_CPP
 )
@@ -97,6 +101,7 @@ endforeach()
 add_subdirectory(${PROJECT_NAME}_memory)
 add_subdirectory(${PROJECT_NAME}_planner)
 add_subdirectory(${PROJECT_NAME}_manipulation)
+add_subdirectory(${PROJECT_NAME}_perception)
 add_subdirectory(sim)
 
 catkin_install_python(PROGRAMS
@@ -131,6 +136,7 @@ if(CATKIN_ENABLE_TESTING)
   endif()
   add_rostest(test/memory_server_inputs.test)
   add_rostest(test/memory_server_restart.test)
+  add_rostest(test/onboard_detector.test)
   add_rostest(test/planner_fallback.test)
   add_rostest(test/planner_llm.test)
   add_rostest(test/planner_policy.test)

@@ -1,7 +1,8 @@
 <launch>
   <!-- The graph on the JetRover: HECTOR SLAM, move_base with TEB, memory, planner,
-       llm_client, the skill executor and the Tello bridge (on the ground station machine).
-       The onboard detector is not part of this release yet.
+       llm_client, the skill executor, the onboard detector on the RealSense D435i, and the
+       Tello bridge on the ground station machine. Start the realsense2_camera driver with
+       align_depth:=true and the Tello driver beside it.
        Needs hector_mapping, move_base and teb_local_planner from the ROS apt repository. -->
   <arg name="backend" default="policy"/>
   <arg name="expected_entities" default="5"/>
@@ -32,6 +33,10 @@
     <arg name="backend" value="$(arg backend)"/>
     <arg name="expected_entities" value="$(arg expected_entities)"/>
   </include>
+  <node pkg="adm" type="onboard_detector" name="onboard_detector" output="log">
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
+    <param name="base_frame" value="base_footprint"/>
+  </node>
   <!-- The Tello link: on the ground station that runs the Tello driver. -->
   <node machine="ground_station" pkg="adm" type="tello_bridge" name="tello_bridge" output="log">
     <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>

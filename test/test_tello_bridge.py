@@ -39,6 +39,9 @@ class TelloBridge(unittest.TestCase):
         for cls, (x, y) in TRUTH.items():
             mine = [o for _, o in observations if o.class_name == cls]
             self.assertTrue(mine, cls)
+            worst = max(math.hypot(o.pose.pose.position.x - x, o.pose.pose.position.y - y) for o in mine)
+            print(f"aerial localization {cls}: worst error {worst * 100:.2f} cm over {len(mine)}",
+                  file=sys.stderr)
             for o in mine:
                 error = math.hypot(o.pose.pose.position.x - x, o.pose.pose.position.y - y)
                 self.assertLess(error, TOLERANCE, f"{cls}: {error:.3f} m")

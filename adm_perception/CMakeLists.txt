@@ -1,0 +1,30 @@
+# adm_perception: onboard_detector. A ROS-free core (OpenCV segmentation, PCL centroid,
+# frustum and occlusion geometry) and the node.
+set(PERCEPTION_CORE ${PROJECT_NAME}_perception_core)
+
+add_library(${PERCEPTION_CORE} src/detector.cpp)
+target_include_directories(${PERCEPTION_CORE} PUBLIC include)
+target_include_directories(${PERCEPTION_CORE} SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_link_libraries(${PERCEPTION_CORE} ${OpenCV_LIBRARIES} ${PCL_LIBRARIES} ${YAML_CPP_LIBRARIES})
+
+add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
+add_dependencies(onboard_detector ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(onboard_detector ${PERCEPTION_CORE} ${catkin_LIBRARIES})
+
+install(TARGETS ${PERCEPTION_CORE} onboard_detector
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_perception_core test/test_detector.cpp test/test_main.cpp)
+  target_link_libraries(test_perception_core ${PERCEPTION_CORE})
+  target_compile_definitions(test_perception_core PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+endif()
+if(benchmark_FOUND)
+  add_executable(${PROJECT_NAME}_perception_bench bench/detector_bench.cpp)
+  target_link_libraries(${PROJECT_NAME}_perception_bench ${PERCEPTION_CORE} benchmark::benchmark)
+  target_compile_definitions(${PROJECT_NAME}_perception_bench PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  install(TARGETS ${PROJECT_NAME}_perception_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

@@ -1,0 +1,257 @@
+// onboard_detector: RealSense colour + aligned depth -> HSV segmentation -> depth
+// back-projection -> PCL outlier removal and centroid -> tf2 to map at the image stamp ->
+// observations with source onboard, verified absences of memory candidates in view, and the
+// approach target in the base frame.
+#include <adm/EntityRecord.h>
+#include <adm/MemorySnapshot.h>
+#include <adm/ObservationArray.h>
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PointStamped.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <map>
+#include <mutex>
+
+#include "adm/perception/detector.hpp"
+
+namespace adm::perception {
+namespace {
+
+Eigen::Isometry3d toEigen(const geometry_msgs::TransformStamped& t) {
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.translation() = Eigen::Vector3d(t.transform.translation.x, t.transform.translation.y,
+                                      t.transform.translation.z);
+  out.linear() = Eigen::Quaterniond(t.transform.rotation.w, t.transform.rotation.x,
+                                    t.transform.rotation.y, t.transform.rotation.z)
+                     .toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+class OnboardDetector {
+ public:
+  using Policy =
+      message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
+
+  OnboardDetector(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), tf_listener_(tf_buffer_) {
+    std::string classes;
+    if (!pnh.getParam("classes", classes))
+      throw std::runtime_error("parameter `classes` is missing");
+    config_ = loadDetectorConfig(classes);
+    pnh.param("map_frame", map_frame_, map_frame_);
+    pnh.param("base_frame", base_frame_, base_frame_);
+    pnh.param("tf_timeout", tf_timeout_, tf_timeout_);
+    pnh.param("depth_scale", depth_scale_, depth_scale_);
+    pnh.param("sensor_id", sensor_id_, sensor_id_);
+    pnh.param("absence_range", config_.absence_range, config_.absence_range);
+    color_sub_.subscribe(nh_, pnh.param<std::string>("color_topic", "camera/color/image_raw"), 5);
+    depth_sub_.subscribe(
+        nh_, pnh.param<std::string>("depth_topic", "camera/aligned_depth_to_color/image_raw"), 5);
+    sync_ =
+        std::make_unique<message_filters::Synchronizer<Policy>>(Policy(10), color_sub_, depth_sub_);
+    sync_->registerCallback(&OnboardDetector::onFrames, this);
+    info_sub_ =
+        nh_.subscribe(pnh.param<std::string>("camera_info_topic", "camera/color/camera_info"), 1,
+                      &OnboardDetector::onInfo, this);
+    records_sub_ = nh_.subscribe("memory/records", 1, &OnboardDetector::onRecords, this);
+    observations_pub_ = nh_.advertise<adm::ObservationArray>("observations/onboard", 10);
+    target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("perception/target", 10);
+    diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
+    timer_ = nh_.createTimer(ros::Duration(1.0), &OnboardDetector::publishDiagnostics, this);
+  }
+
+ private:
+  void count(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_[key];
+  }
+  void reject(const std::string& reason) {
+    count("rejected/" + reason);
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "perception",
+                                   "onboard_detector skipped a frame: " << reason);
+  }
+
+  void onInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    info_ = msg;
+  }
+  void onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    records_ = msg;
+  }
+
+  void onFrames(const sensor_msgs::Image::ConstPtr& color,
+                const sensor_msgs::Image::ConstPtr& depth) {
+    count("frames");
+    sensor_msgs::CameraInfo::ConstPtr info;
+    adm::MemorySnapshot::ConstPtr records;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      info = info_;
+      records = records_;
+    }
+    if (!info) return reject("no_camera_info");
+    if (color->width != depth->width || color->height != depth->height ||
+        color->width != info->width || color->height != info->height) {
+      return reject("size_mismatch");
+    }
+    cv::Mat bgr, depth_m;
+    try {
+      bgr = cv_bridge::toCvShare(color, "bgr8")->image;
+      const auto d = cv_bridge::toCvShare(depth);
+      if (depth->encoding == "16UC1") {
+        d->image.convertTo(depth_m, CV_32FC1, depth_scale_);
+      } else if (depth->encoding == "32FC1") {
+        depth_m = d->image;
+      } else {
+        return reject("bad_depth_encoding");
+      }
+    } catch (const cv_bridge::Exception&) {
+      return reject("bad_image");
+    }
+    if (cv::countNonZero(depth_m > 0.0F) == 0) return reject("empty_depth");
+    Eigen::Isometry3d map_from_camera, base_from_camera;
+    try {
+      map_from_camera = toEigen(tf_buffer_.lookupTransform(
+          map_frame_, color->header.frame_id, color->header.stamp, ros::Duration(tf_timeout_)));
+      base_from_camera = toEigen(tf_buffer_.lookupTransform(
+          base_frame_, color->header.frame_id, color->header.stamp, ros::Duration(tf_timeout_)));
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "perception",
+                                     "no camera pose at the image stamp: " << e.what());
+      return reject("stale_tf");
+    }
+    const CameraModel camera{info->K[0],
+                             info->K[4],
+                             info->K[2],
+                             info->K[5],
+                             static_cast<int>(info->width),
+                             static_cast<int>(info->height)};
+    std::vector<std::string> rejections;
+    const auto detections = detect(bgr, depth_m, camera, config_, &rejections);
+    for (const auto& r : rejections) count("rejected/" + r);
+
+    adm::ObservationArray out;
+    out.header.stamp = color->header.stamp;
+    auto observation = [&](const std::string& cls, const Eigen::Vector3d& p, double confidence,
+                           bool absent) {
+      adm::Observation o;
+      o.class_name = cls;
+      o.pose.header.frame_id = map_frame_;
+      o.pose.header.stamp = color->header.stamp;
+      o.pose.pose.position.x = p.x();
+      o.pose.pose.position.y = p.y();
+      o.pose.pose.position.z = p.z();
+      o.pose.pose.orientation.w = 1.0;
+      o.confidence = static_cast<float>(confidence);
+      o.source = "onboard";
+      o.sensor_id = sensor_id_;
+      o.absent = absent;
+      return o;
+    };
+    std::vector<std::pair<std::string, Eigen::Vector3d>> seen;
+    for (const auto& d : detections) {
+      const Eigen::Vector3d in_map = map_from_camera * d.position;
+      seen.emplace_back(d.class_name, in_map);
+      out.observations.push_back(observation(d.class_name, in_map, d.confidence, false));
+    }
+    // Verified absence: a candidate memory holds, in view, not occluded, and not detected.
+    if (records) {
+      const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
+      for (const auto& r : records->records) {
+        if (r.num_candidates == 0 || r.status == adm::EntityRecord::GRASPED ||
+            r.status == adm::EntityRecord::DELIVERED) {
+          continue;
+        }
+        const Eigen::Vector3d p_map(r.pose.position.x, r.pose.position.y, r.pose.position.z);
+        const Eigen::Vector3d p_cam = camera_from_map * p_map;
+        if (!inFrustum(p_cam, camera, config_.min_depth, config_.absence_range)) continue;
+        if (occluded(p_cam, depth_m, camera, config_.occlusion_margin)) continue;
+        const bool detected = std::any_of(
+            seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
+              return s.first == r.class_name && (s.second - p_map).head<2>().norm() < 0.15;
+            });
+        if (!detected) out.observations.push_back(observation(r.class_name, p_map, 0.9, true));
+      }
+    }
+    if (!out.observations.empty()) {
+      observations_pub_.publish(out);
+      count("published");
+    }
+    if (!detections.empty()) {
+      const auto nearest = std::min_element(
+          detections.begin(), detections.end(),
+          [](const auto& a, const auto& b) { return a.position.z() < b.position.z(); });
+      const Eigen::Vector3d in_base = base_from_camera * nearest->position;
+      geometry_msgs::PointStamped target;
+      target.header.stamp = color->header.stamp;
+      target.header.frame_id = base_frame_;
+      target.point.x = in_base.x();
+      target.point.y = in_base.y();
+      target.point.z = in_base.z();
+      target_pub_.publish(target);
+    }
+  }
+
+  void publishDiagnostics(const ros::TimerEvent&) {
+    diagnostic_msgs::DiagnosticStatus status;
+    status.name = "onboard_detector";
+    status.hardware_id = sensor_id_;
+    std::lock_guard<std::mutex> lock(mutex_);
+    status.level =
+        info_ ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN;
+    status.message = info_ ? "running" : "no camera_info yet";
+    for (const auto& [key, value] : counters_) {
+      diagnostic_msgs::KeyValue kv;
+      kv.key = key;
+      kv.value = std::to_string(value);
+      status.values.push_back(kv);
+    }
+    diagnostic_msgs::DiagnosticArray array;
+    array.header.stamp = ros::Time::now();
+    array.status.push_back(status);
+    diagnostics_pub_.publish(array);
+  }
+
+  ros::NodeHandle nh_;
+  DetectorConfig config_;
+  std::string map_frame_ = "map", base_frame_ = "base_link", sensor_id_ = "d435i";
+  double tf_timeout_ = 0.1;
+  double depth_scale_ = 0.001;  // 16UC1 depth in millimetres
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  message_filters::Subscriber<sensor_msgs::Image> color_sub_, depth_sub_;
+  std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
+  ros::Subscriber info_sub_, records_sub_;
+  ros::Publisher observations_pub_, target_pub_, diagnostics_pub_;
+  ros::Timer timer_;
+  std::mutex mutex_;
+  sensor_msgs::CameraInfo::ConstPtr info_;
+  adm::MemorySnapshot::ConstPtr records_;
+  std::map<std::string, std::uint64_t> counters_;
+};
+
+}  // namespace adm::perception
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "onboard_detector");
+  try {
+    adm::perception::OnboardDetector node(ros::NodeHandle(), ros::NodeHandle("~"));
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL_STREAM_NAMED("perception", "onboard_detector: " << e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "adm/perception/detector.hpp"
+
+namespace adm::perception {
+namespace {
+
+const CameraModel kCamera{500.0, 500.0, 320.0, 240.0, 640, 480};
+
+/// A grey scene at 2.5 m with one upright can (a 0.066 x 0.12 m front face) whose axis is at
+/// `axis` in the optical frame, drawn in `bgr`.
+void drawCan(cv::Mat& image, cv::Mat& depth, const Eigen::Vector3d& axis, double diameter,
+             const cv::Scalar& bgr) {
+  const double front = axis.z() - diameter / 2;
+  const double u = kCamera.fx * axis.x() / axis.z() + kCamera.cx;
+  const double v = kCamera.fy * axis.y() / axis.z() + kCamera.cy;
+  const int half_w = static_cast<int>(std::round(kCamera.fx * diameter / 2 / front));
+  const int half_h = static_cast<int>(std::round(kCamera.fy * 0.06 / front));
+  const cv::Rect box(static_cast<int>(std::round(u)) - half_w,
+                     static_cast<int>(std::round(v)) - half_h, 2 * half_w, 2 * half_h);
+  cv::rectangle(image, box, bgr, cv::FILLED);
+  depth(box).setTo(static_cast<float>(front));
+}
+
+struct Scene {
+  cv::Mat image{480, 640, CV_8UC3, cv::Scalar(110, 110, 110)};
+  cv::Mat depth{480, 640, CV_32FC1, cv::Scalar(2.5F)};
+};
+
+DetectorConfig config() {
+  return loadDetectorConfig(std::string(ADM_CONFIG_DIR) + "/perception_classes.yaml");
+}
+
+TEST(Geometry, BackProjectionAndFrustumByHand) {
+  // u = 420 is 100 px right of the centre: at 2 m that is 100 * 2 / 500 = 0.4 m.
+  const Eigen::Vector3d p = backProject(420, 240, 2.0, kCamera);
+  EXPECT_DOUBLE_EQ(p.x(), 0.4);
+  EXPECT_DOUBLE_EQ(p.y(), 0.0);
+  EXPECT_TRUE(inFrustum(p, kCamera, 0.15, 3.0));
+  EXPECT_FALSE(inFrustum(Eigen::Vector3d(2.0, 0, 1.0), kCamera, 0.15, 3.0));  // u = 1320
+  EXPECT_FALSE(inFrustum(Eigen::Vector3d(0, 0, 4.0), kCamera, 0.15, 3.0));    // too far
+  EXPECT_FALSE(inFrustum(Eigen::Vector3d(0, 0, -1.0), kCamera, 0.15, 3.0));   // behind
+}
+
+TEST(Geometry, OcclusionComparesWithTheDepthAtThePixel) {
+  Scene s;
+  s.depth(cv::Rect(300, 220, 40, 40)).setTo(1.0F);  // something at 1 m in the middle
+  EXPECT_TRUE(occluded(Eigen::Vector3d(0, 0, 2.0), s.depth, kCamera, 0.05));
+  EXPECT_FALSE(occluded(Eigen::Vector3d(0, 0, 1.02), s.depth, kCamera, 0.05));
+  EXPECT_FALSE(occluded(Eigen::Vector3d(0.5, 0, 2.0), s.depth, kCamera, 0.05));  // background 2.5
+}
+
+TEST(Confidence, GrowsWithFillAndValidDepth) {
+  EXPECT_NEAR(detectionConfidence(1.0, 1.0), 0.98, 1e-12);
+  EXPECT_NEAR(detectionConfidence(0.5, 0.5), 0.64, 1e-12);
+  EXPECT_LT(detectionConfidence(0.2, 0.3), detectionConfidence(0.9, 0.9));
+}
+
+TEST(Detect, LocalizesACanOnItsAxisWithin3cmAt1m) {
+  Scene s;
+  drawCan(s.image, s.depth, Eigen::Vector3d(0.1, 0.05, 1.0), 0.066, cv::Scalar(30, 30, 220));
+  drawCan(s.image, s.depth, Eigen::Vector3d(-0.2, 0.0, 1.4), 0.066, cv::Scalar(220, 80, 30));
+  std::vector<std::string> rejections;
+  const auto found = detect(s.image, s.depth, kCamera, config(), &rejections);
+  ASSERT_EQ(found.size(), 2u);
+  for (const auto& d : found) {
+    const Eigen::Vector3d truth = d.class_name == "red_can" ? Eigen::Vector3d(0.1, 0.05, 1.0)
+                                                            : Eigen::Vector3d(-0.2, 0.0, 1.4);
+    EXPECT_LT((d.position - truth).norm(), 0.03) << d.class_name << " " << d.position.transpose();
+    EXPECT_NEAR(d.diameter, 0.066, 0.01);
+    EXPECT_GE(d.confidence, 0.55);
+  }
+  EXPECT_TRUE(rejections.empty());
+}
+
+TEST(Detect, RejectsTheRightColourAtTheWrongSizeAndBlobsWithoutDepth) {
+  Scene s;
+  drawCan(s.image, s.depth, Eigen::Vector3d(0.0, 0.0, 1.0), 0.30, cv::Scalar(30, 30, 220));
+  drawCan(s.image, s.depth, Eigen::Vector3d(0.4, 0.0, 1.0), 0.066, cv::Scalar(220, 80, 30));
+  cv::Mat no_depth = s.depth.clone();
+  std::vector<std::string> rejections;
+  EXPECT_TRUE(detect(s.image, s.depth, kCamera, config(), &rejections).size() == 1u);
+  EXPECT_EQ(rejections, std::vector<std::string>{"wrong_size"});
+  no_depth.setTo(0.0F);
+  rejections.clear();
+  EXPECT_TRUE(detect(s.image, no_depth, kCamera, config(), &rejections).empty());
+  EXPECT_EQ(rejections, (std::vector<std::string>{"no_valid_depth", "no_valid_depth"}));
+}
+
+}  // namespace
+}  // namespace adm::perception
