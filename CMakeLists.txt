@@ -87,7 +87,7 @@ include_directories(
   ${PROJECT_NAME}_planner/include
   ${catkin_INCLUDE_DIRS}
 )
-include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 
 # rosmsg and rossrv look for definitions in <package>/msg, /srv and /action; ours live under
 # adm_msgs/, so publish copies in share/ of devel and install space.

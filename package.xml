@@ -44,9 +44,11 @@
   <depend>libcurl-dev</depend>
 
   <exec_depend>rviz</exec_depend>
+  <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-jsonschema</exec_depend>
 
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>

@@ -4,7 +4,6 @@ set(PERCEPTION_CORE ${PROJECT_NAME}_perception_core)
 
 add_library(${PERCEPTION_CORE} src/detector.cpp)
 target_include_directories(${PERCEPTION_CORE} PUBLIC include)
-target_include_directories(${PERCEPTION_CORE} SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_link_libraries(${PERCEPTION_CORE} ${OpenCV_LIBRARIES} ${PCL_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
