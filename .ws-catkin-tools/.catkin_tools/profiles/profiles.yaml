@@ -1,1 +1,0 @@
-active: default
