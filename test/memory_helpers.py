@@ -2,8 +2,10 @@
 from __future__ import annotations
 
 import time
+import xmlrpc.client
 from typing import Callable, Dict, List, Optional
 
+import rosgraph
 import rospy
 from adm.msg import MemoryChange, Observation, ObservationArray
 from adm.srv import GetSnapshot
@@ -26,6 +28,16 @@ def observation(cls: str = "red_can", x: float = 0.0, y: float = 0.0, z: float =
     obs.sensor_id = "test"
     obs.absent = absent
     return obs
+
+
+def node_pid(name: str) -> int:
+    """The process id of a running node, 0 while it is down (to kill it in restart tests)."""
+    try:
+        uri = rosgraph.Master("/test").lookupNode(name)
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test")
+        return pid if code == 1 else 0
+    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
+        return 0
 
 
 def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float = 0.05) -> bool:

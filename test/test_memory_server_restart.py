@@ -7,15 +7,13 @@ import signal
 import sys
 import threading
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from adm.msg import EntityRecord, SkillOutcome
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
+from memory_helpers import MemoryClient, node_pid, observation, wait_for  # noqa: E402
 
 # (class, x, y) of the containers in the stream
 CONTAINERS = [("red_can", 0.0, 0.0), ("blue_can", 1.0, 0.0), ("red_can", 2.0, 0.0),
@@ -38,13 +36,9 @@ class MemoryServerRestart(unittest.TestCase):
         cls.outcomes = rospy.Publisher("skill_outcomes", SkillOutcome, queue_size=10)
         wait_for(lambda: cls.outcomes.get_num_connections() > 0)
 
-    def server_pid(self) -> int:
-        try:
-            uri = rosgraph.Master("/test").lookupNode("/memory_server")
-            code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test")
-            return pid if code == 1 else 0
-        except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-            return 0
+    @staticmethod
+    def server_pid() -> int:
+        return node_pid("/memory_server")
 
     def kill_and_wait_for_respawn(self) -> None:
         old = self.server_pid()

@@ -8,16 +8,14 @@ import os
 import signal
 import sys
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from adm.msg import EntityRecord, PlannerStatus
 from adm.srv import GetSnapshot
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from memory_helpers import wait_for  # noqa: E402
+from memory_helpers import node_pid, wait_for  # noqa: E402
 
 SCENARIO = "policy"
 
@@ -38,13 +36,9 @@ class SimMission(unittest.TestCase):
         snapshot = rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)().snapshot
         return {r.id for r in snapshot.records if r.status == EntityRecord.DELIVERED}
 
-    def memory_pid(self) -> int:
-        try:
-            uri = rosgraph.Master("/test").lookupNode("/memory_server")
-            code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/test")
-            return pid if code == 1 else 0
-        except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
-            return 0
+    @staticmethod
+    def memory_pid() -> int:
+        return node_pid("/memory_server")
 
     def test_mission_completes(self) -> None:
         if SCENARIO == "restart":

@@ -20,7 +20,6 @@ SpatialIndex::CellKey SpatialIndex::keyOf(std::int64_t cx, std::int64_t cy) cons
 
 void SpatialIndex::insert(EntityId id, const Position& p) {
   cells_[keyOf(cellCoordinate(p.x()), cellCoordinate(p.y()))].push_back({id, p});
-  ++size_;
 }
 
 bool SpatialIndex::erase(EntityId id, const Position& p) {
@@ -32,7 +31,6 @@ bool SpatialIndex::erase(EntityId id, const Position& p) {
   if (it == entries.end()) return false;
   entries.erase(it);
   if (entries.empty()) cells_.erase(cell);
-  --size_;
   return true;
 }
 

@@ -27,8 +27,6 @@ class SpatialIndex {
   /// The nearest entry by L2 distance within radius (radius <= cell size), ties to lower id.
   std::optional<Hit> nearest(const Position& p, double radius) const;
 
-  std::size_t size() const { return size_; }
-
  private:
   struct Entry {
     EntityId id;
@@ -40,7 +38,6 @@ class SpatialIndex {
 
   double cell_size_;
   std::unordered_map<CellKey, std::vector<Entry>> cells_;
-  std::size_t size_ = 0;
 };
 
 }  // namespace adm::memory

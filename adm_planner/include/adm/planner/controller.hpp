@@ -61,7 +61,6 @@ class RecedingHorizon {
   Decision decide();
   /// The step to dispatch after decide() returned kDispatch.
   const Step& next() const { return plan_.front(); }
-  bool inFlight() const { return in_flight_; }
   const Plan& remaining() const { return plan_; }
   const std::map<std::string, int>& replansByReason() const { return replans_; }
 
