@@ -1,0 +1,152 @@
+#!/usr/bin/python3
+"""The jetrover backend end to end on stand-ins: move_base (an action server that moves the
+robot to the goal), the RGB-D target (the can's position in base_link as the robot moves
+under cmd_vel), the arm's trajectory topic and the gripper servo (joint_states)."""
+from __future__ import annotations
+
+import math
+import os
+import sys
+import threading
+import unittest
+
+import actionlib
+import rospy
+import rostest
+import tf2_ros
+from adm.msg import EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, PlanStep
+from adm.srv import GetSnapshot
+from geometry_msgs.msg import PointStamped, TransformStamped, Twist
+from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
+from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+from trajectory_msgs.msg import JointTrajectory
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
+
+CAN = (1.5, 0.4)
+
+
+class FakeJetrover:
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.x = self.y = self.yaw = 0.0
+        self.vx = self.vy = 0.0
+        self.gripper = 0.0
+        self.can_in_reach = True
+        self.trajectories = 0
+        self.goals = []
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
+        self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
+        grid = OccupancyGrid()
+        grid.header.frame_id = "map"
+        grid.info.resolution, grid.info.width, grid.info.height = 0.05, 100, 100
+        grid.info.origin.position.x = grid.info.origin.position.y = -1.0
+        grid.info.origin.orientation.w = 1.0
+        grid.data = [0] * 10000
+        self.map = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        self.map.publish(grid)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
+        rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm)
+        rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper)
+        self.move_base = actionlib.SimpleActionServer("move_base", MoveBaseAction, self.on_goal, False)
+        self.move_base.start()
+        rospy.Timer(rospy.Duration(0.02), self.tick)
+
+    def on_goal(self, goal) -> None:
+        p, q = goal.target_pose.pose.position, goal.target_pose.pose.orientation
+        with self.lock:
+            self.goals.append((p.x, p.y))
+            self.x, self.y = p.x, p.y
+            self.yaw = 2 * math.atan2(q.z, q.w)
+        rospy.sleep(0.2)
+        self.move_base.set_succeeded(MoveBaseResult())
+
+    def on_cmd_vel(self, msg: Twist) -> None:
+        with self.lock:
+            self.vx, self.vy = msg.linear.x, msg.linear.y
+
+    def on_arm(self, _msg: JointTrajectory) -> None:
+        with self.lock:
+            self.trajectories += 1
+
+    def on_gripper(self, msg: Float64) -> None:
+        with self.lock:  # a closing gripper stops on the can, or closes fully on nothing
+            self.gripper = (0.8 if self.can_in_reach else 1.5) if msg.data > 0.5 else 0.0
+
+    def tick(self, _event) -> None:
+        with self.lock:
+            c, s = math.cos(self.yaw), math.sin(self.yaw)
+            self.x += (c * self.vx - s * self.vy) * 0.02
+            self.y += (s * self.vx + c * self.vy) * 0.02
+            now = rospy.Time.now()
+            t = TransformStamped()
+            t.header.stamp, t.header.frame_id, t.child_frame_id = now, "map", "base_link"
+            t.transform.translation.x, t.transform.translation.y = self.x, self.y
+            t.transform.rotation.z, t.transform.rotation.w = math.sin(self.yaw / 2), math.cos(self.yaw / 2)
+            self.tf.sendTransform(t)
+            dx, dy = CAN[0] - self.x, CAN[1] - self.y
+            target = PointStamped()
+            target.header.stamp, target.header.frame_id = now, "base_link"
+            target.point.x, target.point.y = c * dx + s * dy, -s * dx + c * dy
+            joints = JointState(name=["r_joint"], position=[self.gripper])
+            joints.header.stamp = now
+        self.target.publish(target)
+        self.joints.publish(joints)
+
+
+class JetroverBackend(unittest.TestCase):
+    def test_fetch_and_deliver(self) -> None:
+        rospy.init_node("test_jetrover_backend")
+        robot = FakeJetrover()
+        memory = MemoryClient()
+        memory.publish([observation("red_can", CAN[0], CAN[1], confidence=0.9)])
+        self.assertTrue(wait_for(lambda: len(memory.snapshot().records) == 1))
+        entity = memory.snapshot().records[0].id
+        client = actionlib.SimpleActionClient("execute_skill", ExecuteSkillAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)))
+
+        def run(skill: str, entity_id: int = 0, station: str = ""):
+            client.send_goal(ExecuteSkillGoal(step=PlanStep(skill=skill, entity_id=entity_id,
+                                                            station_id=station)))
+            self.assertTrue(client.wait_for_result(rospy.Duration(30)), skill)
+            outcome = client.get_result().outcome
+            self.assertTrue(outcome.success and outcome.verified, f"{skill}: {outcome.reason}")
+            return outcome
+
+        run("navigate", entity)
+        gx, gy = robot.goals[-1]
+        self.assertAlmostEqual(math.hypot(CAN[0] - gx, CAN[1] - gy), 0.45, places=3)  # standoff
+        run("approach", entity)
+        with robot.lock:
+            ahead = math.hypot(CAN[0] - robot.x, CAN[1] - robot.y)
+        self.assertAlmostEqual(ahead, 0.35, delta=0.03)
+        self.assertIn("gripper servo", run("grasp", entity).reason)
+        status = {r.id: r.status for r in memory.snapshot().records}
+        self.assertEqual(status[entity], EntityRecord.GRASPED)
+        run("deliver", 0, "bin_red")
+        record = {r.id: r for r in memory.snapshot().records}[entity]
+        self.assertEqual(record.status, EntityRecord.DELIVERED)
+        self.assertEqual(record.station_id, "bin_red")
+        self.assertGreaterEqual(robot.trajectories, 5)  # pre-grasp, grasp, carry, place, carry
+
+        # A gripper that closes on nothing is a verified failure, and memory marks it.
+        memory.publish([observation("blue_can", 0.5, -1.0, confidence=0.9)])
+        self.assertTrue(wait_for(lambda: len(memory.snapshot().records) == 2))
+        other = max(r.id for r in memory.snapshot().records)
+        with robot.lock:
+            robot.can_in_reach = False
+        client.send_goal(ExecuteSkillGoal(step=PlanStep(skill="grasp", entity_id=other)))
+        client.wait_for_result(rospy.Duration(30))
+        outcome = client.get_result().outcome
+        self.assertFalse(outcome.success)
+        self.assertEqual(outcome.reason, "gripper closed on nothing")
+        status = {r.id: r.status for r in memory.snapshot().records}
+        self.assertEqual(status[other], EntityRecord.FAILED)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("adm", "jetrover_backend", JetroverBackend, sys.argv)
