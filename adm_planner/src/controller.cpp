@@ -84,6 +84,15 @@ bool RecedingHorizon::affectsPlan(const std::vector<FieldChange>& changes,
   return affects(changes, dependencies(plan_, skills_, view.held), confidence, view.sigma_min);
 }
 
+bool RecedingHorizon::needsValues(const std::vector<FieldChange>& changes, EntityId held) const {
+  const Dependencies deps = dependencies(plan_, skills_, held);
+  for (const auto& change : changes) {
+    if (deps.count({change.entity, change.field})) return true;
+    if (change.field == Field::kStatus && expected_.count(change.entity)) return true;
+  }
+  return false;
+}
+
 void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const MemoryView& view) {
   const auto& statuses = view.status;
   std::vector<FieldChange> surprising;

@@ -73,6 +73,16 @@ TEST_F(ControllerTest, UnrelatedAndExpectedChangesDoNotReplan) {
   EXPECT_EQ(loop_.decide().action, Action::kPreempt);
 }
 
+TEST_F(ControllerTest, OnlyChangesThePlanReadsOrExpectsNeedFreshValues) {
+  EXPECT_FALSE(loop_.needsValues({{1, Field::kPose}}, 0));  // no plan yet
+  givePlan();
+  EXPECT_TRUE(loop_.needsValues({{1, Field::kConfidence}}, 0));
+  EXPECT_FALSE(loop_.needsValues({{2, Field::kConfidence}, {2, Field::kStatus}}, 0));
+  loop_.expectStatus(2, Status::kAssigned);
+  EXPECT_TRUE(loop_.needsValues({{2, Field::kStatus}}, 0));
+  EXPECT_FALSE(loop_.needsValues({{2, Field::kSource}}, 0));
+}
+
 TEST_F(ControllerTest, AConfidenceChangeMattersOnlyBelowSigmaMin) {
   givePlan();
   loop_.onChanges({{1, Field::kConfidence}}, view({{1, Status::kObserved}}, 0.7));

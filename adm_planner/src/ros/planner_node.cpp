@@ -168,15 +168,16 @@ bool PlannerNode::refreshRecords() {
 void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::vector<FieldChange> changes;
-  bool status_changed = false;
   for (const auto& c : msg->changes) {
-    const auto field = fieldFromName(c.field);
-    if (!field) continue;
-    changes.push_back({c.entity_id, *field});
-    status_changed = status_changed || *field == Field::kStatus || *field == Field::kConfidence;
+    if (const auto field = fieldFromName(c.field)) changes.push_back({c.entity_id, *field});
   }
-  // Whether a change matters depends on the values it changed to: refresh them.
-  if (status_changed) refreshRecords();
+  // Most change sets touch nothing the plan reads; only those that do need the values they
+  // changed to, fresh from memory. The rest are judged on the cached records.
+  EntityId held = 0;
+  for (const auto& [id, r] : records_) {
+    if (r.status == Status::kGrasped) held = id;
+  }
+  if (loop_->needsValues(changes, held)) refreshRecords();
   MemoryView view;
   view.sigma_min = retrieval_.sigma_min;
   const double now = ros::Time::now().toSec();

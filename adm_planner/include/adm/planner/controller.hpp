@@ -48,6 +48,9 @@ class RecedingHorizon {
   /// A change set arrived, with the current statuses; drops the plan when the change
   /// affects the remaining steps (including the one in flight, which is then preempted).
   void onChanges(const std::vector<FieldChange>& changes, const MemoryView& view);
+  /// Whether judging these changes needs fresh values: one meets D(P) of the remaining plan,
+  /// or changes the status of an entity with an expected status. Others are judged without.
+  bool needsValues(const std::vector<FieldChange>& changes, EntityId held) const;
   /// The in-flight skill finished.
   void onOutcome(bool success, const std::string& why);
   /// The plan no longer holds against the latest memory (recheck before dispatch).
