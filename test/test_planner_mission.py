@@ -14,6 +14,8 @@ import urllib.request
 import rospy
 import rostest
 from adm.msg import PlannerStatus
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
@@ -48,13 +50,16 @@ class PlannerMission(unittest.TestCase):
                                  observation("blue_can", 0.0, 1.5, confidence=0.9)])
             rospy.sleep(0.1)
         if SCENARIO == "policy":
-            # While the robot drives to the first target, it is seen 0.3 m away.
-            self.assertTrue(wait_for(lambda: self.status is not None and
-                                     self.status.current_skill == "navigate", timeout=20))
-            target = min(self.client.snapshot().records, key=lambda r: r.pose.position.x ** 2 +
-                         r.pose.position.y ** 2 + (0 if r.class_name == "red_can" else 9))
+            # The fake executor holds the first navigate; while it is held, its target is
+            # seen 0.3 m away. Then the hold is released (the planner has preempted it).
+            held = rospy.wait_for_message("fake_executor/held", String, timeout=30.0)
+            target_id = json.loads(held.data)["entity_id"]
+            target = next(r for r in self.client.snapshot().records if r.id == target_id)
             self.client.publish([observation(target.class_name, target.pose.position.x + 0.3,
                                              target.pose.position.y, source="onboard")], onboard=True)
+            self.assertTrue(wait_for(lambda: self.replans("memory_change") >= 1, timeout=20),
+                            f"the moved target did not replan: {self.status}")
+            rospy.ServiceProxy("fake_executor/release", Trigger)()
         done = wait_for(lambda: self.status is not None and self.status.delivered == 2 and
                         self.status.state == "done", timeout=90)
         self.assertTrue(done, f"mission did not complete: {self.status}")

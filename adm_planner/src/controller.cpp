@@ -12,6 +12,8 @@ const char* toString(ReplanReason reason) {
       return "memory_change";
     case ReplanReason::kPlanRejected:
       return "plan_rejected";
+    case ReplanReason::kWatchdog:
+      return "watchdog";
   }
   return "unknown";
 }
@@ -40,6 +42,7 @@ void RecedingHorizon::requestReplan(ReplanReason reason, const std::string& why)
 }
 
 void RecedingHorizon::setPlan(Plan plan) {
+  restart_idle_clock_ = true;
   planning_ = false;
   plan_ = std::move(plan);
   pending_replan_ = plan_.empty();
@@ -58,6 +61,7 @@ void RecedingHorizon::setPlan(Plan plan) {
 }
 
 void RecedingHorizon::planRejected(const std::string& why) {
+  restart_idle_clock_ = true;
   planning_ = false;
   plan_.clear();
   pending_replan_ = false;
@@ -73,6 +77,26 @@ void RecedingHorizon::planRejected(const std::string& why) {
 
 void RecedingHorizon::expectStatus(EntityId entity, Status status) {
   expected_[entity].insert(status);
+}
+
+void RecedingHorizon::retireExpectations(const std::map<EntityId, Status>& memory_status) {
+  for (auto it = expected_.begin(); it != expected_.end();) {
+    const auto shown = memory_status.find(it->first);
+    const bool in_transit = shown != memory_status.end() && it->second.count(shown->second);
+    if (in_transit) {
+      it->second = {shown->second};
+      ++it;
+    } else {
+      it = expected_.erase(it);
+    }
+  }
+}
+
+void RecedingHorizon::dispatchAborted(const std::string& why) {
+  restart_idle_clock_ = true;
+  in_flight_ = false;
+  preempt_ = false;
+  if (!pending_replan_) requestReplan(ReplanReason::kMemoryChange, why);
 }
 
 bool RecedingHorizon::affectsPlan(const std::vector<FieldChange>& changes,
@@ -101,7 +125,8 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const M
       const auto expected = expected_.find(change.entity);
       const auto status = statuses.find(change.entity);
       if (expected != expected_.end() && status != statuses.end() &&
-          expected->second.count(status->second)) {
+          expected->second.erase(status->second) > 0) {
+        if (expected->second.empty()) expected_.erase(expected);
         continue;  // the effect our own skill or assignment was meant to have
       }
     }
@@ -129,6 +154,7 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const M
 }
 
 void RecedingHorizon::onOutcome(bool success, const std::string& why) {
+  restart_idle_clock_ = true;
   in_flight_ = false;
   preempt_ = false;
   if (pending_replan_) return;  // the plan was already dropped for a memory change
@@ -140,7 +166,27 @@ void RecedingHorizon::onOutcome(bool success, const std::string& why) {
   if (plan_.empty()) requestReplan(ReplanReason::kNoPlan, "the plan is complete");
 }
 
-Decision RecedingHorizon::decide() {
+Decision RecedingHorizon::decide(double now) {
+  // The watchdog measures idle time: it restarts whenever a plan, a rejection or an outcome
+  // arrives, so a long skill or a slow backend never counts against it.
+  if (restart_idle_clock_) {
+    restart_idle_clock_ = false;
+    idle_since_ = now;
+  }
+  const bool idle = !in_flight_ && !planning_ && !complete_;
+  Decision decision = decideNow();
+  if (decision.action == Decision::Action::kWait && idle && watchdog_timeout_ > 0.0 &&
+      now - idle_since_ > watchdog_timeout_) {
+    waiting_for_evidence_ = false;
+    requestReplan(ReplanReason::kWatchdog,
+                  "idle for " + std::to_string(now - idle_since_) + " s while: " + decision.why);
+    decision = decideNow();
+  }
+  if (decision.action != Decision::Action::kWait) idle_since_ = now;
+  return decision;
+}
+
+Decision RecedingHorizon::decideNow() {
   if (preempt_) {
     preempt_ = false;
     return {Decision::Action::kPreempt, pending_reason_, pending_why_};
@@ -159,7 +205,7 @@ Decision RecedingHorizon::decide() {
   }
   if (plan_.empty()) {
     requestReplan(ReplanReason::kNoPlan, "no plan");
-    return decide();
+    return decideNow();
   }
   in_flight_ = true;
   return {Decision::Action::kDispatch, pending_reason_, "next skill: " + plan_.front().skill};

@@ -125,5 +125,81 @@ TEST_F(ControllerTest, CompletingThePlanAsksForTheNextOneAndCompletionStops) {
   EXPECT_EQ(loop_.decide().action, Action::kDone);
 }
 
+TEST_F(ControllerTest, AnAbortedDispatchPlansAgainInsteadOfWaitingForever) {
+  // The reset reproduction: the head of the plan fails its recheck, so no goal is sent.
+  givePlan();
+  ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+  EXPECT_TRUE(loop_.inFlight());
+  loop_.dispatchAborted("recheck: unknown_entity 1");
+  EXPECT_FALSE(loop_.inFlight());
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
+  EXPECT_EQ(d.why, "recheck: unknown_entity 1");
+}
+
+TEST_F(ControllerTest, AnAbortedDispatchAfterADroppedPlanKeepsTheFirstReason) {
+  givePlan();
+  ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+  loop_.onChanges({{1, Field::kPose}}, view({{1, Status::kObserved}}));  // drops the plan
+  loop_.dispatchAborted("plan dropped during the recheck");
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.why, "entity 1 pose changed under the plan");
+}
+
+TEST_F(ControllerTest, TheWatchdogReplansAfterIdleTimeOnly) {
+  loop_.setWatchdog(10.0);
+  ASSERT_EQ(loop_.decide(0.0).action, Action::kReplan);
+  // Planning itself takes 30 s: that is not idle time.
+  loop_.planRejected("no retrievable entity");
+  EXPECT_EQ(loop_.decide(30.0).action, Action::kWait);
+  EXPECT_EQ(loop_.decide(40.0).action, Action::kWait);  // idle 10 s: not more than 10
+  const Decision d = loop_.decide(40.5);
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.reason, ReplanReason::kWatchdog);
+  EXPECT_EQ(loop_.replansByReason().at("watchdog"), 1);
+}
+
+TEST_F(ControllerTest, TheWatchdogLeavesASkillInFlightAlone) {
+  loop_.setWatchdog(10.0);
+  ASSERT_EQ(loop_.decide(0.0).action, Action::kReplan);
+  loop_.setPlan({step("navigate", 1)});
+  ASSERT_EQ(loop_.decide(0.0).action, Action::kDispatch);
+  EXPECT_EQ(loop_.decide(100.0).action, Action::kWait);  // a long skill
+  loop_.setComplete(true);
+  loop_.onOutcome(true, "");
+  EXPECT_EQ(loop_.decide(200.0).action, Action::kDone);
+  EXPECT_EQ(loop_.replansByReason().count("watchdog"), 0u);
+}
+
+TEST_F(ControllerTest, AnExpectationIsConsumedOnceAndRetiredWhenItsStepEnds) {
+  givePlan();
+  loop_.expectStatus(1, Status::kAssigned);
+  loop_.expectStatus(1, Status::kFailed);
+  loop_.onChanges({{1, Field::kStatus}}, view({{1, Status::kAssigned}}));
+  EXPECT_EQ(loop_.decide().action, Action::kDispatch);  // expected: no replan
+  EXPECT_EQ(loop_.expectations().at(1), std::set<Status>{Status::kFailed});
+  // The navigate succeeded; memory shows assigned, so "failed" can no longer be ours.
+  loop_.onOutcome(true, "");
+  loop_.retireExpectations({{1, Status::kAssigned}});
+  EXPECT_TRUE(loop_.expectations().empty());
+  ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+  loop_.onChanges({{1, Field::kStatus}}, view({{1, Status::kFailed}}));
+  EXPECT_EQ(loop_.decide().action, Action::kPreempt);
+}
+
+TEST_F(ControllerTest, AnExpectationStillInTransitSurvivesItsStep) {
+  givePlan();
+  loop_.expectStatus(1, Status::kGrasped);
+  loop_.expectStatus(1, Status::kFailed);
+  // The grasp's outcome is read back before its change set arrives.
+  loop_.retireExpectations({{1, Status::kGrasped}});
+  EXPECT_EQ(loop_.expectations().at(1), std::set<Status>{Status::kGrasped});
+  loop_.onChanges({{1, Field::kStatus}}, view({{1, Status::kGrasped}}));
+  EXPECT_TRUE(loop_.expectations().empty());
+  EXPECT_EQ(loop_.decide().action, Action::kDispatch);
+}
+
 }  // namespace
 }  // namespace adm::planner

@@ -75,6 +75,10 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
   if (!readParameters()) throw memory::MemoryError("planner: invalid parameters (see log)");
   loop_ = std::make_unique<RecedingHorizon>(skills_);
+  double watchdog = 15.0;
+  pnh_.param("watchdog_timeout", watchdog, watchdog);
+  loop_->setWatchdog(watchdog);
+  pnh_.param("executor_lost_timeout", executor_lost_timeout_, executor_lost_timeout_);
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
   records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
@@ -154,19 +158,32 @@ void PlannerNode::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
   for (const auto& r : msg->records) records_[r.id] = fromMessage(r);
 }
 
-bool PlannerNode::refreshRecords() {
+std::optional<std::map<EntityId, MemoryRecord>> PlannerNode::fetchRecords() {
   adm::GetSnapshot srv;
   if (!snapshot_client_.call(srv)) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "memory_server/snapshot unavailable");
-    return false;
+    return std::nullopt;
   }
-  records_.clear();
-  for (const auto& r : srv.response.snapshot.records) records_[r.id] = fromMessage(r);
-  return true;
+  std::map<EntityId, MemoryRecord> records;
+  for (const auto& r : srv.response.snapshot.records) records[r.id] = fromMessage(r);
+  return records;
+}
+
+void PlannerNode::refreshRecords(std::unique_lock<std::mutex>& lock) {
+  lock.unlock();  // a slow memory_server must not freeze the status or the callbacks
+  auto fresh = fetchRecords();
+  lock.lock();
+  if (fresh) records_ = std::move(*fresh);
+}
+
+std::map<EntityId, Status> PlannerNode::memoryStatuses() const {
+  std::map<EntityId, Status> statuses;
+  for (const auto& [id, r] : records_) statuses[id] = r.status;
+  return statuses;
 }
 
 void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::unique_lock<std::mutex> lock(mutex_);
   std::vector<FieldChange> changes;
   for (const auto& c : msg->changes) {
     if (const auto field = fieldFromName(c.field)) changes.push_back({c.entity_id, *field});
@@ -177,7 +194,7 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
   for (const auto& [id, r] : records_) {
     if (r.status == Status::kGrasped) held = id;
   }
-  if (loop_->needsValues(changes, held)) refreshRecords();
+  if (loop_->needsValues(changes, held)) refreshRecords(lock);
   MemoryView view;
   view.sigma_min = retrieval_.sigma_min;
   const double now = ros::Time::now().toSec();
@@ -237,17 +254,22 @@ std::size_t PlannerNode::deliveredCount() const {
 
 void PlannerNode::tick(const ros::TimerEvent&) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (planning_) return;
+  if (planning_ || dispatching_) return;
   Eigen::Vector3d position;
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
   if (!dry_run_ && !executor_->isServerConnected()) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
+    abandonLostGoal();
     return;
   }
+  executor_lost_since_ = ros::Time();
   loop_->setComplete(expected_entities_ > 0 &&
                      deliveredCount() >= static_cast<std::size_t>(expected_entities_));
-  const Decision decision = loop_->decide();
+  const Decision decision = loop_->decide(ros::Time::now().toSec());
+  if (decision.action == Decision::Action::kReplan && decision.reason == ReplanReason::kWatchdog) {
+    ROS_WARN_STREAM_NAMED("planner", "watchdog: " << decision.why);
+  }
   if (decision.action != Decision::Action::kWait) {
     last_decision_ = std::string(toString(decision.action)) + ": " + decision.why;
   }
@@ -268,11 +290,22 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       }
       return;
     case Decision::Action::kDispatch: {
-      refreshRecords();
+      dispatching_ = true;
+      refreshRecords(lock);
+      dispatching_ = false;
       // Recheck the remaining plan against the latest memory before committing its head.
+      // Every way out either sends the goal or tells the loop that nothing is in flight.
+      if (loop_->remaining().empty()) {
+        loop_->dispatchAborted("the plan was dropped during the recheck");
+        loop_->retireExpectations(memoryStatuses());
+        return;
+      }
       const auto violations = validatePlan(loop_->remaining(), validationContext(executionState()));
       if (!violations.empty()) {
-        loop_->invalidate("recheck: " + join(describe(violations, loop_->remaining())));
+        const std::string why = "recheck: " + join(describe(violations, loop_->remaining()));
+        ROS_WARN_STREAM_NAMED("planner", "not dispatching " << loop_->next().skill << ": " << why);
+        loop_->dispatchAborted(why);
+        loop_->retireExpectations(memoryStatuses());
         return;
       }
       dispatch(loop_->next());
@@ -286,7 +319,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
                         "planning (" << toString(decision.reason) << "): " << decision.why);
   ++planner_calls_;
   planning_ = true;
-  refreshRecords();
+  refreshRecords(lock);
   const ExecutionState state = executionState();
   lock.unlock();  // the backend may take seconds; memory updates keep flowing meanwhile
   PlanningResult result = plan(state);
@@ -309,7 +342,9 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   for (const auto& step : result.plan) {
     const SkillSignature* skill = skills_.find(step.skill);
     if (skill != nullptr && skill->effect == Effect::kPick) {
-      markAssigned(step.entity);
+      planning_ = true;  // no dispatch before memory shows the assignment
+      markAssigned(step.entity, lock);
+      planning_ = false;
       break;
     }
   }
@@ -416,24 +451,31 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
 }
 
-void PlannerNode::markAssigned(EntityId entity) {
+void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lock) {
   if (entity == assigned_) return;
+  const EntityId previous = assigned_;
+  const bool release_previous = previous != 0 && records_.count(previous) &&
+                                records_.at(previous).status == Status::kAssigned;
+  // The expectations come first: the change sets may arrive before the calls return.
+  if (release_previous) loop_->expectStatus(previous, Status::kObserved);
+  loop_->expectStatus(entity, Status::kAssigned);
+  assigned_ = entity;
+  lock.unlock();
   adm::MarkAssigned srv;
-  if (assigned_ != 0 && records_.count(assigned_) &&
-      records_.at(assigned_).status == Status::kAssigned) {
-    srv.request.entity_ids = {assigned_};
+  if (release_previous) {
+    srv.request.entity_ids = {previous};
     srv.request.assigned = false;
-    loop_->expectStatus(assigned_, Status::kObserved);
     assign_client_.call(srv);
   }
   srv.request.entity_ids = {entity};
   srv.request.assigned = true;
-  loop_->expectStatus(entity, Status::kAssigned);
-  if (!assign_client_.call(srv) || !srv.response.success) {
-    ROS_WARN_STREAM_NAMED("planner",
-                          "mark_assigned " << entity << " refused: " << srv.response.message);
+  const bool called = assign_client_.call(srv);
+  lock.lock();
+  if (!called || !srv.response.success) {
+    ROS_WARN_STREAM_NAMED("planner", "mark_assigned " << entity << " refused: "
+                                                      << (called ? srv.response.message
+                                                                 : "memory_server unavailable"));
   }
-  assigned_ = entity;
 }
 
 void PlannerNode::dispatch(const Step& step) {
@@ -455,15 +497,37 @@ void PlannerNode::dispatch(const Step& step) {
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);
   if (dry_run_) return;  // the step stays in flight until a change preempts it
-  executor_->sendGoal(goal, [this, step](const actionlib::SimpleClientGoalState& state,
-                                         const adm::ExecuteSkillResultConstPtr& result) {
-    onSkillDone(state, result, step);
+  const std::uint64_t goal_id = ++goal_id_;
+  executor_->sendGoal(goal, [this, step, goal_id](const actionlib::SimpleClientGoalState& state,
+                                                  const adm::ExecuteSkillResultConstPtr& result) {
+    onSkillDone(state, result, step, goal_id);
   });
 }
 
+void PlannerNode::abandonLostGoal() {
+  if (!loop_->inFlight() || dry_run_) return;
+  const ros::Time now = ros::Time::now();
+  if (executor_lost_since_.isZero()) executor_lost_since_ = now;
+  if ((now - executor_lost_since_).toSec() < executor_lost_timeout_) return;
+  // The executor died with our goal: no result will ever come for it.
+  executor_->stopTrackingGoal();
+  ++goal_id_;  // a late callback of the abandoned goal is ignored
+  ROS_WARN_STREAM_NAMED("planner", current_skill_ << " lost: the executor has been gone for "
+                                                  << executor_lost_timeout_ << " s");
+  current_skill_.clear();
+  loop_->onOutcome(false, "the executor went away during the skill");
+  loop_->retireExpectations(memoryStatuses());
+}
+
 void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
-                              const adm::ExecuteSkillResultConstPtr& result, const Step& step) {
+                              const adm::ExecuteSkillResultConstPtr& result, const Step& step,
+                              std::uint64_t goal_id) {
+  // The executor wrote the outcome to memory before finishing the goal; read it back first,
+  // without the lock.
+  auto fresh = fetchRecords();
   std::lock_guard<std::mutex> lock(mutex_);
+  if (goal_id != goal_id_) return;  // abandoned as lost
+  if (fresh) records_ = std::move(*fresh);
   const bool success =
       state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->outcome.success;
   const std::string reason = result ? result->outcome.reason : state.toString();
@@ -475,9 +539,8 @@ void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
   current_skill_.clear();
   ROS_INFO_STREAM_NAMED(
       "planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
-  // The executor wrote the outcome to memory before finishing the goal; read it back.
-  refreshRecords();
   loop_->onOutcome(success, step.skill + " failed: " + reason);
+  loop_->retireExpectations(memoryStatuses());
   const std::size_t delivered = deliveredCount();
   if (delivered != announced_delivered_) {
     announced_delivered_ = delivered;

@@ -3,6 +3,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,18 +52,25 @@ class PlannerNode {
   void tick(const ros::TimerEvent& event);
   void publishStatus(const ros::TimerEvent& event);
 
-  /// Fresh records from memory_server (service), or false with a log line.
-  bool refreshRecords();
+  /// Fresh records from memory_server (service, called without the lock), or nothing with
+  /// a log line.
+  std::optional<std::map<EntityId, MemoryRecord>> fetchRecords();
+  /// Replaces records_ with fresh ones; releases `lock` during the call.
+  void refreshRecords(std::unique_lock<std::mutex>& lock);
+  std::map<EntityId, Status> memoryStatuses() const;
+  /// Gives up the goal in flight once the executor has been gone for executor_lost_timeout_.
+  void abandonLostGoal();
   bool robotPose(Eigen::Vector3d& position, double& yaw);
   ExecutionState executionState();
   ValidationContext validationContext(const ExecutionState& state);
   PlanningResult plan(const ExecutionState& state);
   PlanningResult planWithLlm(const Query& query, const ValidationContext& context,
                              const PolicyResult& fallback);
-  void markAssigned(EntityId entity);
+  void markAssigned(EntityId entity, std::unique_lock<std::mutex>& lock);
   void dispatch(const Step& step);
   void onSkillDone(const actionlib::SimpleClientGoalState& state,
-                   const adm::ExecuteSkillResultConstPtr& result, const Step& step);
+                   const adm::ExecuteSkillResultConstPtr& result, const Step& step,
+                   std::uint64_t goal_id);
   std::size_t deliveredCount() const;
 
   ros::NodeHandle nh_;
@@ -86,6 +94,10 @@ class PlannerNode {
   std::map<EntityId, MemoryRecord> records_;
   std::unique_ptr<RecedingHorizon> loop_;
   bool planning_ = false;
+  bool dispatching_ = false;   ///< between kDispatch and the goal being sent
+  std::uint64_t goal_id_ = 0;  ///< the goal whose result we wait for
+  ros::Time executor_lost_since_;
+  double executor_lost_timeout_ = 5.0;
   EntityId assigned_ = 0;
   std::string current_skill_;
   std::string last_decision_;

@@ -19,7 +19,7 @@ struct MemoryView {
 };
 
 /// Why the controller asks for a new plan (rule 11).
-enum class ReplanReason { kNoPlan, kExecutionFailed, kMemoryChange, kPlanRejected };
+enum class ReplanReason { kNoPlan, kExecutionFailed, kMemoryChange, kPlanRejected, kWatchdog };
 const char* toString(ReplanReason reason);
 
 /// What the planner node must do next, and why.
@@ -43,8 +43,16 @@ class RecedingHorizon {
   /// The backend returned no usable plan.
   void planRejected(const std::string& why);
   /// A status change of `entity` to `status` is the expected effect of our own action
-  /// (assignment, grasp, delivery, failure) and must not trigger a replan.
+  /// (assignment, grasp, delivery, failure) and must not trigger a replan. The first change
+  /// set that shows it consumes it; retireExpectations drops it when its step ends.
   void expectStatus(EntityId entity, Status status);
+  /// A step ended and memory now shows `memory_status`: expectations that memory already
+  /// shows stay until their change set arrives (it may still be in transit); the others can
+  /// no longer come from our own action, so a later change to them is a real surprise.
+  void retireExpectations(const std::map<EntityId, Status>& memory_status);
+  /// Replan when nothing has happened for `seconds` with no skill in flight and no planning
+  /// (0: never). The clock is the `now` given to decide().
+  void setWatchdog(double seconds) { watchdog_timeout_ = seconds; }
   /// A change set arrived, with the current statuses; drops the plan when the change
   /// affects the remaining steps (including the one in flight, which is then preempted).
   void onChanges(const std::vector<FieldChange>& changes, const MemoryView& view);
@@ -53,15 +61,20 @@ class RecedingHorizon {
   bool needsValues(const std::vector<FieldChange>& changes, EntityId held) const;
   /// The in-flight skill finished.
   void onOutcome(bool success, const std::string& why);
-  /// The plan no longer holds against the latest memory (recheck before dispatch).
-  void invalidate(const std::string& why) { requestReplan(ReplanReason::kMemoryChange, why); }
+  /// The step that decide() handed out was not sent: the recheck against the latest memory
+  /// failed, or the plan was dropped meanwhile. Nothing is in flight; the loop plans again.
+  void dispatchAborted(const std::string& why);
   /// The mission's completion condition holds.
   void setComplete(bool complete) { complete_ = complete; }
 
-  /// What to do now. kDispatch hands out the next step (see next()); it stays in flight
-  /// until onOutcome. kPreempt: cancel the step in flight. kReplan: call setPlan or
-  /// planRejected next.
-  Decision decide();
+  /// What to do now, at time `now` (seconds, for the watchdog). kDispatch hands out the next
+  /// step (see next()); it stays in flight until onOutcome or dispatchAborted. kPreempt:
+  /// cancel the step in flight. kReplan: call setPlan or planRejected next.
+  Decision decide(double now = 0.0);
+  /// Whether a step is in flight (dispatched, no outcome yet).
+  bool inFlight() const { return in_flight_; }
+  /// The expectations not yet seen, by entity (for diagnostics and tests).
+  const std::map<EntityId, std::set<Status>>& expectations() const { return expected_; }
   /// The step to dispatch after decide() returned kDispatch.
   const Step& next() const { return plan_.front(); }
   const Plan& remaining() const { return plan_; }
@@ -69,6 +82,7 @@ class RecedingHorizon {
 
  private:
   void requestReplan(ReplanReason reason, const std::string& why);
+  Decision decideNow();
   bool affectsPlan(const std::vector<FieldChange>& changes, const MemoryView& view) const;
 
   const SkillProfile& skills_;
@@ -86,6 +100,9 @@ class RecedingHorizon {
   ReplanReason pending_reason_ = ReplanReason::kNoPlan;
   std::string pending_why_ = "no plan yet";
   std::map<std::string, int> replans_;
+  double watchdog_timeout_ = 0.0;
+  double idle_since_ = 0.0;
+  bool restart_idle_clock_ = true;
 };
 
 }  // namespace adm::planner
