@@ -17,6 +17,7 @@ install(TARGETS ${MANIPULATION_CORE} skill_executor
 )
 
 if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_manipulation_core.xml)
   catkin_add_gtest(test_manipulation_core test/test_executor.cpp test/test_main.cpp)
   target_link_libraries(test_manipulation_core ${MANIPULATION_CORE})
 endif()

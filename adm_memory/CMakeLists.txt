@@ -45,6 +45,7 @@ else()
 endif()
 
 if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_memory_core.xml)
   catkin_add_gtest(test_memory_core
     test/test_belief.cpp
     test/test_dynamic_memory.cpp

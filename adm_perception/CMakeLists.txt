@@ -17,6 +17,7 @@ install(TARGETS ${PERCEPTION_CORE} onboard_detector
 )
 
 if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_perception_core.xml)
   catkin_add_gtest(test_perception_core test/test_detector.cpp test/test_main.cpp)
   target_link_libraries(test_perception_core ${PERCEPTION_CORE})
   target_compile_definitions(test_perception_core PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

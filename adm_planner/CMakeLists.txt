@@ -26,6 +26,7 @@ install(DIRECTORY include/${PROJECT_NAME}/planner/
 )
 
 if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_planner_core.xml)
   catkin_add_gtest(test_planner_core
     test/test_affects.cpp
     test/test_controller.cpp

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Sum JUnit XML results (gtest, rostest/rosunit, pytest, checks) into one line.
 
-    test_summary.py RESULTS_DIR
+    test_summary.py RESULTS_DIR [--expect LIST]
         prints each failed case, then "N passed, N failed" (", N skipped" if any);
-        exits 1 when a case failed or none ran.
+        exits 1 when a case failed or none ran. LIST names, one a line, the result files
+        that must exist (the build writes it: adm_expected_results.txt); each missing one
+        counts as a failed suite, with its name.
     test_summary.py --write-check NAME STATUS OUTPUT FILE
         writes a one-case JUnit file for a check such as catkin_lint.
 """
@@ -14,7 +16,7 @@ import sys
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Sequence
 from xml.sax.saxutils import escape
 
 
@@ -52,11 +54,22 @@ def summarize_file(path: Path, summary: Summary) -> None:
             summary.passed += 1
 
 
-def summarize(directory: Path) -> Summary:
+def summarize(directory: Path, expected: Sequence[str] = ()) -> Summary:
     summary = Summary()
-    for path in sorted(directory.rglob("*.xml")):
+    paths = sorted(directory.rglob("*.xml"))
+    for path in paths:
         summarize_file(path, summary)
+    present = {path.name for path in paths}
+    for name in expected:
+        if name not in present:
+            summary.failed += 1
+            summary.failures.append(f"{name}: no result file (the suite did not build, "
+                                    "crashed or never reported)")
     return summary
+
+
+def read_expected(path: Path) -> List[str]:
+    return [line.strip() for line in path.read_text(encoding="utf-8").splitlines() if line.strip()]
 
 
 def write_check(name: str, status: int, output: str, path: Path) -> None:
@@ -74,6 +87,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--write-check", nargs=4, metavar=("NAME", "STATUS", "OUTPUT", "FILE"))
     parser.add_argument("results", nargs="?", type=Path)
+    parser.add_argument("--expect", type=Path, help="file listing the result files that must exist")
     args = parser.parse_args(argv)
     if args.write_check:
         name, status, output, path = args.write_check
@@ -81,7 +95,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 0
     if args.results is None:
         parser.error("RESULTS_DIR is required")
-    summary = summarize(args.results)
+    expected = read_expected(args.expect) if args.expect else []
+    summary = summarize(args.results, expected)
     for failure in summary.failures:
         print(f"FAILED {failure}")
     print(summary.line())

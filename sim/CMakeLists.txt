@@ -24,6 +24,7 @@ install(TARGETS ${PROJECT_NAME}_bench ${SIM_CORE}
 )
 
 if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_sim.xml)
   catkin_add_gtest(test_sim test/test_main.cpp test/test_sim.cpp)
   target_link_libraries(test_sim ${SIM_CORE})
   target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/${PROJECT_NAME}_planner/test)

@@ -41,3 +41,15 @@ def test_exit_status_is_non_zero_without_tests(tmp_path: Path) -> None:
     assert test_summary.main([str(tmp_path)]) == 1
     test_summary.write_check("lint", 0, "", tmp_path / "ok.xml")
     assert test_summary.main([str(tmp_path)]) == 0
+
+
+def test_a_suite_that_never_wrote_its_result_counts_as_failed_by_name(tmp_path: Path) -> None:
+    results = tmp_path / "results"
+    results.mkdir()
+    (results / "gtest-test_sim.xml").write_text(GTEST)
+    expect = tmp_path / "expected.txt"
+    expect.write_text("gtest-test_sim.xml\nrostest-test_planner_policy.xml\n\n")
+    summary = test_summary.summarize(results, test_summary.read_expected(expect))
+    assert (summary.passed, summary.failed) == (1, 2)
+    assert summary.failures[-1].startswith("rostest-test_planner_policy.xml: no result file")
+    assert test_summary.main([str(results), "--expect", str(expect)]) == 1
