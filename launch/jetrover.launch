@@ -4,6 +4,8 @@
        Tello bridge on the ground station machine. Start the realsense2_camera driver with
        align_depth:=true and the Tello driver beside it.
        Needs hector_mapping, move_base and teb_local_planner from the ROS apt repository. -->
+  <arg name="resume" default="false"
+       doc="Continue the journal's unfinished mission (after the whole launch crashed)."/>
   <arg name="backend" default="policy"/>
   <arg name="expected_entities" default="5"/>
   <arg name="ground_station" default="localhost" doc="host that runs the Tello bridge"/>
@@ -28,6 +30,7 @@
   <include file="$(find adm)/launch/memory.launch">
     <arg name="journal_path" value="$(env HOME)/.ros/adm_journal.jsonl"/>
     <arg name="respawn" value="true"/>
+    <arg name="resume" value="$(arg resume)"/>
   </include>
   <include file="$(find adm)/launch/planner.launch">
     <arg name="backend" value="$(arg backend)"/>

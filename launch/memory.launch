@@ -3,6 +3,11 @@
   <arg name="journal_path" default="" doc="File for the audit journal; empty: no persistence."/>
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="respawn" default="false"/>
+  <!-- A journal belongs to one mission. Each launch is a new mission (the old journal is
+       moved aside, named after its mission); a respawn inside the launch keeps the id and
+       resumes. resume:=true continues the journal's mission after the whole launch crashed. -->
+  <arg name="mission_id" default="$(anon mission)"/>
+  <arg name="resume" default="false"/>
   <arg name="output" default="screen"/>
 
   <node pkg="adm" type="memory_server" name="memory_server" output="$(arg output)"
@@ -10,5 +15,7 @@
     <rosparam command="load" file="$(find adm)/config/memory.yaml"/>
     <param name="static_memory" value="$(arg static_memory)"/>
     <param name="journal_path" value="$(arg journal_path)"/>
+    <param name="mission_id" value="$(arg mission_id)"/>
+    <param name="resume" value="$(arg resume)"/>
   </node>
 </launch>

@@ -1,6 +1,8 @@
 <launch>
   <!-- The whole graph against the simulated world: memory_server, planner, llm_client,
        skill_executor (sim backend) and sim_world. Headless unless rviz:=true. -->
+  <arg name="resume" default="false"
+       doc="Continue the journal's unfinished mission (after the whole launch crashed)."/>
   <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
@@ -17,6 +19,7 @@
   <include file="$(find adm)/launch/memory.launch">
     <arg name="journal_path" value="$(arg journal_path)"/>
     <arg name="respawn" value="$(arg respawn_memory)"/>
+    <arg name="resume" value="$(arg resume)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find adm)/launch/planner.launch">

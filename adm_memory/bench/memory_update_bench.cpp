@@ -78,7 +78,7 @@ void BM_ObservationUpdateJournaled(benchmark::State& state) {
   Workload w = makeWorkload(state.range(0));
   const auto path = std::filesystem::temp_directory_path() / "adm_memory_bench_journal.jsonl";
   std::filesystem::remove(path);
-  FileJournal journal(path.string(), 0);
+  FileJournal journal(path.string(), 0, "bench");
   w.memory->setJournal(&journal);
   double t = 1.0;
   std::size_t k = 0;

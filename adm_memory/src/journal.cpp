@@ -1,8 +1,10 @@
 #include "adm/memory/journal.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -192,6 +194,26 @@ JournalEntry fromJsonLine(const std::string& line) {
   }
 }
 
+std::string missionHeaderLine(const std::string& mission) {
+  return json{{"mission", mission}, {"format", "adm-journal/2"}}.dump();
+}
+
+namespace {
+
+/// The mission named by a header line, or nothing when the line is an entry.
+std::optional<std::string> missionOfHeader(const std::string& line) {
+  if (line.rfind("{\"format\"", 0) != 0 && line.rfind("{\"mission\"", 0) != 0) return {};
+  try {
+    const json j = json::parse(line);
+    if (j.contains("seq") || !j.contains("mission")) return {};
+    return j.at("mission").get<std::string>();
+  } catch (const json::exception& e) {
+    throw MemoryError(std::string("journal: malformed header: ") + e.what());
+  }
+}
+
+}  // namespace
+
 JournalFile readJournalFile(const std::string& path) {
   JournalFile file;
   std::ifstream in(path, std::ios::binary);
@@ -205,6 +227,13 @@ JournalFile readJournalFile(const std::string& path) {
        begin = end + 1, end = text.find('\n', begin)) {
     ++line_number;
     try {
+      if (line_number == 1) {
+        if (auto mission = missionOfHeader(text.substr(begin, end - begin))) {
+          file.mission = std::move(*mission);
+          continue;
+        }
+        file.mission = "unnamed";  // written before journals had missions
+      }
       file.entries.push_back(fromJsonLine(text.substr(begin, end - begin)));
     } catch (const MemoryError& e) {
       throw MemoryError(path + ":" + std::to_string(line_number) + ": " + e.what());
@@ -216,7 +245,45 @@ JournalFile readJournalFile(const std::string& path) {
   return file;
 }
 
-FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes) : path_(path) {
+const char* toString(JournalStart start) {
+  switch (start) {
+    case JournalStart::kFresh:
+      return "fresh";
+    case JournalStart::kResume:
+      return "resume";
+    case JournalStart::kRotate:
+      return "rotate";
+  }
+  return "unknown";
+}
+
+JournalStart decideJournalStart(const std::string& file_mission, const std::string& mission,
+                                bool resume) {
+  if (file_mission.empty()) return JournalStart::kFresh;
+  if (resume || file_mission == mission) return JournalStart::kResume;
+  return JournalStart::kRotate;
+}
+
+std::string rotatedJournalPath(const std::string& path, const std::string& old_mission) {
+  namespace fs = std::filesystem;
+  std::string safe = old_mission.empty() ? "unnamed" : old_mission;
+  for (char& c : safe) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_';
+    if (!ok) c = '_';
+  }
+  const fs::path original(path);
+  const std::string base = (original.parent_path() / original.stem()).string() + "." + safe;
+  std::string candidate = base + ".jsonl";
+  std::error_code error;
+  for (int n = 1; fs::exists(candidate, error); ++n) {
+    candidate = base + "." + std::to_string(n) + ".jsonl";
+  }
+  return candidate;
+}
+
+FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
+                         const std::string& mission)
+    : path_(path) {
   std::error_code error;
   if (std::filesystem::exists(path, error)) {
     std::filesystem::resize_file(path, valid_bytes, error);
@@ -226,6 +293,11 @@ FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes) : 
   }
   out_.open(path, std::ios::app | std::ios::binary);
   if (!out_) throw MemoryError("journal: cannot open " + path + " for writing");
+  if (valid_bytes == 0) {
+    out_ << missionHeaderLine(mission) << '\n';
+    out_.flush();
+    if (!out_) throw MemoryError("journal: write to " + path_ + " failed");
+  }
 }
 
 void FileJournal::append(const JournalEntry& entry) {

@@ -129,7 +129,7 @@ class FileJournalTest : public ::testing::Test {
 TEST_F(FileJournalTest, FileReplayRebuildsIdenticalMemory) {
   DynamicMemory memory(MemoryConfig{}, statics());
   {
-    FileJournal file(path_, 0);
+    FileJournal file(path_, 0, "m1");
     memory.setJournal(&file);
     driveMixedStream(memory);
     memory.setJournal(nullptr);
@@ -143,7 +143,7 @@ TEST_F(FileJournalTest, FileReplayRebuildsIdenticalMemory) {
 TEST_F(FileJournalTest, ATornLastLineIsDroppedAndTrimmed) {
   DynamicMemory memory(MemoryConfig{}, statics());
   {
-    FileJournal file(path_, 0);
+    FileJournal file(path_, 0, "m1");
     memory.setJournal(&file);
     driveMixedStream(memory);
     memory.setJournal(nullptr);
@@ -157,7 +157,7 @@ TEST_F(FileJournalTest, ATornLastLineIsDroppedAndTrimmed) {
   EXPECT_TRUE(replayed(read.entries).sameStateAs(memory));
   // Reopening trims the torn tail, so new entries start on a clean line.
   {
-    FileJournal file(path_, read.valid_bytes);
+    FileJournal file(path_, read.valid_bytes, "m1");
     DynamicMemory restored = replayed(read.entries);
     restored.setJournal(&file);
     restored.reset(500.0);
@@ -179,6 +179,47 @@ TEST_F(FileJournalTest, AMissingFileIsAnEmptyJournal) {
   const JournalFile read = readJournalFile(path_);
   EXPECT_TRUE(read.entries.empty());
   EXPECT_EQ(read.valid_bytes, 0u);
+}
+
+TEST_F(FileJournalTest, AFileStartsWithItsMissionAndAHeaderOnlyFileHasNoEntries) {
+  { FileJournal file(path_, 0, "mission-7"); }
+  const JournalFile read = readJournalFile(path_);
+  EXPECT_EQ(read.mission, "mission-7");
+  EXPECT_TRUE(read.entries.empty());
+  EXPECT_EQ(read.valid_bytes, missionHeaderLine("mission-7").size() + 1);
+}
+
+TEST_F(FileJournalTest, AJournalWithoutHeaderIsAnUnnamedMission) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  VectorJournal entries;
+  memory.setJournal(&entries);
+  memory.reset(1.0);
+  {
+    std::ofstream out(path_);
+    out << toJsonLine(entries.entries().front()) << '\n';
+  }
+  const JournalFile read = readJournalFile(path_);
+  EXPECT_EQ(read.mission, "unnamed");
+  EXPECT_EQ(read.entries.size(), 1u);
+}
+
+TEST(JournalStartTest, NewLaunchRotatesRespawnResumesResumeContinues) {
+  EXPECT_EQ(decideJournalStart("", "m2", false), JournalStart::kFresh);
+  EXPECT_EQ(decideJournalStart("", "m2", true), JournalStart::kFresh);
+  EXPECT_EQ(decideJournalStart("m2", "m2", false), JournalStart::kResume);  // respawn
+  EXPECT_EQ(decideJournalStart("m1", "m2", false), JournalStart::kRotate);  // a new launch
+  EXPECT_EQ(decideJournalStart("m1", "m2", true), JournalStart::kResume);   // resume:=true
+  EXPECT_EQ(decideJournalStart("unnamed", "m2", false), JournalStart::kRotate);
+}
+
+TEST_F(FileJournalTest, ARotatedJournalGetsTheOldMissionsNameAndNeverOverwrites) {
+  const std::filesystem::path dir = std::filesystem::path(path_).parent_path();
+  const std::string stem = std::filesystem::path(path_).stem().string();
+  const std::string first = rotatedJournalPath(path_, "run/1 x");
+  EXPECT_EQ(first, (dir / (stem + ".run_1_x.jsonl")).string());
+  { std::ofstream(first) << "taken\n"; }
+  EXPECT_EQ(rotatedJournalPath(path_, "run/1 x"), (dir / (stem + ".run_1_x.1.jsonl")).string());
+  std::filesystem::remove(first);
 }
 
 }  // namespace

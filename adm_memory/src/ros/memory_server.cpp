@@ -1,5 +1,9 @@
 #include "memory_server.hpp"
 
+#include <unistd.h>
+
+#include <filesystem>
+
 #include <adm/MemoryChange.h>
 #include <adm/MemorySnapshot.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -136,6 +140,14 @@ bool MemoryServer::readParameters() {
   pnh_.param("records_max_rate", settings_.records_max_rate, settings_.records_max_rate);
   pnh_.param("marker_rate", settings_.marker_rate, settings_.marker_rate);
   pnh_.param("journal_path", settings_.journal_path, settings_.journal_path);
+  pnh_.param("resume", settings_.resume, settings_.resume);
+  pnh_.param("mission_id", settings_.mission_id, settings_.mission_id);
+  if (settings_.mission_id.empty()) {
+    // Without an id from the launch file, every start is a mission of its own.
+    settings_.mission_id = "mission-" +
+                           std::to_string(static_cast<long long>(ros::WallTime::now().toSec())) +
+                           "-" + std::to_string(static_cast<long long>(getpid()));
+  }
   pnh_.param("static_memory", settings_.static_memory_path, settings_.static_memory_path);
 
   if (settings_.map_frame.empty()) {
@@ -156,18 +168,35 @@ bool MemoryServer::readParameters() {
 
 void MemoryServer::restoreJournal() {
   if (settings_.journal_path.empty()) return;
-  const JournalFile file = readJournalFile(settings_.journal_path);
+  JournalFile file = readJournalFile(settings_.journal_path);
+  const JournalStart start =
+      decideJournalStart(file.mission, settings_.mission_id, settings_.resume);
+  if (start == JournalStart::kRotate) {
+    const std::string aside = rotatedJournalPath(settings_.journal_path, file.mission);
+    std::error_code error;
+    std::filesystem::rename(settings_.journal_path, aside, error);
+    if (error) {
+      throw MemoryError("journal: cannot move mission " + file.mission + " aside to " + aside +
+                        ": " + error.message());
+    }
+    ROS_INFO_STREAM_NAMED("memory", "New mission " << settings_.mission_id << ": the journal of "
+                                                   << file.mission << " is kept in " << aside);
+    file = JournalFile{};
+  }
+  if (start == JournalStart::kResume) settings_.mission_id = file.mission;
   if (file.dropped_tail_lines > 0) {
     ROS_WARN_STREAM_NAMED("memory", "Journal " << settings_.journal_path
                                                << ": dropped a torn last line from a crash.");
   }
   for (const auto& entry : file.entries) memory_->replay(entry);
-  file_journal_ = std::make_unique<FileJournal>(settings_.journal_path, file.valid_bytes);
+  file_journal_ =
+      std::make_unique<FileJournal>(settings_.journal_path, file.valid_bytes, settings_.mission_id);
   journal_guard_ = std::make_unique<JournalGuard>(*file_journal_, journal_error_);
   memory_->setJournal(journal_guard_.get());
-  ROS_INFO_STREAM_NAMED("memory", "Restored " << file.entries.size() << " journal entries ("
-                                              << memory_->records().size() << " records) from "
-                                              << settings_.journal_path);
+  ROS_INFO_STREAM_NAMED("memory", "Mission " << settings_.mission_id << " (" << toString(start)
+                                             << "): restored " << file.entries.size()
+                                             << " journal entries (" << memory_->records().size()
+                                             << " records) from " << settings_.journal_path);
 }
 
 std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geometry_msgs::Point& out,
@@ -376,6 +405,7 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   }
   status.add("journal entries", memory_->seq());
   status.add("journal path", settings_.journal_path.empty() ? "(none)" : settings_.journal_path);
+  status.add("mission", settings_.mission_id);
   status.add("change sets published", change_seq_);
 }
 

@@ -42,6 +42,8 @@ class MemoryServer {
     double records_max_rate = 20.0;
     double marker_rate = 2.0;
     std::string journal_path;
+    std::string mission_id;  ///< journal entries belong to this mission
+    bool resume = false;     ///< continue the journal's mission whatever its id
     std::string static_memory_path;
   };
 

@@ -71,6 +71,9 @@ JournalEntry fromJsonLine(const std::string& line);
 
 /// Result of reading a journal file.
 struct JournalFile {
+  /// The mission the file belongs to (its header line); empty for a missing or empty file,
+  /// "unnamed" for a file written before journals had missions.
+  std::string mission;
   std::vector<JournalEntry> entries;
   /// A torn last line (the writer was killed mid-write) is dropped and counted here.
   std::size_t dropped_tail_lines = 0;
@@ -82,13 +85,35 @@ struct JournalFile {
 /// before the last line.
 JournalFile readJournalFile(const std::string& path);
 
+/// The header line that opens every journal file: which mission its entries belong to.
+std::string missionHeaderLine(const std::string& mission);
+
+/// What memory_server does with the journal it finds at start.
+enum class JournalStart {
+  kFresh,   ///< no journal, or an empty one: a new mission starts
+  kResume,  ///< the same mission (a respawn), or an explicit resume: replay it
+  kRotate,  ///< another mission's journal: move it aside for audit, start a new one
+};
+const char* toString(JournalStart start);
+
+/// A new launch starts a new mission; a respawn inside the launch (same mission id) resumes
+/// it; `resume` continues whatever mission the file holds, after a crash of the whole launch.
+JournalStart decideJournalStart(const std::string& file_mission, const std::string& mission,
+                                bool resume);
+
+/// Where the journal of `old_mission` goes when a new mission starts on `path`:
+/// <dir>/<stem>.<old_mission>.jsonl, with characters unsafe in a file name replaced by '_'
+/// and a numeric suffix when that name is taken.
+std::string rotatedJournalPath(const std::string& path, const std::string& old_mission);
+
 /// Appends entries to a file and flushes each one, so a killed process loses nothing it
 /// applied. The journal is never rewritten; a reset is an entry like any other.
 class FileJournal : public JournalSink {
  public:
   /// Opens path for appending after cutting it to `valid_bytes` (from readJournalFile), which
-  /// removes a torn tail left by a crash. Throws MemoryError if the file cannot be written.
-  FileJournal(const std::string& path, std::uintmax_t valid_bytes);
+  /// removes a torn tail left by a crash. A new or empty file gets the header of `mission`.
+  /// Throws MemoryError if the file cannot be written.
+  FileJournal(const std::string& path, std::uintmax_t valid_bytes, const std::string& mission);
   void append(const JournalEntry& entry) override;
   const std::string& path() const { return path_; }
 
