@@ -12,7 +12,8 @@ import rospy
 import rostest
 import tf2_ros
 from adm.msg import EntityRecord
-from adm.srv import LoadStaticMemory, MarkAssigned
+from adm.msg import SkillOutcome
+from adm.srv import ApplyOutcome, LoadStaticMemory, MarkAssigned
 from geometry_msgs.msg import TransformStamped
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import Marker, MarkerArray
@@ -122,6 +123,31 @@ class MemoryServerInputs(unittest.TestCase):
         response = self.load(path=os.path.join(PKG_DIR, "config", "static_memory.yaml"))
         self.assertTrue(response.success, response.message)
         self.assertEqual(response.num_stations, 2)
+
+    def test_published_support_decays_from_tau_to_the_cores_sigma_bar(self) -> None:
+        """Eq. 5 through the node: a failed grasp moves tau without new evidence; the
+        planner's decay of the published support from tau must still give the core's value."""
+        t0 = rospy.Time.now() - rospy.Duration(31.0)
+        self.client.publish([observation("red_can", 1.0, 0.0, confidence=0.9, stamp=t0)])
+        self.assertTrue(wait_for(lambda: len(self.client.snapshot().records) == 1))
+        self.client.publish([observation("blue_can", 0.5, 0.0, confidence=0.9,
+                                         stamp=t0 + rospy.Duration(1.0))])
+        self.assertTrue(wait_for(lambda: len(self.client.snapshot().records) == 2))
+        red = min(self.client.snapshot().records, key=lambda r: r.id)
+        failed = SkillOutcome(skill="grasp", entity_id=red.id, success=False, verified=True,
+                              reason="closed on nothing", stamp=t0 + rospy.Duration(30.0))
+        self.assertTrue(rospy.ServiceProxy("memory_server/apply_outcome", ApplyOutcome)(
+            outcome=failed).accepted)
+        records = {r.id: r for r in self.client.snapshot().records}
+        query = (t0 + rospy.Duration(31.0)).to_sec()
+
+        def sigma_bar(record) -> float:  # the planner's decayedConfidence
+            return min(1.0, record.support * math.exp(-(query - record.stamp.to_sec()) / 18.0))
+
+        # Core: 0.72 exp(-31/18) = 0.12864 for red, 0.72 exp(-30/18) = 0.13599 for blue.
+        self.assertAlmostEqual(records[red.id].stamp.to_sec(), query - 1.0, places=3)
+        self.assertAlmostEqual(sigma_bar(records[red.id]), 0.12864, places=4)
+        self.assertAlmostEqual(sigma_bar(records[red.id + 1]), 0.13599, places=4)
 
     def test_markers_show_entities_labels_candidates_and_stations(self) -> None:
         self.client.publish([observation(x=0.5, y=0.5), observation(cls="blue_can", x=1.5)])

@@ -47,12 +47,16 @@ void Belief::resetTo(const Position& p, double support, Time t) {
   stamp_ = std::max(stamp_, t);
 }
 
+double Belief::supportAt(const Candidate& candidate, Time t, double beta) const {
+  return candidate.support * decayFactor(t - stamp_, beta);
+}
+
 bool Belief::removeNear(const Position& p, double radius) {
   auto nearest = candidates_.end();
   double nearest_distance = radius;
   for (auto it = candidates_.begin(); it != candidates_.end(); ++it) {
     const double d = (it->position - p).norm();
-    if (d <= nearest_distance) {
+    if (d < nearest_distance || (d == radius && nearest == candidates_.end())) {
       nearest = it;
       nearest_distance = d;
     }

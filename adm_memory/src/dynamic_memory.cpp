@@ -67,6 +67,10 @@ UpdateResult DynamicMemory::observe(const Observation& obs, Time now) {
 UpdateResult DynamicMemory::observeAccepted(const Observation& obs) {
   const auto hit = indexFor(obs.class_name).nearest(obs.position, config_.association_radius);
   if (!hit) {
+    // A new record is pruned like any candidate: too little support never becomes one.
+    if (config_.sources.at(obs.source).weight * obs.confidence < config_.prune_threshold) {
+      return reject(Rejection::kBelowPruneThreshold);
+    }
     const EntityRecord& created = createRecord(obs);
     return acceptedResult(created.id, allFields(created.id), true);
   }
@@ -91,8 +95,14 @@ UpdateResult DynamicMemory::applyAbsence(const Observation& obs) {
   EntityRecord& record = records_[hit->id - first_id_];
   if (!perceptionMayRevise(record.status)) return acceptedResult(record.id);
 
+  // Absence is evidence at its stamp: it cannot undo support that arrived after it.
+  if (obs.stamp < record.belief.stamp()) {
+    return reject(Rejection::kAbsenceOlderThanSupport, record.id);
+  }
   record.belief.decayTo(obs.stamp, config_.decay_horizon);
-  if (!record.belief.removeNear(obs.position, config_.association_radius)) {
+  // The absence says the class is not where the sensor looked: it removes a candidate at
+  // that pose (within the pose tolerance), not any candidate of the associated record.
+  if (!record.belief.removeNear(obs.position, config_.pose_tolerance)) {
     return reject(Rejection::kAbsenceWithoutCandidate, record.id);
   }
   record.belief.prune(config_.prune_threshold, config_.max_candidates);

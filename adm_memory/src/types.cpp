@@ -14,7 +14,7 @@ constexpr std::array<std::pair<Status, const char*>, 5> kStatusNames{{
     {Status::kFailed, "failed"},
 }};
 
-constexpr std::array<std::pair<Rejection, const char*>, 16> kRejectionNames{{
+constexpr std::array<std::pair<Rejection, const char*>, 18> kRejectionNames{{
     {Rejection::kNonFinitePose, "non_finite_pose"},
     {Rejection::kUnknownClass, "unknown_class"},
     {Rejection::kUnknownSource, "unknown_source"},
@@ -27,6 +27,8 @@ constexpr std::array<std::pair<Rejection, const char*>, 16> kRejectionNames{{
     {Rejection::kUnknownEntity, "unknown_entity"},
     {Rejection::kUnverifiedOutcome, "unverified_outcome"},
     {Rejection::kStatusConflict, "status_conflict"},
+    {Rejection::kAbsenceOlderThanSupport, "absence_older_than_support"},
+    {Rejection::kBelowPruneThreshold, "below_prune_threshold"},
     {Rejection::kEmptyFrame, "empty_frame"},
     {Rejection::kUnknownFrame, "unknown_frame"},
     {Rejection::kTransformUnavailable, "transform_unavailable"},

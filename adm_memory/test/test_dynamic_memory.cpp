@@ -218,5 +218,61 @@ TEST(DynamicMemory, RejectsAnInconsistentConfig) {
   EXPECT_THROW(DynamicMemory memory(config), MemoryError);
 }
 
+TEST_F(MemoryTest, SigmaBarDecaysFromTheBeliefNotFromAnOutcomesStamp) {
+  // Issue reproduction: red at (1, 0) t=0, blue at (0.5, 0) t=1, a failed grasp of #1 at 30.
+  memory.observe(seen("can", 1, 0, 0.9, 0.0), 0.0);
+  memory.observe(seen("bottle", 0.5, 0, 0.9, 1.0), 1.0);
+  ASSERT_TRUE(memory.applyOutcome(outcome("grasp", 1, false, true, 30.0), 30.0).accepted);
+  const EntityRecord& red = *memory.record(1);
+  EXPECT_EQ(red.stamp, 30.0);          // tau moved with the outcome ...
+  EXPECT_EQ(red.belief.stamp(), 0.0);  // ... but the support is still that of t = 0
+  // sigma-bar(31) = 0.72 exp(-31/18) = 0.128641.
+  EXPECT_NEAR(red.belief.supportAt(*red.belief.best(), 31.0, 18.0), 0.128641, 1e-6);
+  // Published at tau: 0.72 exp(-30/18) = 0.135990; decayed from tau it is the same value.
+  const double at_tau = red.belief.supportAt(*red.belief.best(), red.stamp, 18.0);
+  EXPECT_NEAR(at_tau, 0.135990, 1e-6);
+  EXPECT_NEAR(at_tau * std::exp(-(31.0 - red.stamp) / 18.0), 0.128641, 1e-6);
+}
+
+TEST_F(MemoryTest, ADelayedAbsenceCannotDeleteNewerSupport) {
+  memory.observe(seen("can", 1, 1, 0.9, 5.0), 5.0);
+  const UpdateResult r = memory.observe(absentAt(1, 1, 1.0), 6.0);  // stamped 1, arrives at 6
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.rejection, Rejection::kAbsenceOlderThanSupport);
+  EXPECT_EQ(memory.record(1)->belief.candidates().size(), 1u);
+  EXPECT_EQ(memory.counters().rejected_by_reason.at("absence_older_than_support"), 1u);
+}
+
+TEST_F(MemoryTest, AReportTooWeakToBeACandidateCreatesNoRecord) {
+  // onboard weight 1.0 * 0.03 < prune threshold 0.05
+  const UpdateResult r = memory.observe(seen("can", 1, 1, 0.03, 0.0, "onboard"), 0.0);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.rejection, Rejection::kBelowPruneThreshold);
+  EXPECT_TRUE(memory.records().empty());
+  EXPECT_TRUE(memory.observe(seen("can", 1, 1, 0.05, 0.0, "onboard"), 0.0).accepted);
+}
+
+TEST_F(MemoryTest, AnAbsenceDeletesOnlyACandidateWithinThePoseTolerance) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
+  // 0.25 m away is inside r_assoc (0.5 m) but the robot did not look there.
+  for (int i = 1; i <= 3; ++i) {
+    const UpdateResult r = memory.observe(absentAt(1.25, 1, i), i);
+    EXPECT_EQ(r.rejection, Rejection::kAbsenceWithoutCandidate);
+  }
+  EXPECT_FALSE(memory.record(1)->belief.empty());
+  EXPECT_TRUE(memory.observe(absentAt(1.05, 1, 4.0), 4.0).accepted);  // 0.05 m: deleted
+  EXPECT_TRUE(memory.record(1)->belief.empty());
+}
+
+TEST(BeliefTest, OfTwoEquidistantCandidatesAnAbsenceRemovesTheFirst) {
+  Belief belief;
+  belief.resetTo(Position(0, 0, 0), 0.5, 0.0);
+  belief.addEvidence(Position(0.2, 0, 0), 0.4, 0.0, 18.0, 0.1);
+  ASSERT_EQ(belief.candidates().size(), 2u);
+  EXPECT_TRUE(belief.removeNear(Position(0.1, 0, 0), 0.15));
+  ASSERT_EQ(belief.candidates().size(), 1u);
+  EXPECT_EQ(belief.candidates().front().position, Position(0.2, 0, 0));
+}
+
 }  // namespace
 }  // namespace adm::memory

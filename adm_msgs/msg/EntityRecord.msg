@@ -10,7 +10,7 @@ string class_name            # c
 geometry_msgs/Pose pose      # p, in map: the argmax candidate of the belief
 uint8 status                 # q
 float32 confidence           # sigma = min(1, max support) at stamp
-float32 support              # max support at stamp, unclamped; decays as exp(-(t - tau) / beta)
+float32 support              # max support at stamp, unclamped; sigma-bar(t) = support * exp(-(t - tau) / beta)
 time stamp                   # tau, time of the latest accepted evidence
 string source                # o, source of the latest accepted evidence
 string station_id            # station the entity was delivered to, if any

@@ -34,7 +34,8 @@ std::vector<ScoredRecord> retrieve(const std::vector<MemoryRecord>& records,
   for (const auto& record : records) {
     if (!isRetrievable(record.status)) continue;
     const double confidence = decayedConfidence(record, t, config.decay_horizon);
-    if (confidence < config.sigma_min) continue;
+    // An empty belief (support 0) is never retrieved, even with sigma_min = 0.
+    if (confidence <= 0.0 || confidence < config.sigma_min) continue;
     const double score =
         config.use_distance ? attentionScore(confidence, robot, record.position) : confidence;
     if (heap.size() == config.k &&

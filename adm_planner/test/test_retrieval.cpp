@@ -49,6 +49,17 @@ TEST(Retrieve, DecayToPlanningTimeCanDropARecordBelowSigmaMin) {
   EXPECT_TRUE(retrieve(records, Eigen::Vector3d::Zero(), 45.0, RetrievalConfig{}).empty());
 }
 
+TEST(Retrieve, AnEmptyBeliefIsNeverRetrievedEvenWithSigmaMinZero) {
+  // A record whose candidates were all disproved has support 0 at its last position.
+  const std::vector<MemoryRecord> records{record(1, "red_can", 1, 0, 0.0),
+                                          record(2, "red_can", 2, 0, 0.3)};
+  RetrievalConfig config;
+  config.sigma_min = 0.0;
+  const auto top = retrieve(records, Eigen::Vector3d::Zero(), 0.0, config);
+  ASSERT_EQ(top.size(), 1u);
+  EXPECT_EQ(top[0].id, 2u);
+}
+
 TEST(Retrieve, TiesGoToTheLowerIdAndTheDistanceTermCanBeAblated) {
   const std::vector<MemoryRecord> records{record(7, "red_can", 1, 0, 0.8),
                                           record(3, "red_can", 0, 1, 0.8),

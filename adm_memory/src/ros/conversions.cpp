@@ -55,7 +55,7 @@ geometry_msgs::Point pointOf(const Position& p) {
 }
 }  // namespace
 
-adm::EntityRecord toMessage(const EntityRecord& record) {
+adm::EntityRecord toMessage(const EntityRecord& record, double beta) {
   adm::EntityRecord msg;
   msg.id = record.id;
   msg.class_name = record.class_name;
@@ -63,16 +63,20 @@ adm::EntityRecord toMessage(const EntityRecord& record) {
   msg.pose.orientation.w = 1.0;
   msg.status = statusToMessage(record.status);
   const Candidate* best = record.belief.best();
-  msg.support = best == nullptr ? 0.0F : static_cast<float>(best->support);
+  // Supports are published at tau, so that decaying them from tau (as the planner and the
+  // validator do) gives the core's sigma-bar, whatever evidence last moved tau.
+  const Time tau = std::max(record.stamp, record.belief.stamp());
+  msg.support =
+      best == nullptr ? 0.0F : static_cast<float>(record.belief.supportAt(*best, tau, beta));
   msg.confidence = std::min(1.0F, msg.support);
-  msg.stamp = ros::Time(std::max(0.0, record.stamp));
+  msg.stamp = ros::Time(std::max(0.0, tau));
   msg.source = record.source;
   msg.station_id = record.station_id;
   msg.num_candidates = static_cast<std::uint32_t>(record.belief.candidates().size());
   for (const auto& candidate : record.belief.candidates()) {
     adm::Candidate c;
     c.position = pointOf(candidate.position);
-    c.support = static_cast<float>(candidate.support);
+    c.support = static_cast<float>(record.belief.supportAt(candidate, tau, beta));
     msg.candidates.push_back(c);
   }
   return msg;
@@ -85,7 +89,9 @@ adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& fr
   msg.header.stamp = stamp;
   msg.seq = memory.seq();
   msg.records.reserve(memory.records().size());
-  for (const auto& record : memory.records()) msg.records.push_back(toMessage(record));
+  for (const auto& record : memory.records()) {
+    msg.records.push_back(toMessage(record, memory.config().decay_horizon));
+  }
   return msg;
 }
 

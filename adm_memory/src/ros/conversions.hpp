@@ -17,7 +17,8 @@ namespace adm::memory::ros_conversions {
 Observation fromMessage(const adm::Observation& msg, const geometry_msgs::Point& map_position);
 SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp);
 
-adm::EntityRecord toMessage(const EntityRecord& record);
+/// A record as published: supports decayed to its stamp tau (Eq. 5's decay origin).
+adm::EntityRecord toMessage(const EntityRecord& record, double beta);
 adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& frame,
                               const ros::Time& stamp);
 adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,

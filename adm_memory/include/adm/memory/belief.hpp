@@ -34,8 +34,12 @@ class Belief {
   /// A verified observation: the belief becomes the single candidate p with `support`.
   void resetTo(const Position& p, double support, Time t);
 
-  /// A verified absence: delete the candidate nearest to p within radius. False if none.
+  /// A verified absence: delete the candidate nearest to p within radius; of two at the
+  /// same distance, the first (the older) goes. False if none is that close.
   bool removeNear(const Position& p, double radius);
+  /// The support of `candidate` decayed from stamp() to t: sigma-bar of Eq. 5, the one
+  /// definition that memory, its messages, the planner and the validator share.
+  double supportAt(const Candidate& candidate, Time t, double beta) const;
 
   /// Drop candidates below threshold, then keep at most max_candidates strongest.
   void prune(double threshold, std::size_t max_candidates);

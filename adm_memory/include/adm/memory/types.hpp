@@ -64,6 +64,8 @@ enum class Rejection {
   kUnknownEntity,
   kUnverifiedOutcome,
   kStatusConflict,
+  kAbsenceOlderThanSupport,  ///< delayed absence: newer evidence supports the candidate
+  kBelowPruneThreshold,      ///< too weak to become a candidate of its own
   // Detected by the ROS node before the core sees the input.
   kEmptyFrame,
   kUnknownFrame,
