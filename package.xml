@@ -40,7 +40,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>eigen</depend>
   <depend>yaml-cpp</depend>
-  <depend>nlohmann-json3-dev</depend>
+  <depend>nlohmann-json-dev</depend>
   <depend>libcurl-dev</depend>
 
   <exec_depend>rviz</exec_depend>
