@@ -10,6 +10,8 @@
   <arg name="robot_speed" default="0.0" doc="m/s; 0 takes the mission file's"/>
   <arg name="journal_path" default=""/>
   <arg name="respawn_memory" default="false"/>
+  <arg name="respawn_delay_memory" default="0.5"/>
+  <arg name="respawn_executor" default="false"/>
   <arg name="report" default="true" doc="print the mission summary and end the launch"/>
   <arg name="timeout" default="300"/>
   <arg name="rviz" default="false"/>
@@ -19,6 +21,7 @@
   <include file="$(find adm)/launch/memory.launch">
     <arg name="journal_path" value="$(arg journal_path)"/>
     <arg name="respawn" value="$(arg respawn_memory)"/>
+    <arg name="respawn_delay" value="$(arg respawn_delay_memory)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
@@ -29,7 +32,8 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
-  <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
+  <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)"
+        respawn="$(arg respawn_executor)" respawn_delay="0.5">
     <param name="backend" value="sim"/>
     <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
   </node>

@@ -1,23 +1,47 @@
 #!/usr/bin/python3
-"""The full simulated mission completes: with the policy (a), with memory_server killed and
-respawned in the middle (b), and through the LLM backend and the loopback server (c)."""
+"""The full simulated mission completes: with the policy (policy), with memory_server killed
+and respawned in the middle (restart), through the LLM backend and the loopback server (llm),
+and under injected faults:
+  memory_down       memory_server killed, back after 5 s (respawn_delay 5)
+  executor_restart  skill_executor killed mid-mission and respawned
+  tf_gap            no TF map -> base_link for 3 s
+  llm_down          the LLM server killed, back after 10 s (backend openai_chat)
+  reset             memory_server ~reset while an entity is held: its next step can no
+                    longer pass the recheck (or its outcome is refused), and the planner plans
+                    again on the next evidence instead of waiting forever.
+Every wait is on a monotone count (delivered, skills executed) or on an event log, never on
+a state that can come and go between two status messages. Each fault prints the time from
+the fault to the next executed skill."""
 from __future__ import annotations
 
 import argparse
 import os
 import signal
+import subprocess
 import sys
+import time
 import unittest
 
 import rospy
 import rostest
-from adm.msg import EntityRecord, PlannerStatus
+from adm.msg import EntityRecord, MemoryChange, ObservationArray, PlannerStatus
 from adm.srv import GetSnapshot
+from diagnostic_msgs.msg import DiagnosticArray
+from std_msgs.msg import Duration
+from std_srvs.srv import Trigger
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from memory_helpers import node_pid, wait_for  # noqa: E402
+from memory_helpers import node_pid, observation, wait_for  # noqa: E402
 
 SCENARIO = "policy"
+FAULTS = ("memory_down", "executor_restart", "tf_gap", "llm_down")
+
+
+def server_pid() -> int:
+    """The loopback LLM server's process id, 0 while it is down."""
+    found = subprocess.run(["pgrep", "-f", "fake_llm_server --port 18184"], capture_output=True,
+                           text=True, check=False).stdout.split()
+    return int(found[0]) if found else 0
 
 
 class SimMission(unittest.TestCase):
@@ -25,31 +49,87 @@ class SimMission(unittest.TestCase):
     def setUpClass(cls) -> None:
         rospy.init_node("test_sim_mission")
         cls.status = None
+        cls.memory_counters = {}
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         rospy.wait_for_service("memory_server/snapshot", timeout=30.0)
 
     @classmethod
     def on_status(cls, msg: PlannerStatus) -> None:
         cls.status = msg
 
-    def delivered_in_memory(self) -> set:
-        snapshot = rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)().snapshot
-        return {r.id for r in snapshot.records if r.status == EntityRecord.DELIVERED}
+    @classmethod
+    def on_diagnostics(cls, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name.endswith("memory"):
+                cls.memory_counters = {kv.key: kv.value for kv in status.values}
 
-    @staticmethod
-    def memory_pid() -> int:
-        return node_pid("/memory_server")
+    def snapshot(self):
+        return rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)().snapshot
+
+    def delivered_in_memory(self) -> set:
+        return {r.id for r in self.snapshot().records if r.status == EntityRecord.DELIVERED}
+
+    def skills(self) -> int:
+        return self.status.skills_executed if self.status else 0
+
+    def wait_for_progress(self, after: int, fault: str, since: float, timeout: float = 90) -> None:
+        """A skill executed after the fault: the mission goes on."""
+        self.assertTrue(wait_for(lambda: self.skills() > after, timeout=timeout),
+                        f"no skill executed within {timeout} s of {fault}: {self.status}")
+        print(f"fault {fault}: next skill executed {time.monotonic() - since:.1f} s after it",
+              file=sys.stderr)
+
+    def kill(self, node: str) -> int:
+        pid = node_pid(node)
+        self.assertNotEqual(pid, 0, f"{node} is not running")
+        os.kill(pid, signal.SIGKILL)
+        return pid
+
+    def wait_for_respawn(self, node: str, old: int, timeout: float = 30) -> None:
+        self.assertTrue(wait_for(lambda: node_pid(node) not in (0, old), timeout=timeout,
+                                 period=0.1), f"{node} did not come back")
+
+    def inject(self) -> None:
+        """Wait for the mission to be under way, then inject the scenario's fault."""
+        self.assertTrue(wait_for(lambda: self.status is not None and self.status.delivered >= 1,
+                                 timeout=120), f"no progress: {self.status}")
+        before, since = self.skills(), time.monotonic()
+        if SCENARIO == "memory_down":
+            old = self.kill("/memory_server")
+            self.wait_for_respawn("/memory_server", old)
+            print(f"fault memory_down: memory_server back after {time.monotonic() - since:.1f} s",
+                  file=sys.stderr)
+        elif SCENARIO == "executor_restart":
+            old = self.kill("/skill_executor")
+            self.wait_for_respawn("/skill_executor", old)
+        elif SCENARIO == "tf_gap":
+            blackout = rospy.Publisher("sim_world/tf_blackout", Duration, queue_size=1, latch=True)
+            blackout.publish(Duration(data=rospy.Duration(3.0)))
+        elif SCENARIO == "llm_down":
+            # The loopback server is a plain HTTP process (no ROS node); roslaunch respawns it
+            # after respawn_delay 10 s.
+            old = server_pid()
+            self.assertNotEqual(old, 0, "fake_llm_server is not running")
+            os.kill(old, signal.SIGKILL)
+            self.assertTrue(wait_for(lambda: server_pid() not in (0, old), timeout=30, period=0.1),
+                            "fake_llm_server did not come back")
+            print(f"fault llm_down: server back after {time.monotonic() - since:.1f} s",
+                  file=sys.stderr)
+        self.wait_for_progress(before, SCENARIO, since)
 
     def test_mission_completes(self) -> None:
+        if SCENARIO == "reset":
+            self.check_reset()
+            return
         if SCENARIO == "restart":
             self.assertTrue(wait_for(lambda: self.status is not None and self.status.delivered >= 2,
                                      timeout=120), f"no progress: {self.status}")
             before = self.delivered_in_memory()
-            old = self.memory_pid()
-            os.kill(old, signal.SIGKILL)
+            old = self.kill("/memory_server")
 
             def respawned() -> bool:
-                pid = self.memory_pid()
+                pid = node_pid("/memory_server")
                 if pid in (0, old):
                     return False
                 try:
@@ -59,6 +139,8 @@ class SimMission(unittest.TestCase):
 
             self.assertTrue(wait_for(respawned, timeout=30, period=0.2),
                             "memory_server did not come back with its deliveries")
+        if SCENARIO in FAULTS:
+            self.inject()
         done = wait_for(lambda: self.status is not None and self.status.state == "done",
                         timeout=200)
         self.assertTrue(done, f"mission did not complete: {self.status}")
@@ -70,10 +152,49 @@ class SimMission(unittest.TestCase):
             self.assertGreaterEqual(self.status.rejected_plans, 1)
             self.assertEqual(self.status.fallbacks, 0)
 
+    def check_reset(self) -> None:
+        # The change log misses nothing: on each status change, look whether an entity is
+        # held. It stays held until its delivery, so the snapshot shows it.
+        held = []
+
+        def on_changes(msg: MemoryChange) -> None:
+            if held or not any(c.field == "status" for c in msg.changes):
+                return
+            try:
+                records = self.snapshot().records
+            except rospy.ServiceException:
+                return
+            if any(r.status == EntityRecord.GRASPED for r in records):
+                held.append(records)
+
+        rospy.Subscriber("memory/changes", MemoryChange, on_changes)
+        self.assertTrue(wait_for(lambda: bool(held), timeout=120), f"nothing held: {self.status}")
+        self.assertTrue(rospy.ServiceProxy("memory_server/reset", Trigger)().success)
+        before, since = self.skills(), time.monotonic()
+        calls_before = self.status.planner_calls
+        # Memory forgot everything, the held entity included: its next step fails the recheck
+        # or its outcome is refused. New evidence then arrives: the drone reports again every
+        # entity that memory had not delivered (the held one where it was grasped).
+        rospy.sleep(1.0)
+        report = rospy.Publisher("observations/aerial", ObservationArray, queue_size=1, latch=True)
+        msg = ObservationArray()
+        msg.header.stamp = rospy.Time.now()
+        msg.observations = [observation(r.class_name, r.pose.position.x, r.pose.position.y,
+                                        confidence=0.9, source="aerial")
+                            for r in held[0] if r.status != EntityRecord.DELIVERED]
+        self.assertTrue(msg.observations, "nothing left to report")
+        report.publish(msg)
+        self.assertTrue(wait_for(lambda: self.status.planner_calls > calls_before, timeout=60),
+                        f"no planning after the reset: {self.status}")
+        self.wait_for_progress(before, "reset", since)
+        self.assertTrue(wait_for(lambda: self.skills() > before + 2, timeout=90),
+                        f"the planner stopped after the reset: {self.status}")
+
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
-    parser.add_argument("--scenario", default="policy", choices=["policy", "restart", "llm"])
+    parser.add_argument("--scenario", default="policy",
+                        choices=["policy", "restart", "llm", "reset"] + list(FAULTS))
     args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario
     rostest.rosrun("adm", "sim_mission_" + SCENARIO, SimMission, [sys.argv[0]] + rest)

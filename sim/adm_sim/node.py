@@ -16,7 +16,7 @@ import yaml
 from adm.msg import EntityRecord, MemorySnapshot, Observation, ObservationArray
 from geometry_msgs.msg import PointStamped, Pose2D, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
-from std_msgs.msg import Empty
+from std_msgs.msg import Duration, Empty
 from std_srvs.srv import Trigger, TriggerResponse
 
 from adm_sim.world import Container, Station, World, WorldConfig
@@ -64,6 +64,9 @@ class SimWorldNode:
         rospy.Service("sim_world/grasp", Trigger, self.on_grasp)
         rospy.Service("sim_world/release", Trigger, self.on_release)
         rospy.Service("sim_world/place", Trigger, self.on_place)
+        # Fault injection for tests: no TF map -> odom -> base_link for the given duration.
+        rospy.Subscriber("sim_world/tf_blackout", Duration, self.on_tf_blackout)
+        self.tf_blackout_until = rospy.Time(0)
         self.publish_map()
         self.last_onboard = rospy.Time(0)
 
@@ -71,6 +74,11 @@ class SimWorldNode:
     def on_goal(self, msg: Pose2D) -> None:
         with self.lock:
             self.world.goal = (msg.x, msg.y, msg.theta)
+
+    def on_tf_blackout(self, msg: Duration) -> None:
+        with self.lock:
+            self.tf_blackout_until = rospy.Time.now() + msg.data
+        rospy.logwarn("sim_world: no TF for %.1f s (fault injection)", msg.data.to_sec())
 
     def on_cmd_vel(self, msg: Twist) -> None:
         with self.lock:
@@ -154,7 +162,8 @@ class SimWorldNode:
         with self.lock:
             w = self.world
             w.step(1.0 / self.rate)
-            self.publish_tf(now)
+            if now >= self.tf_blackout_until:
+                self.publish_tf(now)
             reports = w.aerial_reports()
             if reports:
                 msg = ObservationArray()
