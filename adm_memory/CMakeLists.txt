@@ -7,6 +7,8 @@ add_library(${CORE}
   src/config.cpp
   src/dynamic_memory.cpp
   src/journal.cpp
+  src/memory_state.cpp
+  src/mission_journal.cpp
   src/rules.cpp
   src/spatial_index.cpp
   src/static_memory.cpp
@@ -23,11 +25,14 @@ add_executable(memory_server
 add_dependencies(memory_server ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(memory_server ${CORE} ${catkin_LIBRARIES})
 
+add_executable(${PROJECT_NAME}_journal_restart_bench bench/journal_restart_bench.cpp)
+target_link_libraries(${PROJECT_NAME}_journal_restart_bench ${CORE})
+
 add_executable(memory_latency_bench bench/memory_latency_bench.cpp)
 add_dependencies(memory_latency_bench ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(memory_latency_bench ${catkin_LIBRARIES})
 
-install(TARGETS ${CORE} memory_latency_bench memory_server
+install(TARGETS ${CORE} memory_latency_bench memory_server ${PROJECT_NAME}_journal_restart_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -41,3 +41,4 @@ outcome_topic: skill_outcomes
 records_max_rate: 20.0      # Hz: the latched snapshot coalesces bursts of changes
 marker_rate: 2.0            # Hz
 journal_path: ""            # empty: no persistence
+journal_compact_every: 10000  # entries between snapshots: bounds the journal and the restart time

@@ -162,6 +162,16 @@ JournalInput decodeInput(const std::string& kind, const json& j) {
 
 }  // namespace
 
+std::string staticMemoryJson(const StaticMemory& statics) { return encode(statics).dump(); }
+
+StaticMemory staticMemoryFromJson(const std::string& text) {
+  try {
+    return std::get<StaticMemory>(decodeInput("static_memory", json::parse(text)));
+  } catch (const json::exception& e) {
+    throw MemoryError(std::string("static memory: malformed JSON: ") + e.what());
+  }
+}
+
 std::string toJsonLine(const JournalEntry& entry) {
   json j;
   j["seq"] = entry.seq;
@@ -194,19 +204,24 @@ JournalEntry fromJsonLine(const std::string& line) {
   }
 }
 
-std::string missionHeaderLine(const std::string& mission) {
-  return json{{"mission", mission}, {"format", "adm-journal/2"}}.dump();
+std::string missionHeaderLine(const std::string& mission, std::uint64_t base_seq) {
+  return json{{"mission", mission}, {"format", "adm-journal/2"}, {"base_seq", base_seq}}.dump();
 }
 
 namespace {
 
-/// The mission named by a header line, or nothing when the line is an entry.
-std::optional<std::string> missionOfHeader(const std::string& line) {
-  if (line.rfind("{\"format\"", 0) != 0 && line.rfind("{\"mission\"", 0) != 0) return {};
+/// Reads a header line into `file`; false when the line is an entry.
+bool readHeader(const std::string& line, JournalFile& file) {
+  if (line.rfind("{\"base_seq\"", 0) != 0 && line.rfind("{\"format\"", 0) != 0 &&
+      line.rfind("{\"mission\"", 0) != 0) {
+    return false;
+  }
   try {
     const json j = json::parse(line);
-    if (j.contains("seq") || !j.contains("mission")) return {};
-    return j.at("mission").get<std::string>();
+    if (j.contains("seq") || !j.contains("mission")) return false;
+    file.mission = j.at("mission").get<std::string>();
+    file.base_seq = j.value("base_seq", std::uint64_t{0});
+    return true;
   } catch (const json::exception& e) {
     throw MemoryError(std::string("journal: malformed header: ") + e.what());
   }
@@ -214,34 +229,44 @@ std::optional<std::string> missionOfHeader(const std::string& line) {
 
 }  // namespace
 
-JournalFile readJournalFile(const std::string& path) {
+JournalFile readJournalFile(const std::string& path,
+                            const std::function<void(const JournalEntry&, std::size_t)>& apply) {
   JournalFile file;
   std::ifstream in(path, std::ios::binary);
   if (!in) return file;  // no journal yet
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  std::size_t begin = 0;
+  std::string line;
   std::size_t line_number = 0;
-  for (std::size_t end = text.find('\n'); end != std::string::npos;
-       begin = end + 1, end = text.find('\n', begin)) {
+  std::uintmax_t offset = 0;
+  while (std::getline(in, line)) {
+    // Entries are written with their newline last, so a line without one is a torn write.
+    if (in.eof()) {
+      file.dropped_tail_lines = 1;
+      break;
+    }
     ++line_number;
     try {
       if (line_number == 1) {
-        if (auto mission = missionOfHeader(text.substr(begin, end - begin))) {
-          file.mission = std::move(*mission);
+        if (readHeader(line, file)) {
+          offset += line.size() + 1;
           continue;
         }
         file.mission = "unnamed";  // written before journals had missions
       }
-      file.entries.push_back(fromJsonLine(text.substr(begin, end - begin)));
+      apply(fromJsonLine(line), line_number);
     } catch (const MemoryError& e) {
       throw MemoryError(path + ":" + std::to_string(line_number) + ": " + e.what());
     }
+    offset += line.size() + 1;
   }
-  // Entries are written with their newline last, so a line without one is a torn write.
-  if (begin < text.size()) file.dropped_tail_lines = 1;
-  file.valid_bytes = begin;
+  file.valid_bytes = offset;
+  return file;
+}
+
+JournalFile readJournalFile(const std::string& path) {
+  std::vector<JournalEntry> entries;
+  JournalFile file = readJournalFile(
+      path, [&entries](const JournalEntry& entry, std::size_t) { entries.push_back(entry); });
+  file.entries = std::move(entries);
   return file;
 }
 
@@ -282,7 +307,7 @@ std::string rotatedJournalPath(const std::string& path, const std::string& old_m
 }
 
 FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
-                         const std::string& mission)
+                         const std::string& mission, std::uint64_t base_seq)
     : path_(path) {
   std::error_code error;
   if (std::filesystem::exists(path, error)) {
@@ -294,7 +319,7 @@ FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
   out_.open(path, std::ios::app | std::ios::binary);
   if (!out_) throw MemoryError("journal: cannot open " + path + " for writing");
   if (valid_bytes == 0) {
-    out_ << missionHeaderLine(mission) << '\n';
+    out_ << missionHeaderLine(mission, base_seq) << '\n';
     out_.flush();
     if (!out_) throw MemoryError("journal: write to " + path_ + " failed");
   }

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "adm/memory/dynamic_memory.hpp"
+#include "adm/memory/mission_journal.hpp"
 
 namespace adm::memory {
 namespace {
@@ -220,6 +221,91 @@ TEST_F(FileJournalTest, ARotatedJournalGetsTheOldMissionsNameAndNeverOverwrites)
   { std::ofstream(first) << "taken\n"; }
   EXPECT_EQ(rotatedJournalPath(path_, "run/1 x"), (dir / (stem + ".run_1_x.1.jsonl")).string());
   std::filesystem::remove(first);
+}
+
+TEST(MemoryStateTest, AStateDocumentRestoresIdenticalMemory) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  driveMixedStream(memory);
+  DynamicMemory restored(MemoryConfig{});
+  restored.restoreState(memory.stateJson());
+  EXPECT_TRUE(restored.sameStateAs(memory));
+  // And it goes on identically: the spatial index was rebuilt.
+  memory.observe(Observation{"can", Position(2, 2, 0), 0.9, "aerial", "t", false, 300.0}, 300.0);
+  restored.observe(Observation{"can", Position(2, 2, 0), 0.9, "aerial", "t", false, 300.0}, 300.0);
+  EXPECT_TRUE(restored.sameStateAs(memory));
+  EXPECT_THROW(restored.restoreState("{\"records\": 3}"), MemoryError);
+}
+
+class MissionJournalTest : public FileJournalTest {
+ protected:
+  void TearDown() override {
+    const auto dir = std::filesystem::path(path_).parent_path();
+    const std::string stem = std::filesystem::path(path_).stem().string();
+    for (const auto& file : std::filesystem::directory_iterator(dir)) {
+      if (file.path().filename().string().rfind(stem, 0) == 0) std::filesystem::remove(file.path());
+    }
+  }
+  /// A mission of the mixed stream, journaled with a snapshot every `every` entries.
+  void runMission(DynamicMemory& memory, std::uint64_t every, const std::string& mission = "m1") {
+    MissionJournal journal(path_, mission, false, every, memory);
+    memory.setJournal(&journal);
+    driveMixedStream(memory);
+    memory.setJournal(nullptr);
+    compactions_ = journal.compactions();
+  }
+  std::uint64_t compactions_ = 0;
+};
+
+TEST_F(MissionJournalTest, ARestartLoadsTheSnapshotAndReplaysOnlyWhatFollows) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  runMission(memory, 50);
+  ASSERT_GT(memory.seq(), 400u);
+  EXPECT_EQ(compactions_, memory.seq() / 50);
+  DynamicMemory restarted(MemoryConfig{});
+  MissionJournal journal(path_, "m1", false, 50, restarted);  // a respawn: same mission
+  EXPECT_EQ(journal.restored().start, JournalStart::kResume);
+  EXPECT_EQ(journal.restored().snapshot_seq, memory.seq() / 50 * 50);
+  EXPECT_EQ(journal.restored().replayed, memory.seq() % 50);
+  EXPECT_TRUE(restarted.sameStateAs(memory));
+  // The journal holds one segment after the snapshot; the one before is kept for audit.
+  EXPECT_EQ(readJournalFile(path_).entries.size(), memory.seq() % 50);
+}
+
+TEST_F(MissionJournalTest, AMissingOrRepeatedLineRefusesToStart) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  runMission(memory, 0);  // no snapshots: the whole mission in one file
+  std::ifstream in(path_);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  in.close();
+  lines.erase(lines.begin() + 100);  // a deleted middle line
+  {
+    std::ofstream out(path_, std::ios::trunc);
+    for (const auto& line : lines) out << line << '\n';
+  }
+  DynamicMemory restarted(MemoryConfig{}, statics());  // M^s from its file, as at start
+  try {
+    MissionJournal journal(path_, "m1", false, 0, restarted);
+    FAIL() << "a gap in seq was loaded";
+  } catch (const MemoryError& e) {
+    EXPECT_NE(std::string(e.what()).find(":101: seq 101 follows seq 99"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(MissionJournalTest, ANewMissionMovesTheOldFilesAsideAndStartsEmpty) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  runMission(memory, 50, "first");
+  DynamicMemory second(MemoryConfig{});
+  MissionJournal journal(path_, "second", false, 50, second);
+  EXPECT_EQ(journal.restored().start, JournalStart::kRotate);
+  EXPECT_EQ(second.seq(), 0u);
+  const std::string aside = journal.restored().rotated_to;
+  EXPECT_TRUE(std::filesystem::exists(aside));
+  EXPECT_TRUE(std::filesystem::exists(aside.substr(0, aside.size() - 6) + ".snapshot"));
+  EXPECT_EQ(readJournalFile(path_).mission, "second");
+  // The old mission stays readable: its snapshot plus its last segment rebuild it.
+  EXPECT_EQ(readJournalFile(aside).mission, "first");
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 
 #include <unistd.h>
 
-#include <filesystem>
-
 #include <adm/MemoryChange.h>
 #include <adm/MemorySnapshot.h>
 #include <geometry_msgs/PoseStamped.h>
@@ -141,6 +139,9 @@ bool MemoryServer::readParameters() {
   pnh_.param("marker_rate", settings_.marker_rate, settings_.marker_rate);
   pnh_.param("journal_path", settings_.journal_path, settings_.journal_path);
   pnh_.param("resume", settings_.resume, settings_.resume);
+  int compact_every = static_cast<int>(settings_.compact_every);
+  pnh_.param("journal_compact_every", compact_every, compact_every);
+  settings_.compact_every = static_cast<std::uint64_t>(std::max(0, compact_every));
   pnh_.param("mission_id", settings_.mission_id, settings_.mission_id);
   if (settings_.mission_id.empty()) {
     // Without an id from the launch file, every start is a mission of its own.
@@ -168,35 +169,28 @@ bool MemoryServer::readParameters() {
 
 void MemoryServer::restoreJournal() {
   if (settings_.journal_path.empty()) return;
-  JournalFile file = readJournalFile(settings_.journal_path);
-  const JournalStart start =
-      decideJournalStart(file.mission, settings_.mission_id, settings_.resume);
-  if (start == JournalStart::kRotate) {
-    const std::string aside = rotatedJournalPath(settings_.journal_path, file.mission);
-    std::error_code error;
-    std::filesystem::rename(settings_.journal_path, aside, error);
-    if (error) {
-      throw MemoryError("journal: cannot move mission " + file.mission + " aside to " + aside +
-                        ": " + error.message());
-    }
-    ROS_INFO_STREAM_NAMED("memory", "New mission " << settings_.mission_id << ": the journal of "
-                                                   << file.mission << " is kept in " << aside);
-    file = JournalFile{};
+  file_journal_ =
+      std::make_unique<MissionJournal>(settings_.journal_path, settings_.mission_id,
+                                       settings_.resume, settings_.compact_every, *memory_);
+  const MissionRestore& restored = file_journal_->restored();
+  settings_.mission_id = restored.mission;
+  if (!restored.rotated_to.empty()) {
+    ROS_INFO_STREAM_NAMED("memory", "New mission " << restored.mission
+                                                   << ": the previous mission's journal is kept in "
+                                                   << restored.rotated_to);
   }
-  if (start == JournalStart::kResume) settings_.mission_id = file.mission;
-  if (file.dropped_tail_lines > 0) {
+  if (restored.dropped_torn_tail) {
     ROS_WARN_STREAM_NAMED("memory", "Journal " << settings_.journal_path
                                                << ": dropped a torn last line from a crash.");
   }
-  for (const auto& entry : file.entries) memory_->replay(entry);
-  file_journal_ =
-      std::make_unique<FileJournal>(settings_.journal_path, file.valid_bytes, settings_.mission_id);
   journal_guard_ = std::make_unique<JournalGuard>(*file_journal_, journal_error_);
   memory_->setJournal(journal_guard_.get());
-  ROS_INFO_STREAM_NAMED("memory", "Mission " << settings_.mission_id << " (" << toString(start)
-                                             << "): restored " << file.entries.size()
-                                             << " journal entries (" << memory_->records().size()
-                                             << " records) from " << settings_.journal_path);
+  ROS_INFO_STREAM_NAMED("memory", "Mission " << restored.mission << " (" << toString(restored.start)
+                                             << "): snapshot at seq " << restored.snapshot_seq
+                                             << " and " << restored.replayed
+                                             << " journal entries restored ("
+                                             << memory_->records().size() << " records) from "
+                                             << settings_.journal_path);
 }
 
 std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geometry_msgs::Point& out,
@@ -406,6 +400,7 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add("journal entries", memory_->seq());
   status.add("journal path", settings_.journal_path.empty() ? "(none)" : settings_.journal_path);
   status.add("mission", settings_.mission_id);
+  status.add("journal compactions", file_journal_ ? file_journal_->compactions() : 0);
   status.add("change sets published", change_seq_);
 }
 

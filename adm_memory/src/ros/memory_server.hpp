@@ -19,6 +19,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "adm/memory/dynamic_memory.hpp"
+#include "adm/memory/mission_journal.hpp"
 #include "marker_builder.hpp"
 
 namespace adm::memory {
@@ -42,19 +43,20 @@ class MemoryServer {
     double records_max_rate = 20.0;
     double marker_rate = 2.0;
     std::string journal_path;
-    std::string mission_id;  ///< journal entries belong to this mission
-    bool resume = false;     ///< continue the journal's mission whatever its id
+    std::string mission_id;               ///< journal entries belong to this mission
+    bool resume = false;                  ///< continue the journal's mission whatever its id
+    std::uint64_t compact_every = 10000;  ///< journal entries between snapshots (0: never)
     std::string static_memory_path;
   };
 
   /// Writes to the file journal; a failed write is reported, never thrown into a callback.
   class JournalGuard : public JournalSink {
    public:
-    JournalGuard(FileJournal& file, std::string& error) : file_(file), error_(error) {}
+    JournalGuard(JournalSink& file, std::string& error) : file_(file), error_(error) {}
     void append(const JournalEntry& entry) override;
 
    private:
-    FileJournal& file_;
+    JournalSink& file_;
     std::string& error_;
   };
 
@@ -90,7 +92,7 @@ class MemoryServer {
 
   std::mutex mutex_;  // guards everything below
   std::unique_ptr<DynamicMemory> memory_;
-  std::unique_ptr<FileJournal> file_journal_;
+  std::unique_ptr<MissionJournal> file_journal_;
   std::unique_ptr<JournalGuard> journal_guard_;
   std::string journal_error_;
   std::uint64_t change_seq_ = 0;

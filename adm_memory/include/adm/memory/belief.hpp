@@ -44,6 +44,13 @@ class Belief {
   /// Drop candidates below threshold, then keep at most max_candidates strongest.
   void prune(double threshold, std::size_t max_candidates);
 
+  /// A belief as it was saved (a journal snapshot).
+  static Belief restored(std::vector<Candidate> candidates, Time stamp) {
+    Belief belief;
+    belief.candidates_ = std::move(candidates);
+    belief.stamp_ = stamp;
+    return belief;
+  }
   /// The argmax candidate (Eq. 5), or nullptr when the belief is empty.
   const Candidate* best() const;
 

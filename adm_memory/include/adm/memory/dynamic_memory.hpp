@@ -86,6 +86,12 @@ class DynamicMemory {
   /// Same records, statics, counters and sequence: the replay test's notion of identity.
   bool sameStateAs(const DynamicMemory& other) const;
 
+  /// The whole state as one JSON document (a journal snapshot); doubles round-trip exactly.
+  std::string stateJson() const;
+  /// Replace the state with one from stateJson(); the configuration stays. Throws
+  /// MemoryError on a malformed document. Afterwards sameStateAs(the original) holds.
+  void restoreState(const std::string& state_json);
+
  private:
   UpdateResult observeAccepted(const Observation& obs);
   UpdateResult applyAbsence(const Observation& obs);

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -66,6 +67,9 @@ class VectorJournal : public JournalSink {
 
 /// One JSON object per line; doubles round-trip exactly.
 std::string toJsonLine(const JournalEntry& entry);
+/// M^s as JSON, as the journal writes it, and back (throws MemoryError when malformed).
+std::string staticMemoryJson(const StaticMemory& statics);
+StaticMemory staticMemoryFromJson(const std::string& text);
 /// Throws MemoryError on a malformed line.
 JournalEntry fromJsonLine(const std::string& line);
 
@@ -74,6 +78,8 @@ struct JournalFile {
   /// The mission the file belongs to (its header line); empty for a missing or empty file,
   /// "unnamed" for a file written before journals had missions.
   std::string mission;
+  /// The seq of the snapshot this file continues (its first entry is base_seq + 1).
+  std::uint64_t base_seq = 0;
   std::vector<JournalEntry> entries;
   /// A torn last line (the writer was killed mid-write) is dropped and counted here.
   std::size_t dropped_tail_lines = 0;
@@ -84,9 +90,14 @@ struct JournalFile {
 /// Read a journal file; a missing file is an empty journal. Throws MemoryError on corruption
 /// before the last line.
 JournalFile readJournalFile(const std::string& path);
+/// The same, one entry at a time without holding the file in memory: `apply` receives each
+/// entry with its line number. The returned JournalFile has no entries.
+JournalFile readJournalFile(const std::string& path,
+                            const std::function<void(const JournalEntry&, std::size_t)>& apply);
 
-/// The header line that opens every journal file: which mission its entries belong to.
-std::string missionHeaderLine(const std::string& mission);
+/// The header line that opens every journal file: which mission its entries belong to, and
+/// the seq of the snapshot it continues (0: none).
+std::string missionHeaderLine(const std::string& mission, std::uint64_t base_seq = 0);
 
 /// What memory_server does with the journal it finds at start.
 enum class JournalStart {
@@ -113,7 +124,8 @@ class FileJournal : public JournalSink {
   /// Opens path for appending after cutting it to `valid_bytes` (from readJournalFile), which
   /// removes a torn tail left by a crash. A new or empty file gets the header of `mission`.
   /// Throws MemoryError if the file cannot be written.
-  FileJournal(const std::string& path, std::uintmax_t valid_bytes, const std::string& mission);
+  FileJournal(const std::string& path, std::uintmax_t valid_bytes, const std::string& mission,
+              std::uint64_t base_seq = 0);
   void append(const JournalEntry& entry) override;
   const std::string& path() const { return path_; }
 
