@@ -28,6 +28,7 @@ std::vector<std::string> MemoryConfig::problems() const {
           "confidence_tolerance must be in [0, 1)");
   require(prune_threshold >= 0.0 && prune_threshold < 1.0, "prune_threshold must be in [0, 1)");
   require(max_candidates >= 1, "max_candidates must be >= 1");
+  require(max_entities >= 1, "max_entities must be >= 1");
   require(max_stamp_future >= 0.0, "max_stamp_future must be >= 0");
   require(positiveFinite(max_stamp_age), "max_stamp_age must be > 0");
   require(!sources.empty(), "at least one evidence source must be configured");

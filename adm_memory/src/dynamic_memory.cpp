@@ -71,6 +71,7 @@ UpdateResult DynamicMemory::observeAccepted(const Observation& obs) {
     if (config_.sources.at(obs.source).weight * obs.confidence < config_.prune_threshold) {
       return reject(Rejection::kBelowPruneThreshold);
     }
+    if (records_.size() >= config_.max_entities) return reject(Rejection::kEntityLimit);
     const EntityRecord& created = createRecord(obs);
     return acceptedResult(created.id, allFields(created.id), true);
   }
@@ -181,8 +182,15 @@ UpdateResult DynamicMemory::applyOutcome(const SkillOutcome& outcome, Time now) 
     result = reject(Rejection::kUnknownEntity, outcome.entity);
   } else {
     const Evidence evidence = classifyOutcome(outcome, config_);
+    const bool other_held = std::any_of(records_.begin(), records_.end(), [&](const auto& r) {
+      return r.status == Status::kGrasped && r.id != record->id;
+    });
+    const auto implausible = screenOutcome(outcome, evidence, record->status, record->class_name,
+                                           other_held, config_, statics_, now);
     const StatusDecision decision = arbitrateStatus(record->status, evidence);
-    if (decision.rejection) {
+    if (implausible) {
+      result = reject(*implausible, record->id);
+    } else if (decision.rejection) {
       result = reject(*decision.rejection, record->id);
     } else {
       if (evidence == Evidence::kDeliverVerified && record->status != Status::kDelivered) {

@@ -1,7 +1,12 @@
 #include "adm/memory/journal.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -185,7 +190,9 @@ std::string toJsonLine(const JournalEntry& entry) {
   j["accepted"] = entry.accepted;
   j["reason"] = entry.reason;
   j["entity"] = entry.entity;
-  return j.dump();
+  // Strings are checked at the boundary; should one slip through, it is written with U+FFFD
+  // instead of failing the write.
+  return j.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 JournalEntry fromJsonLine(const std::string& line) {
@@ -308,7 +315,7 @@ std::string rotatedJournalPath(const std::string& path, const std::string& old_m
 
 FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
                          const std::string& mission, std::uint64_t base_seq)
-    : path_(path) {
+    : path_(path), size_(valid_bytes) {
   std::error_code error;
   if (std::filesystem::exists(path, error)) {
     std::filesystem::resize_file(path, valid_bytes, error);
@@ -316,19 +323,43 @@ FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
   } else if (std::filesystem::path(path).has_parent_path()) {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), error);
   }
-  out_.open(path, std::ios::app | std::ios::binary);
-  if (!out_) throw MemoryError("journal: cannot open " + path + " for writing");
-  if (valid_bytes == 0) {
-    out_ << missionHeaderLine(mission, base_seq) << '\n';
-    out_.flush();
-    if (!out_) throw MemoryError("journal: write to " + path_ + " failed");
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) {
+    throw MemoryError("journal: cannot open " + path + " for writing: " + std::strerror(errno));
   }
+  if (valid_bytes == 0) writeLine(missionHeaderLine(mission, base_seq));
 }
 
-void FileJournal::append(const JournalEntry& entry) {
-  out_ << toJsonLine(entry) << '\n';
-  out_.flush();
-  if (!out_) throw MemoryError("journal: write to " + path_ + " failed");
+FileJournal::~FileJournal() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void FileJournal::writeLine(const std::string& line) {
+  const std::string text = line + '\n';
+  std::size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = n < 0 ? std::strerror(errno) : "no space written";
+      // Cut off what part of the entry made it, so the file ends on a whole entry.
+      if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
+        throw MemoryError("journal: write to " + path_ + " failed (" + why +
+                          ") and the partial entry could not be cut off");
+      }
+      throw MemoryError("journal: write to " + path_ + " failed: " + why);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  size_ += text.size();
+}
+
+void FileJournal::append(const JournalEntry& entry) { writeLine(toJsonLine(entry)); }
+
+void FileJournal::sync() {
+  if (::fdatasync(fd_) != 0) {
+    throw MemoryError("journal: sync of " + path_ + " failed: " + std::strerror(errno));
+  }
 }
 
 }  // namespace adm::memory

@@ -82,9 +82,33 @@ std::string previousSegmentPath(const std::string& path) {
 
 }  // namespace
 
+const char* toString(Durability durability) {
+  switch (durability) {
+    case Durability::kNone:
+      return "none";
+    case Durability::kGroup:
+      return "group";
+    case Durability::kPerEntry:
+      return "per_entry";
+  }
+  return "unknown";
+}
+
+std::optional<Durability> durabilityFromString(const std::string& name) {
+  for (const Durability d : {Durability::kNone, Durability::kGroup, Durability::kPerEntry}) {
+    if (name == toString(d)) return d;
+  }
+  return std::nullopt;
+}
+
 MissionJournal::MissionJournal(const std::string& path, const std::string& mission, bool resume,
-                               std::uint64_t compact_every, DynamicMemory& memory)
-    : path_(path), compact_every_(compact_every), memory_(memory) {
+                               std::uint64_t compact_every, DynamicMemory& memory,
+                               Durability durability, double group_interval)
+    : path_(path),
+      compact_every_(compact_every),
+      memory_(memory),
+      durability_(durability),
+      group_interval_(group_interval) {
   if (memory_.seq() != 0) throw MemoryError("journal: restore needs a fresh memory");
   restore(mission, resume);
 }
@@ -95,6 +119,8 @@ void MissionJournal::restore(const std::string& mission, bool resume) {
     fs::create_directories(fs::path(path_).parent_path(), error);
   // Which mission the files hold: the journal's header, or the snapshot's when a crash came
   // between writing the snapshot and starting the new segment.
+  checkInputFile(path_, kMaxJournalBytes, "journal");
+  checkInputFile(snapshotPath(), kMaxJournalBytes, "journal snapshot");
   JournalFile header = readJournalFile(path_, [](const JournalEntry&, std::size_t) {});
   std::optional<Snapshot> snapshot = readSnapshot(snapshotPath());
   std::string file_mission = header.mission;
@@ -145,7 +171,21 @@ void MissionJournal::restore(const std::string& mission, bool resume) {
 
 void MissionJournal::append(const JournalEntry& entry) {
   file_->append(entry);
+  unsynced_ = true;
+  if (durability_ == Durability::kPerEntry) sync();
+  if (durability_ == Durability::kGroup) syncIfDue();
   if (compact_every_ > 0 && ++since_snapshot_ >= compact_every_) compact();
+}
+
+void MissionJournal::sync() {
+  if (!unsynced_) return;
+  file_->sync();
+  unsynced_ = false;
+  last_sync_ = std::chrono::steady_clock::now();
+}
+
+void MissionJournal::syncIfDue() {
+  if (unsynced_ && std::chrono::steady_clock::now() - last_sync_ >= group_interval_) sync();
 }
 
 void MissionJournal::compact() {
@@ -154,6 +194,7 @@ void MissionJournal::compact() {
                       {"state", json::parse(memory_.stateJson())}};
   writeDurably(snapshotPath(), snapshot.dump());
   // The snapshot holds everything so far: the segment before it is kept one round for audit.
+  sync();
   file_.reset();
   moveAside(path_, previousSegmentPath(path_));
   file_ = std::make_unique<FileJournal>(path_, 0, restored_.mission, memory_.seq());

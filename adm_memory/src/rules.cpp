@@ -11,6 +11,7 @@ std::optional<Rejection> screenObservation(const Observation& obs, const MemoryC
                                            const StaticMemory& statics, Time now) {
   if (!obs.position.allFinite() || !std::isfinite(obs.stamp)) return Rejection::kNonFinitePose;
   if (!statics.knowsClass(obs.class_name)) return Rejection::kUnknownClass;
+  if (!statics.insideArena(obs.position)) return Rejection::kOutsideArena;
   const auto source = config.sources.find(obs.source);
   if (source == config.sources.end()) return Rejection::kUnknownSource;
   if (!(obs.confidence >= 0.0 && obs.confidence <= 1.0)) return Rejection::kConfidenceOutOfRange;
@@ -19,6 +20,28 @@ std::optional<Rejection> screenObservation(const Observation& obs, const MemoryC
   if (source->second.remote) {
     if (obs.absent) return Rejection::kAbsenceFromRemoteSource;
     if (obs.confidence < config.acceptance_threshold) return Rejection::kBelowAcceptanceThreshold;
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evidence,
+                                       Status current, const std::string& class_name,
+                                       bool other_held, const MemoryConfig& config,
+                                       const StaticMemory& statics, Time now) {
+  if (!std::isfinite(outcome.stamp)) return Rejection::kStampTooOld;
+  if (outcome.stamp > now + config.max_stamp_future) return Rejection::kStampInFuture;
+  if (outcome.stamp < now - config.max_stamp_age) return Rejection::kStampTooOld;
+  if (evidence == Evidence::kGraspVerified && other_held) return Rejection::kAlreadyHolding;
+  if (evidence == Evidence::kDeliverVerified) {
+    const Station* station = statics.station(outcome.station_id);
+    if (station == nullptr) return Rejection::kUnknownStation;
+    const auto& accepts = station->accepts;
+    if (std::find(accepts.begin(), accepts.end(), class_name) == accepts.end()) {
+      return Rejection::kWrongStation;
+    }
+    if (current != Status::kGrasped && current != Status::kDelivered) {
+      return Rejection::kNotGrasped;
+    }
   }
   return std::nullopt;
 }

@@ -1,6 +1,9 @@
 #include "adm/memory/static_memory.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -26,11 +29,15 @@ std::vector<std::string> stringList(const YAML::Node& node, const std::string& w
 }
 
 double number(const YAML::Node& node, const std::string& where) {
+  double value = 0.0;
   try {
-    return node.as<double>();
+    value = node.as<double>();
   } catch (const YAML::Exception&) {
     fail(where, "must be a number");
   }
+  // .nan and .inf are YAML numbers, but no pose or yaw can be one.
+  if (!std::isfinite(value)) fail(where, "must be a finite number");
+  return value;
 }
 
 Station parseStation(const YAML::Node& node, std::size_t index,
@@ -90,6 +97,35 @@ StaticMemory::StaticMemory(std::vector<std::string> classes, std::vector<Station
       regions_(std::move(regions)),
       rules_(std::move(rules)) {}
 
+const Region* StaticMemory::arena() const {
+  for (const auto& region : regions_) {
+    if (region.name == "arena") return &region;
+  }
+  return nullptr;
+}
+
+bool StaticMemory::insideArena(const Position& p) const {
+  const Region* region = arena();
+  if (region == nullptr) return true;
+  // Even-odd rule; a point on the boundary counts as inside.
+  const auto& poly = region->polygon;
+  bool inside = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    const double cross = (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
+    const bool on_segment = std::abs(cross) < 1e-12 && p.x() >= std::min(a.x(), b.x()) &&
+                            p.x() <= std::max(a.x(), b.x()) && p.y() >= std::min(a.y(), b.y()) &&
+                            p.y() <= std::max(a.y(), b.y());
+    if (on_segment) return true;
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+      inside = !inside;
+    }
+  }
+  return inside;
+}
+
 bool StaticMemory::knowsClass(const std::string& class_name) const {
   return std::find(classes_.begin(), classes_.end(), class_name) != classes_.end();
 }
@@ -135,11 +171,34 @@ StaticMemory parseStaticMemory(const std::string& yaml_text) {
     if (!node.IsSequence()) fail("regions", "must be a list");
     for (std::size_t i = 0; i < node.size(); ++i) regions.push_back(parseRegion(node[i], i));
   }
-  return StaticMemory(std::move(classes), std::move(stations), std::move(regions),
-                      stringList(root["rules"], "rules"));
+  StaticMemory statics(std::move(classes), std::move(stations), std::move(regions),
+                       stringList(root["rules"], "rules"));
+  for (std::size_t i = 0; i < statics.stations().size(); ++i) {
+    if (!statics.insideArena(statics.stations()[i].position)) {
+      fail("stations[" + std::to_string(i) + "].position", "lies outside the arena region");
+    }
+  }
+  return statics;
+}
+
+bool checkInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+  struct stat info {};
+  // stat, not open: opening a FIFO would block until a writer comes.
+  if (::stat(path.c_str(), &info) != 0) return false;
+  if (!S_ISREG(info.st_mode)) {
+    throw MemoryError(what + ": " + path + " is not a regular file");
+  }
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes) {
+    throw MemoryError(what + ": " + path + " has " + std::to_string(info.st_size) +
+                      " bytes, more than the limit of " + std::to_string(max_bytes));
+  }
+  return true;
 }
 
 StaticMemory loadStaticMemory(const std::string& path) {
+  if (!checkInputFile(path, kMaxStaticMemoryBytes, "static memory")) {
+    throw MemoryError("static memory: cannot read " + path);
+  }
   std::ifstream in(path);
   if (!in) throw MemoryError("static memory: cannot read " + path);
   std::ostringstream text;

@@ -274,5 +274,68 @@ TEST(BeliefTest, OfTwoEquidistantCandidatesAnAbsenceRemovesTheFirst) {
   EXPECT_EQ(belief.candidates().front().position, Position(0.2, 0, 0));
 }
 
+TEST(Utf8Test, WellFormedUtf8IsAcceptedAndEveryMalformedFormRefused) {
+  EXPECT_TRUE(isValidUtf8(""));
+  EXPECT_TRUE(isValidUtf8("red_can"));
+  EXPECT_TRUE(isValidUtf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa5\xab"));  // 2, 3 and 4 bytes
+  EXPECT_FALSE(isValidUtf8("\xff"));
+  EXPECT_FALSE(isValidUtf8("\xc3"));              // truncated
+  EXPECT_FALSE(isValidUtf8("\xc0\xaf"));          // overlong '/'
+  EXPECT_FALSE(isValidUtf8("\xe0\x80\xaf"));      // overlong, 3 bytes
+  EXPECT_FALSE(isValidUtf8("\xed\xa0\x80"));      // a surrogate
+  EXPECT_FALSE(isValidUtf8("\xf4\x90\x80\x80"));  // past U+10FFFF
+  EXPECT_EQ(escapeInvalidUtf8("a\xff"
+                              "b\xc3\xa9"),
+            "a\\xffb\xc3\xa9");
+}
+
+TEST_F(MemoryTest, APoseOutsideTheArenaIsRefused) {
+  DynamicMemory bounded(MemoryConfig{},
+                        StaticMemory({"can"}, {}, {{"arena", {{0, 0}, {4, 0}, {4, 4}, {0, 4}}}}));
+  EXPECT_EQ(bounded.observe(seen("can", 1e308, -1e308, 0.9, 0.0), 0.0).rejection,
+            Rejection::kOutsideArena);
+  EXPECT_EQ(bounded.observe(seen("can", 1e19, 2, 0.9, 0.0), 0.0).rejection,
+            Rejection::kOutsideArena);
+  EXPECT_TRUE(bounded.observe(seen("can", 2, 2, 0.9, 0.0), 0.0).accepted);
+  EXPECT_EQ(bounded.counters().rejected_by_reason.at("outside_arena"), 2u);
+}
+
+TEST_F(MemoryTest, TheEntityLimitRefusesNewRecordsButNotNewEvidence) {
+  MemoryConfig config;
+  config.max_entities = 2;
+  DynamicMemory small(config, statics());
+  EXPECT_TRUE(small.observe(seen("can", 0, 0, 0.9, 0.0), 0.0).accepted);
+  EXPECT_TRUE(small.observe(seen("can", 2, 0, 0.9, 0.0), 0.0).accepted);
+  EXPECT_EQ(small.observe(seen("can", 4, 0, 0.9, 0.0), 0.0).rejection, Rejection::kEntityLimit);
+  EXPECT_TRUE(small.observe(seen("can", 2.05, 0, 0.9, 1.0), 1.0).accepted);  // known entity
+  EXPECT_EQ(small.records().size(), 2u);
+}
+
+TEST_F(MemoryTest, AnOutcomesLifecycleMustBePlausible) {
+  memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);     // #1
+  memory.observe(seen("can", 3, 3, 0.9, 0.0), 0.0);     // #2
+  memory.observe(seen("bottle", 2, 0, 0.9, 0.0), 0.0);  // #3
+  // A delivery of an entity never grasped.
+  EXPECT_EQ(memory.applyOutcome(outcome("deliver", 1, true, true, 1.0, "bin_a"), 1.0).rejection,
+            Rejection::kNotGrasped);
+  ASSERT_TRUE(memory.applyOutcome(outcome("grasp", 1, true, true, 2.0), 2.0).accepted);
+  // A second grasp while one is held.
+  EXPECT_EQ(memory.applyOutcome(outcome("grasp", 2, true, true, 3.0), 3.0).rejection,
+            Rejection::kAlreadyHolding);
+  EXPECT_EQ(memory.record(2)->status, Status::kObserved);
+  // To nowhere, and to a station that does not take cans (bin_a takes cans only).
+  EXPECT_EQ(memory.applyOutcome(outcome("deliver", 1, true, true, 4.0, "nowhere"), 4.0).rejection,
+            Rejection::kUnknownStation);
+  // An outcome from the future.
+  EXPECT_EQ(memory.applyOutcome(outcome("deliver", 1, true, true, 1e6, "bin_a"), 5.0).rejection,
+            Rejection::kStampInFuture);
+  EXPECT_TRUE(memory.applyOutcome(outcome("deliver", 1, true, true, 5.0, "bin_a"), 5.0).accepted);
+  EXPECT_EQ(memory.record(1)->status, Status::kDelivered);
+  EXPECT_EQ(memory.record(1)->stamp, 5.0);
+  ASSERT_TRUE(memory.applyOutcome(outcome("grasp", 3, true, true, 6.0), 6.0).accepted);
+  EXPECT_EQ(memory.applyOutcome(outcome("deliver", 3, true, true, 7.0, "bin_a"), 7.0).rejection,
+            Rejection::kWrongStation);  // a bottle into the can bin
+}
+
 }  // namespace
 }  // namespace adm::memory

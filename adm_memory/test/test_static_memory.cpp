@@ -1,4 +1,9 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "adm/memory/static_memory.hpp"
 
@@ -12,7 +17,7 @@ stations:
   - {id: bin_red, position: [4.0, 1.0], yaw: 1.57, accepts: [can_red]}
   - {id: bin_blue, position: [4.0, -1.0, 0.1], accepts: [can_blue]}
 regions:
-  - {name: arena, polygon: [[0, 0], [5, 0], [5, 5]]}
+  - {name: arena, polygon: [[0, -2], [5, -2], [5, 5]]}
 rules: ["Carry one object at a time."]
 )");
   EXPECT_TRUE(s.knowsClass("can_red"));
@@ -52,6 +57,52 @@ TEST(StaticMemory, TheShippedConfigLoads) {
   const StaticMemory s = loadStaticMemory(std::string(ADM_CONFIG_DIR) + "/static_memory.yaml");
   EXPECT_FALSE(s.classes().empty());
   EXPECT_GE(s.stations().size(), 2u);
+}
+
+TEST(StaticMemory, NonFiniteNumbersAndStationsOutsideTheArenaAreRefused) {
+  expectError("classes: [a]\nstations:\n  - {id: s, position: [1, 1], yaw: .nan, accepts: [a]}\n",
+              "stations[0].yaw: must be a finite number");
+  expectError("classes: [a]\nstations:\n  - {id: s, position: [.nan, 1e308], accepts: [a]}\n",
+              "must be a finite number");
+  expectError(
+      "classes: [a]\nstations:\n  - {id: s, position: [1e6, 0], accepts: [a]}\n"
+      "regions:\n  - {name: arena, polygon: [[0, 0], [4, 0], [4, 4], [0, 4]]}\n",
+      "stations[0].position: lies outside the arena region");
+}
+
+TEST(StaticMemory, TheArenaPolygonBoundsPosesAndItsEdgeCountsAsInside) {
+  const StaticMemory s({"a"}, {}, {{"arena", {{0, 0}, {4, 0}, {4, 2}, {0, 2}}}});
+  EXPECT_TRUE(s.insideArena(Position(1, 1, 0)));
+  EXPECT_TRUE(s.insideArena(Position(4, 1, 0)));  // on the edge
+  EXPECT_TRUE(s.insideArena(Position(0, 0, 0)));  // a corner
+  EXPECT_FALSE(s.insideArena(Position(4.01, 1, 0)));
+  EXPECT_FALSE(s.insideArena(Position(1e19, 1e19, 0)));
+  EXPECT_TRUE(StaticMemory({"a"}, {}).insideArena(Position(1e19, 0, 0)));  // no arena
+}
+
+TEST(StaticMemory, OnlyRegularFilesOfBoundedSizeAreRead) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("adm_files_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "fifo").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto refused = [](const std::string& path, const std::string& fragment) {
+    try {
+      loadStaticMemory(path);
+      ADD_FAILURE() << "read " << path;
+    } catch (const MemoryError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  refused(fifo, "is not a regular file");  // returns at once instead of blocking
+  refused("/dev/zero", "is not a regular file");
+  refused(dir.string(), "is not a regular file");
+  refused((dir / "missing.yaml").string(), "cannot read");
+  const std::string big = (dir / "big.yaml").string();
+  std::ofstream(big) << std::string(kMaxStaticMemoryBytes + 1, '#');
+  refused(big, "more than the limit of 1048576");
+  EXPECT_FALSE(checkInputFile((dir / "missing").string(), 10, "x"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

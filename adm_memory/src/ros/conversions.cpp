@@ -113,8 +113,10 @@ adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
 
 std::string describe(const adm::Observation& msg) {
   std::ostringstream out;
-  out << "class '" << msg.class_name << "' source '" << msg.source << "' sensor '" << msg.sensor_id
-      << "' frame '" << msg.pose.header.frame_id << "' stamp " << msg.pose.header.stamp.toSec();
+  out << "class '" << escapeInvalidUtf8(msg.class_name) << "' source '"
+      << escapeInvalidUtf8(msg.source) << "' sensor '" << escapeInvalidUtf8(msg.sensor_id)
+      << "' frame '" << escapeInvalidUtf8(msg.pose.header.frame_id) << "' stamp "
+      << msg.pose.header.stamp.toSec();
   return out.str();
 }
 

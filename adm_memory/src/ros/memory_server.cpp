@@ -16,9 +16,12 @@ namespace conv = ros_conversions;
 void MemoryServer::JournalGuard::append(const JournalEntry& entry) {
   try {
     file_.append(entry);
-  } catch (const MemoryError& e) {
-    // Memory stays usable; diagnostics turn to ERROR so the operator sees persistence is off.
+    error_.clear();  // the disk has room again
+  } catch (const std::exception& e) {
+    // Memory stays usable; diagnostics turn to ERROR so the operator sees persistence is off,
+    // and outcomes are not acknowledged (see applyOutcome).
     error_ = e.what();
+    ++failures_;
     ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, "memory", e.what());
   }
 }
@@ -139,6 +142,24 @@ bool MemoryServer::readParameters() {
   pnh_.param("marker_rate", settings_.marker_rate, settings_.marker_rate);
   pnh_.param("journal_path", settings_.journal_path, settings_.journal_path);
   pnh_.param("resume", settings_.resume, settings_.resume);
+  std::string durability = toString(settings_.durability);
+  pnh_.param("journal_durability", durability, durability);
+  if (const auto parsed = durabilityFromString(durability)) {
+    settings_.durability = *parsed;
+  } else {
+    ROS_ERROR_STREAM_NAMED("memory", "journal_durability must be none, group or per_entry, not `"
+                                         << durability << "`.");
+    ok = false;
+  }
+  pnh_.param("group_commit_interval", settings_.group_commit_interval,
+             settings_.group_commit_interval);
+  if (!(settings_.group_commit_interval > 0.0)) {
+    ROS_ERROR_NAMED("memory", "group_commit_interval must be > 0 seconds.");
+    ok = false;
+  }
+  int max_entities = static_cast<int>(config_.max_entities);
+  pnh_.param("max_entities", max_entities, max_entities);
+  config_.max_entities = static_cast<std::size_t>(std::max(0, max_entities));
   int compact_every = static_cast<int>(settings_.compact_every);
   pnh_.param("journal_compact_every", compact_every, compact_every);
   settings_.compact_every = static_cast<std::uint64_t>(std::max(0, compact_every));
@@ -169,9 +190,16 @@ bool MemoryServer::readParameters() {
 
 void MemoryServer::restoreJournal() {
   if (settings_.journal_path.empty()) return;
-  file_journal_ =
-      std::make_unique<MissionJournal>(settings_.journal_path, settings_.mission_id,
-                                       settings_.resume, settings_.compact_every, *memory_);
+  file_journal_ = std::make_unique<MissionJournal>(
+      settings_.journal_path, settings_.mission_id, settings_.resume, settings_.compact_every,
+      *memory_, settings_.durability, settings_.group_commit_interval);
+  if (settings_.durability == Durability::kGroup) {
+    sync_timer_ = nh_.createWallTimer(ros::WallDuration(settings_.group_commit_interval),
+                                      [this](const ros::WallTimerEvent&) {
+                                        std::lock_guard<std::mutex> lock(mutex_);
+                                        syncJournal();
+                                      });
+  }
   const MissionRestore& restored = file_journal_->restored();
   settings_.mission_id = restored.mission;
   if (!restored.rotated_to.empty()) {
@@ -195,6 +223,11 @@ void MemoryServer::restoreJournal() {
 
 std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geometry_msgs::Point& out,
                                              std::string& detail) const {
+  // roscpp sends any bytes; the journal and every consumer need UTF-8.
+  for (const std::string* text :
+       {&obs.class_name, &obs.source, &obs.sensor_id, &obs.pose.header.frame_id}) {
+    if (!isValidUtf8(*text)) return Rejection::kInvalidUtf8;
+  }
   const std::string& frame = obs.pose.header.frame_id;
   if (frame.empty()) return Rejection::kEmptyFrame;
   if (frame == settings_.map_frame) {
@@ -291,8 +324,39 @@ bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req,
 UpdateResult MemoryServer::applyOutcome(const adm::SkillOutcome& msg) {
   const ros::Time now = ros::Time::now();
   const ros::Time stamp = msg.stamp.isZero() ? now : msg.stamp;
-  const UpdateResult result =
-      memory_->applyOutcome(conv::fromMessage(msg, stamp.toSec()), now.toSec());
+  for (const std::string* text : {&msg.skill, &msg.station_id, &msg.reason}) {
+    if (isValidUtf8(*text)) continue;
+    memory_->recordExternalRejection(
+        {Rejection::kInvalidUtf8, "outcome of skill '" + escapeInvalidUtf8(msg.skill) +
+                                      "' station '" + escapeInvalidUtf8(msg.station_id) +
+                                      "' reason '" + escapeInvalidUtf8(msg.reason) + "'"},
+        now.toSec());
+    ROS_WARN_STREAM_NAMED("memory", "Rejected outcome (invalid_utf8) for entity " << msg.entity_id);
+    UpdateResult refused;
+    refused.rejection = Rejection::kInvalidUtf8;
+    return refused;
+  }
+  // An outcome is acknowledged only once the journal holds it on disk; if it cannot, memory
+  // goes back to where it was and the outcome is refused.
+  const std::string before = journal_guard_ ? memory_->stateJson() : std::string();
+  const std::uint64_t failures = journal_guard_ ? journal_guard_->failures() : 0;
+  UpdateResult result = memory_->applyOutcome(conv::fromMessage(msg, stamp.toSec()), now.toSec());
+  if (journal_guard_ && result.accepted) {
+    bool durable = journal_guard_->failures() == failures;
+    if (durable) durable = syncJournal();
+    if (!durable) {
+      if (journal_guard_->failures() != failures) memory_->restoreState(before);
+      ++outcomes_not_journaled_;
+      ROS_ERROR_STREAM_NAMED("memory", "Refused outcome of "
+                                           << msg.skill << " for entity " << msg.entity_id
+                                           << ": the journal cannot record it (" << journal_error_
+                                           << ")");
+      UpdateResult refused;
+      refused.rejection = Rejection::kJournalUnavailable;
+      refused.entity = result.entity;
+      return refused;
+    }
+  }
   if (!result.accepted) {
     ROS_WARN_STREAM_NAMED("memory", "Rejected outcome of " << msg.skill << " for entity "
                                                            << msg.entity_id << ": "
@@ -300,6 +364,18 @@ UpdateResult MemoryServer::applyOutcome(const adm::SkillOutcome& msg) {
   }
   publishChanges(result.changes, stamp);
   return result;
+}
+
+bool MemoryServer::syncJournal() {
+  if (!file_journal_) return true;
+  try {
+    file_journal_->sync();
+    return true;
+  } catch (const MemoryError& e) {
+    journal_error_ = e.what();
+    ROS_ERROR_STREAM_THROTTLE_NAMED(5.0, "memory", e.what());
+    return false;
+  }
 }
 
 void MemoryServer::publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp) {
@@ -400,6 +476,8 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add("journal entries", memory_->seq());
   status.add("journal path", settings_.journal_path.empty() ? "(none)" : settings_.journal_path);
   status.add("mission", settings_.mission_id);
+  status.add("journal durability", toString(settings_.durability));
+  status.add("outcomes refused for the journal", outcomes_not_journaled_);
   status.add("journal compactions", file_journal_ ? file_journal_->compactions() : 0);
   status.add("change sets published", change_seq_);
 }

@@ -46,6 +46,8 @@ class MemoryServer {
     std::string mission_id;               ///< journal entries belong to this mission
     bool resume = false;                  ///< continue the journal's mission whatever its id
     std::uint64_t compact_every = 10000;  ///< journal entries between snapshots (0: never)
+    Durability durability = Durability::kGroup;
+    double group_commit_interval = 0.05;  ///< seconds an entry may wait for its sync
     std::string static_memory_path;
   };
 
@@ -54,8 +56,10 @@ class MemoryServer {
    public:
     JournalGuard(JournalSink& file, std::string& error) : file_(file), error_(error) {}
     void append(const JournalEntry& entry) override;
+    std::uint64_t failures() const { return failures_; }
 
    private:
+    std::uint64_t failures_ = 0;
     JournalSink& file_;
     std::string& error_;
   };
@@ -79,6 +83,9 @@ class MemoryServer {
   /// Bring one observation to the map frame, or say why not. Takes no lock.
   std::optional<Rejection> toMap(const adm::Observation& obs, geometry_msgs::Point& out,
                                  std::string& detail) const;
+  /// Sync the journal; false (and the error in diagnostics) when it failed. Caller holds the
+  /// mutex.
+  bool syncJournal();
   /// Publish a change set (caller holds the mutex).
   void publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp);
 
@@ -95,6 +102,8 @@ class MemoryServer {
   std::unique_ptr<MissionJournal> file_journal_;
   std::unique_ptr<JournalGuard> journal_guard_;
   std::string journal_error_;
+  std::uint64_t outcomes_not_journaled_ = 0;
+  ros::WallTimer sync_timer_;
   std::uint64_t change_seq_ = 0;
   bool records_dirty_ = true;
   bool markers_dirty_ = true;

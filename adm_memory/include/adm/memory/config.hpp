@@ -27,6 +27,7 @@ struct MemoryConfig {
   double confidence_tolerance = 0.05;  ///< confidence-change filter of C_t
   double prune_threshold = 0.05;       ///< candidates with less support are pruned
   std::size_t max_candidates = 8;      ///< bound on candidates per entity
+  std::size_t max_entities = 5000;     ///< bound on records (about 3 KB each in a snapshot)
   double max_stamp_future = 1.0;       ///< evidence stamped later than now + this is rejected
   double max_stamp_age = 60.0;         ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};

@@ -117,8 +117,10 @@ JournalStart decideJournalStart(const std::string& file_mission, const std::stri
 /// and a numeric suffix when that name is taken.
 std::string rotatedJournalPath(const std::string& path, const std::string& old_mission);
 
-/// Appends entries to a file and flushes each one, so a killed process loses nothing it
-/// applied. The journal is never rewritten; a reset is an entry like any other.
+/// Appends entries to a file with one write() each, so a killed process loses nothing it
+/// applied; sync() makes them survive a power cut too. The journal is never rewritten; a
+/// reset is an entry like any other. A failed write (a full disk) is cut off again, so the
+/// file never holds half an entry, and the next append tries afresh.
 class FileJournal : public JournalSink {
  public:
   /// Opens path for appending after cutting it to `valid_bytes` (from readJournalFile), which
@@ -126,12 +128,21 @@ class FileJournal : public JournalSink {
   /// Throws MemoryError if the file cannot be written.
   FileJournal(const std::string& path, std::uintmax_t valid_bytes, const std::string& mission,
               std::uint64_t base_seq = 0);
+  ~FileJournal() override;
+  FileJournal(const FileJournal&) = delete;
+  FileJournal& operator=(const FileJournal&) = delete;
+  /// Throws MemoryError when the entry could not be written whole.
   void append(const JournalEntry& entry) override;
+  /// fdatasync: everything appended so far is on the disk. Throws MemoryError.
+  void sync();
   const std::string& path() const { return path_; }
 
  private:
+  void writeLine(const std::string& line);
+
   std::string path_;
-  std::ofstream out_;
+  int fd_ = -1;
+  std::uintmax_t size_ = 0;  ///< bytes of whole entries
 };
 
 }  // namespace adm::memory

@@ -1,13 +1,29 @@
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "adm/memory/dynamic_memory.hpp"
 #include "adm/memory/journal.hpp"
 
 namespace adm::memory {
+
+/// The largest journal segment or snapshot a restart reads (a segment holds at most
+/// compact_every entries; a journal from before snapshots may be longer).
+constexpr std::uintmax_t kMaxJournalBytes = std::uintmax_t{1} << 30;
+
+/// When appended entries reach the disk (beyond the kernel's page cache, which already
+/// survives a crash of the process): what a power cut can lose.
+enum class Durability {
+  kNone,      ///< never synced by us: a power cut loses what the kernel had not written
+  kGroup,     ///< synced at most group_interval after an entry (group commit)
+  kPerEntry,  ///< every entry synced before the call that made it returns
+};
+const char* toString(Durability durability);
+std::optional<Durability> durabilityFromString(const std::string& name);
 
 /// What restoring a mission's journal did (for the log and diagnostics).
 struct MissionRestore {
@@ -32,8 +48,14 @@ class MissionJournal : public JournalSink {
   /// Throws MemoryError with the file and line on corruption, a gap in seq, or a snapshot
   /// that does not match its journal.
   MissionJournal(const std::string& path, const std::string& mission, bool resume,
-                 std::uint64_t compact_every, DynamicMemory& memory);
+                 std::uint64_t compact_every, DynamicMemory& memory,
+                 Durability durability = Durability::kGroup, double group_interval = 0.05);
+  /// Throws MemoryError when the entry could not be written (it is then not in the file).
   void append(const JournalEntry& entry) override;
+  /// Sync every entry appended so far (an outcome, before it is acknowledged).
+  void sync();
+  /// For group commit: sync if an entry has waited group_interval (call it periodically).
+  void syncIfDue();
   /// Snapshot now and start a new segment.
   void compact();
 
@@ -52,6 +74,10 @@ class MissionJournal : public JournalSink {
   MissionRestore restored_;
   std::uint64_t since_snapshot_ = 0;
   std::uint64_t compactions_ = 0;
+  Durability durability_;
+  std::chrono::duration<double> group_interval_;
+  bool unsynced_ = false;
+  std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace adm::memory

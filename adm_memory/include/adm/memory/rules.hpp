@@ -44,6 +44,15 @@ struct StatusDecision {
 /// never change status; only verified outcomes advance it; failures keep completed work.
 StatusDecision arbitrateStatus(Status current, Evidence evidence);
 
+/// Rule 5's plausibility of an outcome before arbitration: its stamp (as for observations),
+/// a verified grasp while `other_held` (another entity is grasped), and a verified delivery
+/// to a station that does not exist or does not take `class_name`, or of an entity that is
+/// not held (`current` must be grasped; a repeated delivery report is left to arbitration).
+std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evidence,
+                                       Status current, const std::string& class_name,
+                                       bool other_held, const MemoryConfig& config,
+                                       const StaticMemory& statics, Time now);
+
 /// Rule 5: perception may revise pose and confidence only of entities not yet grasped or
 /// delivered; for those the executor's verified outcome owns the pose.
 bool perceptionMayRevise(Status status);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,10 @@ class StaticMemory {
                std::vector<Region> regions = {}, std::vector<std::string> rules = {});
 
   bool knowsClass(const std::string& class_name) const;
+  /// The region named "arena", the bounds of every plausible pose, or nullptr.
+  const Region* arena() const;
+  /// Whether p (x, y) lies in the arena; true when there is none.
+  bool insideArena(const Position& p) const;
   /// The station with this id, or nullptr.
   const Station* station(const std::string& id) const;
 
@@ -51,7 +56,15 @@ class StaticMemory {
 /// Parse static memory YAML text (see config/static_memory.yaml). Throws MemoryError that
 /// names the offending key.
 StaticMemory parseStaticMemory(const std::string& yaml_text);
-/// Read and parse a static memory YAML file. Throws MemoryError.
+/// Read and parse a static memory YAML file (a regular file of at most 1 MiB). Throws
+/// MemoryError.
 StaticMemory loadStaticMemory(const std::string& path);
+
+constexpr std::uintmax_t kMaxStaticMemoryBytes = 1u << 20;
+
+/// Whether `path` names an input file we may read: false when it does not exist; throws
+/// MemoryError naming `what` when it is not a regular file (a FIFO, a device such as
+/// /dev/zero, a folder) or is larger than max_bytes. Never opens the path.
+bool checkInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
 
 }  // namespace adm::memory

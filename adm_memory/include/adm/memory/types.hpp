@@ -44,6 +44,12 @@ struct SkillOutcome {
   Time stamp = 0.0;
 };
 
+/// Whether `text` is well-formed UTF-8 (no overlong forms, surrogates or code points past
+/// U+10FFFF): the journal and every ROS string field need it.
+bool isValidUtf8(const std::string& text);
+/// `text` with every byte that is not part of well-formed UTF-8 written as \xNN, for logs.
+std::string escapeInvalidUtf8(const std::string& text);
+
 /// Thrown when a caller violates an invariant of the memory (bad config, corrupt journal).
 class MemoryError : public std::runtime_error {
  public:
@@ -66,6 +72,14 @@ enum class Rejection {
   kStatusConflict,
   kAbsenceOlderThanSupport,  ///< delayed absence: newer evidence supports the candidate
   kBelowPruneThreshold,      ///< too weak to become a candidate of its own
+  kOutsideArena,             ///< a pose outside the static memory's arena region
+  kEntityLimit,              ///< memory holds max_entities records already
+  kNotGrasped,               ///< a verified delivery of an entity that is not held
+  kUnknownStation,           ///< a verified delivery to a station M^s does not have
+  kWrongStation,             ///< a verified delivery to a station that does not take the class
+  kAlreadyHolding,           ///< a verified grasp while another entity is held
+  kInvalidUtf8,              ///< a string of the message is not valid UTF-8 (ROS layer)
+  kJournalUnavailable,       ///< the journal could not record the input (ROS layer)
   // Detected by the ROS node before the core sees the input.
   kEmptyFrame,
   kUnknownFrame,
