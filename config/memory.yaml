@@ -42,3 +42,9 @@ records_max_rate: 20.0      # Hz: the latched snapshot coalesces bursts of chang
 marker_rate: 2.0            # Hz
 journal_path: ""            # empty: no persistence
 journal_compact_every: 10000  # entries between snapshots: bounds the journal and the restart time
+# When journal entries reach the disk: none (a power cut may lose the page cache), group (synced
+# within group_commit_interval), per_entry. Outcomes are synced before they are acknowledged
+# whatever the mode.
+journal_durability: group
+group_commit_interval: 0.05  # seconds
+max_entities: 5000          # records; a new entity beyond it is refused (entity_limit)
