@@ -35,6 +35,7 @@ status_skills:
 # ROS side.
 map_frame: map
 tf_timeout: 0.05            # seconds to wait for a transform at an observation's stamp
+max_transform_lag: 0.5      # a frame whose newest transform is older than this is stale: no wait
 max_array_size: 256         # larger ObservationArrays are rejected whole
 observation_topics: [observations/aerial, observations/onboard]
 outcome_topic: skill_outcomes

@@ -21,7 +21,9 @@ import unittest
 
 import rospy
 import rostest
+import tf2_ros
 from adm.msg import EntityRecord, ObservationArray, SkillOutcome
+from geometry_msgs.msg import TransformStamped
 from adm.srv import ApplyOutcome, ApplyOutcomeRequest, GetSnapshot, LoadStaticMemory
 from std_srvs.srv import Trigger
 
@@ -83,6 +85,7 @@ class MemoryServerHostile(unittest.TestCase):
         cls.raw_pub = rospy.Publisher("observations/aerial", RawObservationArray, queue_size=10)
         wait_for(lambda: cls.raw_pub.get_num_connections() > 0, timeout=10.0)
         wait_for(lambda: bool(cls.client.counters), timeout=5.0)
+        cls.broadcaster = tf2_ros.TransformBroadcaster()
 
     def setUp(self) -> None:
         self.assertTrue(rospy.ServiceProxy("memory_server/reset", Trigger)().success)
@@ -141,6 +144,24 @@ class MemoryServerHostile(unittest.TestCase):
         statuses = {r.id: r.status for r in self.client.snapshot().records}
         self.assertEqual(statuses[blue.id], blue.status)
         self.assertEqual(statuses[red2.id], red2.status)
+
+    def test_a_stale_frame_is_refused_at_once_and_looked_up_once(self) -> None:
+        # The only transform of old_cam is 5 s old: 256 observations must not each wait.
+        stale = TransformStamped()
+        stale.header.frame_id = "map"
+        stale.header.stamp = rospy.Time.now() - rospy.Duration(5.0)
+        stale.child_frame_id = "old_cam"
+        stale.transform.rotation.w = 1.0
+        self.broadcaster.sendTransform(stale)
+        rospy.sleep(0.5)
+        before = self.client.rejected("transform_unavailable")
+        self.client.publish([observation("red_can", 0.1 * (i % 10), 0.0, frame="old_cam")
+                             for i in range(256)])
+        self.rejected_after("transform_unavailable", before, 256)
+        with open(rospy.get_param("~journal"), encoding="utf-8") as journal:
+            details = [line for line in journal if '"old_cam' in line or "old_cam'" in line]
+        self.assertGreaterEqual(len(details), 256)
+        self.assertIn("stale: the newest transform map -> old_cam", details[-1])
 
     def test_poses_outside_the_arena_are_refused(self) -> None:
         before = self.client.rejected("outside_arena")

@@ -129,6 +129,7 @@ bool MemoryServer::readParameters() {
 
   pnh_.param("map_frame", settings_.map_frame, settings_.map_frame);
   pnh_.param("tf_timeout", settings_.tf_timeout, settings_.tf_timeout);
+  pnh_.param("max_transform_lag", settings_.max_transform_lag, settings_.max_transform_lag);
   int max_array = static_cast<int>(settings_.max_array_size);
   pnh_.param("max_array_size", max_array, max_array);
   settings_.max_array_size = static_cast<std::size_t>(std::max(1, max_array));
@@ -222,7 +223,8 @@ void MemoryServer::restoreJournal() {
 }
 
 std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geometry_msgs::Point& out,
-                                             std::string& detail) const {
+                                             std::string& detail,
+                                             TransformCache& transforms) const {
   // roscpp sends any bytes; the journal and every consumer need UTF-8.
   for (const std::string* text :
        {&obs.class_name, &obs.source, &obs.sensor_id, &obs.pose.header.frame_id}) {
@@ -235,19 +237,50 @@ std::optional<Rejection> MemoryServer::toMap(const adm::Observation& obs, geomet
     return std::nullopt;
   }
   if (!tf_buffer_._frameExists(frame)) return Rejection::kUnknownFrame;
-  if (!tf_buffer_.canTransform(settings_.map_frame, frame, obs.pose.header.stamp,
-                               ros::Duration(settings_.tf_timeout), &detail)) {
+  // One lookup per (frame, stamp) in an array, and no wait at all for a frame whose newest
+  // transform is already older than the stamp by more than max_transform_lag: waiting
+  // tf_timeout for each of 256 such observations would hold a spinner thread for seconds.
+  const ros::Time stamp = obs.pose.header.stamp;
+  auto cached = transforms.find({frame, stamp});
+  if (cached == transforms.end()) {
+    TransformLookup lookup;
+    const ros::Duration wait(tf_buffer_.canTransform(settings_.map_frame, frame, stamp) ||
+                                     staleFrame(frame, stamp, lookup.detail)
+                                 ? 0.0
+                                 : settings_.tf_timeout);
+    if (lookup.detail.empty() &&
+        tf_buffer_.canTransform(settings_.map_frame, frame, stamp, wait, &lookup.detail)) {
+      try {
+        lookup.transform = tf_buffer_.lookupTransform(settings_.map_frame, frame, stamp);
+        lookup.ok = true;
+      } catch (const tf2::TransformException& e) {
+        lookup.detail = e.what();
+      }
+    }
+    cached = transforms.emplace(std::make_pair(frame, stamp), lookup).first;
+  }
+  if (!cached->second.ok) {
+    detail = cached->second.detail;
     return Rejection::kTransformUnavailable;
   }
-  try {
-    geometry_msgs::PoseStamped in_map;
-    tf_buffer_.transform(obs.pose, in_map, settings_.map_frame);
-    out = in_map.pose.position;
-  } catch (const tf2::TransformException& e) {
-    detail = e.what();
-    return Rejection::kTransformUnavailable;
-  }
+  geometry_msgs::Pose in_map;
+  tf2::doTransform(obs.pose.pose, in_map, cached->second.transform);
+  out = in_map.position;
   return std::nullopt;
+}
+
+bool MemoryServer::staleFrame(const std::string& frame, const ros::Time& stamp,
+                              std::string& detail) const {
+  try {
+    const auto newest = tf_buffer_.lookupTransform(settings_.map_frame, frame, ros::Time(0));
+    const double lag = (stamp - newest.header.stamp).toSec();
+    if (newest.header.stamp.isZero() || lag <= settings_.max_transform_lag) return false;
+    detail = "stale: the newest transform " + settings_.map_frame + " -> " + frame + " is " +
+             std::to_string(lag) + " s older than the observation";
+    return true;
+  } catch (const tf2::TransformException&) {
+    return false;  // not connected yet: worth the short wait
+  }
 }
 
 void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
@@ -272,9 +305,10 @@ void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
     std::string detail;
   };
   std::vector<Converted> converted(msg->observations.size());
+  TransformCache transforms;
   for (std::size_t i = 0; i < msg->observations.size(); ++i) {
     converted[i].rejection =
-        toMap(msg->observations[i], converted[i].position, converted[i].detail);
+        toMap(msg->observations[i], converted[i].position, converted[i].detail, transforms);
   }
 
   std::lock_guard<std::mutex> lock(mutex_);

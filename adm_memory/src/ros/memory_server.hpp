@@ -37,6 +37,9 @@ class MemoryServer {
   struct Settings {
     std::string map_frame = "map";
     double tf_timeout = 0.05;
+    /// A frame whose newest transform is this much older than an observation is stale:
+    /// rejected at once instead of after tf_timeout.
+    double max_transform_lag = 0.5;
     std::size_t max_array_size = 256;
     std::vector<std::string> observation_topics;
     std::string outcome_topic = "skill_outcomes";
@@ -80,9 +83,18 @@ class MemoryServer {
   void publishMarkersIfDirty(const ros::TimerEvent& event);
   void fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
+  /// One transform lookup of an observation array, by (frame, stamp).
+  struct TransformLookup {
+    bool ok = false;
+    geometry_msgs::TransformStamped transform;
+    std::string detail;
+  };
+  using TransformCache = std::map<std::pair<std::string, ros::Time>, TransformLookup>;
   /// Bring one observation to the map frame, or say why not. Takes no lock.
   std::optional<Rejection> toMap(const adm::Observation& obs, geometry_msgs::Point& out,
-                                 std::string& detail) const;
+                                 std::string& detail, TransformCache& transforms) const;
+  /// Whether frame's newest transform is older than stamp by more than max_transform_lag.
+  bool staleFrame(const std::string& frame, const ros::Time& stamp, std::string& detail) const;
   /// Sync the journal; false (and the error in diagnostics) when it failed. Caller holds the
   /// mutex.
   bool syncJournal();
