@@ -32,7 +32,7 @@ add_executable(memory_latency_bench bench/memory_latency_bench.cpp)
 add_dependencies(memory_latency_bench ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(memory_latency_bench ${catkin_LIBRARIES})
 
-install(TARGETS ${CORE} ${PROJECT_NAME}_journal_restart_bench memory_latency_bench memory_server
+install(TARGETS ${PROJECT_NAME}_journal_restart_bench ${CORE} memory_latency_bench memory_server
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
