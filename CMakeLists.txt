@@ -146,7 +146,8 @@ if(CATKIN_ENABLE_TESTING)
       jetrover_backend memory_server_inputs memory_server_restart onboard_detector
       planner_fallback planner_llm planner_policy replay sim_mission_llm tello_bridge
       sim_mission_policy sim_mission_restart sim_mission_memory_down sim_mission_executor_restart
-      sim_mission_tf_gap sim_mission_llm_down sim_mission_reset memory_server_hostile)
+      sim_mission_tf_gap sim_mission_llm_down sim_mission_reset memory_server_hostile
+      llm_client_key planner_deadline)
     add_rostest(test/${rostest_name}.test)
     expect_test_result(rostest-test_${rostest_name}.xml)
   endforeach()

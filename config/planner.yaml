@@ -11,3 +11,6 @@ map_frame: map
 robot_frame: base_link
 expected_entities: 0       # containers the mission must deliver (0: unknown, never done)
 tick_rate: 10.0            # Hz of the receding-horizon loop
+watchdog_timeout: 15.0     # s idle (no skill, no planning, no decision) before replanning
+executor_lost_timeout: 5.0 # s without the executor before its goal counts as failed
+llm_deadline: 150.0        # s the planner waits for llm_client (its own deadline is 120 s)

@@ -6,6 +6,9 @@
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
   <arg name="output" default="screen"/>
+  <arg name="api_key_file" default=""
+       doc="file with the API key, mode 0600; keeps it out of roslaunch's log (which records
+            the environment, OPENAI_API_KEY included)"/>
 
   <node pkg="adm" type="planner" name="planner" output="$(arg output)">
     <rosparam command="load" file="$(find adm)/config/planner.yaml"/>
@@ -23,5 +26,6 @@
     <param name="model" value="$(arg model)"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
     <param name="system_prompt" value="$(find adm)/config/llm_system_prompt.txt"/>
+    <param name="api_key_file" value="$(arg api_key_file)"/>
   </node>
 </launch>

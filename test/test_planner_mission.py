@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """A two-container mission end to end through the planner, for one backend scenario:
 policy (with a replan when the target moves), llm (429, a hallucinated entity and a grasp
-while holding, each rejected and re-asked), fallback (the LLM refuses; the policy answers)."""
+while holding, each rejected and re-asked), fallback (the LLM refuses; the policy answers),
+deadline (the LLM service never answers; the planner stops waiting after llm_deadline and
+the policy answers)."""
 from __future__ import annotations
 
 import argparse
@@ -78,6 +80,9 @@ class PlannerMission(unittest.TestCase):
             feedback = " ".join(r["body"]["input"][-1]["content"] for r in self.server_requests())
             self.assertIn("unknown_entity", feedback)
             self.assertIn("grasp_while_holding", feedback)
+        if SCENARIO == "deadline":
+            self.assertGreaterEqual(s.fallbacks, 1, s)
+            self.assertEqual(s.total_tokens, 0)
         if SCENARIO == "fallback":
             self.assertGreaterEqual(s.fallbacks, 1, s)
             paths = {r["path"] for r in self.server_requests()}
@@ -86,7 +91,7 @@ class PlannerMission(unittest.TestCase):
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
-    parser.add_argument("--scenario", default="policy", choices=["policy", "llm", "fallback"])
+    parser.add_argument("--scenario", default="policy", choices=["policy", "llm", "fallback", "deadline"])
     args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario
     rostest.rosrun("adm", "planner_" + SCENARIO, PlannerMission, [sys.argv[0]] + rest)

@@ -4,18 +4,33 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import stat
 import sys
 import threading
-from typing import Dict, List
+from typing import Dict, List, Optional
 
 import rospy
 from adm.srv import RequestPlan, RequestPlanRequest, RequestPlanResponse
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from adm_llm.client import ClientConfig, PlanClient
+from adm_llm.client import ClientConfig, PlanClient, PlanResult
 from adm_llm.wire import Usage, load_system_prompt
 
 BACKEND_APIS = {"openai_responses": "responses", "openai_chat": "chat"}
+
+
+def read_api_key(path: str) -> Optional[str]:
+    """The key from `path` (a regular file that only its owner may read), else from
+    OPENAI_API_KEY. Raises ValueError for a file that others could read."""
+    if not path:
+        return os.environ.get("OPENAI_API_KEY")
+    info = os.stat(path)
+    if not stat.S_ISREG(info.st_mode):
+        raise ValueError(f"~api_key_file {path} is not a regular file")
+    if info.st_mode & (stat.S_IRWXG | stat.S_IRWXO):
+        raise ValueError(f"~api_key_file {path} is readable by others: chmod 600 it")
+    with open(path, encoding="utf-8") as f:
+        return f.read().strip() or None
 
 
 class LlmClientNode:
@@ -34,12 +49,18 @@ class LlmClientNode:
             max_reasks=int(rospy.get_param("~max_reasks", ClientConfig.max_reasks)),
             max_output_tokens=int(rospy.get_param("~max_output_tokens",
                                                   ClientConfig.max_output_tokens)),
+            max_retry_after=float(rospy.get_param("~max_retry_after",
+                                                  ClientConfig.max_retry_after)),
+            deadline=float(rospy.get_param("~deadline", ClientConfig.deadline)),
+            max_response_bytes=int(rospy.get_param("~max_response_bytes",
+                                                   ClientConfig.max_response_bytes)),
         )
-        # The key comes only from the environment: the parameter server is readable by anyone
-        # on the ROS master.
-        self.api_key = os.environ.get("OPENAI_API_KEY")
+        # Never from the parameter server, which anyone on the ROS master can read. A key file
+        # (mode 0600) keeps it out of every log; roslaunch writes the environment of each
+        # process it starts into its own log, so OPENAI_API_KEY set for roslaunch lands there.
+        self.api_key = read_api_key(rospy.get_param("~api_key_file", ""))
         if rospy.has_param("~api_key"):
-            rospy.logwarn("~api_key is ignored: set OPENAI_API_KEY in the environment instead")
+            rospy.logwarn("~api_key is ignored: use ~api_key_file or OPENAI_API_KEY")
         if not self.api_key and "api.openai.com" in self.base.base_url:
             rospy.logwarn("OPENAI_API_KEY is not set; requests to %s will be refused",
                           self.base.base_url)
@@ -68,7 +89,10 @@ class LlmClientNode:
             response.success = False
             response.errors = [str(error)]
             return response
-        result = client.request_plan(request.query_json, list(request.feedback))
+        try:
+            result = client.request_plan(request.query_json, list(request.feedback))
+        except Exception as error:  # noqa: BLE001 - request_plan does not raise; belt and braces
+            result = PlanResult(success=False, errors=[f"internal: {type(error).__name__}"])
         with self.lock:
             self.calls += 1
             self.usage.add(result.usage)
@@ -113,6 +137,11 @@ def main(argv: List[str] = sys.argv) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("llm_client")
-    LlmClientNode()
+    try:
+        LlmClientNode()
+    except (OSError, ValueError) as error:
+        print(f"llm_client: refusing to start: {error}", file=sys.stderr)
+        rospy.logfatal("llm_client: refusing to start: %s", error)
+        return 1
     rospy.spin()
     return 0

@@ -86,9 +86,11 @@ def _int(value: Any) -> int:
     return value if isinstance(value, int) else 0
 
 
-def usage_of(api: str, body: Dict[str, Any]) -> Usage:
+def usage_of(api: str, body: Any) -> Usage:
     """Token usage of an answer, also of one that carries no usable plan."""
-    u = body.get("usage") or {}
+    u = body.get("usage") if isinstance(body, dict) else None
+    if not isinstance(u, dict):
+        return Usage()
     if api == "responses":
         return Usage(_int(u.get("input_tokens")), _int(u.get("output_tokens")),
                      _int(u.get("total_tokens")))
@@ -136,5 +138,16 @@ def parse_chat(body: Dict[str, Any]) -> Answer:
     return Answer(content, usage)
 
 
-def parse(api: str, body: Dict[str, Any]) -> Answer:
-    return parse_responses(body) if api == "responses" else parse_chat(body)
+def parse(api: str, body: Any) -> Answer:
+    """The plan text of an answer, or WireError: whatever shape a server sends (a top-level
+    list, `output` as a string, a number for `text`) is a classified error, never a crash."""
+    if not isinstance(body, dict):
+        raise WireError("malformed_answer", f"the answer is a JSON {type(body).__name__}, "
+                                            "not an object")
+    try:
+        answer = parse_responses(body) if api == "responses" else parse_chat(body)
+    except (AttributeError, TypeError, KeyError, IndexError) as error:
+        raise WireError("malformed_answer", f"unexpected shape: {type(error).__name__}: {error}") from None
+    if not isinstance(answer.text, str):
+        raise WireError("malformed_answer", f"the text is a {type(answer.text).__name__}")
+    return answer

@@ -9,6 +9,10 @@
 #include <tf2/utils.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
+#include <chrono>
+#include <condition_variable>
+#include <thread>
+
 #include "adm/planner/policy.hpp"
 
 namespace adm::planner {
@@ -79,6 +83,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh_.param("watchdog_timeout", watchdog, watchdog);
   loop_->setWatchdog(watchdog);
   pnh_.param("executor_lost_timeout", executor_lost_timeout_, executor_lost_timeout_);
+  pnh_.param("llm_deadline", llm_deadline_, llm_deadline_);
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
   records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
@@ -412,12 +417,14 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
     srv.request.backend = backend;
     srv.request.query_json = query.text;
     srv.request.feedback = feedback;
-    const bool called = llm_client_.call(srv);
+    const LlmCall called = callLlm(srv);
     std::lock_guard<std::mutex> lock(mutex_);
     ++backend_calls_;
     if (attempt > 0) ++reasks_;
-    if (!called) {
-      why = llm_service_ + " unavailable";
+    if (called != LlmCall::kAnswered) {
+      why = called == LlmCall::kTimedOut ? llm_service_ + " did not answer within llm_deadline " +
+                                               std::to_string(llm_deadline_) + " s"
+                                         : llm_service_ + " unavailable";
       break;
     }
     input_tokens_ += srv.response.input_tokens;
@@ -449,6 +456,34 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
         {}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
   }
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
+}
+
+PlannerNode::LlmCall PlannerNode::callLlm(adm::RequestPlan& srv) {
+  // roscpp service calls have no timeout: the call runs on a thread of its own, which is
+  // left to finish by itself if the deadline passes (llm_client's own deadline ends it).
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable done;
+    bool finished = false;
+    bool ok = false;
+    adm::RequestPlan srv;
+  };
+  auto shared = std::make_shared<Shared>();
+  shared->srv = srv;
+  ros::ServiceClient client = llm_client_;
+  std::thread([shared, client]() mutable {
+    const bool ok = client.call(shared->srv);
+    std::lock_guard<std::mutex> lock(shared->mutex);
+    shared->ok = ok;
+    shared->finished = true;
+    shared->done.notify_all();
+  }).detach();
+  std::unique_lock<std::mutex> lock(shared->mutex);
+  const bool finished = shared->done.wait_for(lock, std::chrono::duration<double>(llm_deadline_),
+                                              [&shared] { return shared->finished; });
+  if (!finished) return LlmCall::kTimedOut;
+  srv = shared->srv;
+  return shared->ok ? LlmCall::kAnswered : LlmCall::kUnavailable;
 }
 
 void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lock) {

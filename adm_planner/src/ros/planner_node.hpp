@@ -12,6 +12,7 @@
 #include <adm/MemoryChange.h>
 #include <adm/MemorySnapshot.h>
 #include <adm/PlannerConfig.h>
+#include <adm/RequestPlan.h>
 #include <dynamic_reconfigure/server.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
@@ -67,6 +68,9 @@ class PlannerNode {
   PlanningResult planWithLlm(const Query& query, const ValidationContext& context,
                              const PolicyResult& fallback);
   void markAssigned(EntityId entity, std::unique_lock<std::mutex>& lock);
+  enum class LlmCall { kAnswered, kUnavailable, kTimedOut };
+  /// llm_client's service, given at most llm_deadline_ seconds. Called without the lock.
+  LlmCall callLlm(adm::RequestPlan& srv);
   void dispatch(const Step& step);
   void onSkillDone(const actionlib::SimpleClientGoalState& state,
                    const adm::ExecuteSkillResultConstPtr& result, const Step& step,
@@ -98,6 +102,7 @@ class PlannerNode {
   std::uint64_t goal_id_ = 0;  ///< the goal whose result we wait for
   ros::Time executor_lost_since_;
   double executor_lost_timeout_ = 5.0;
+  double llm_deadline_ = 150.0;  ///< longer than llm_client's own deadline (120 s)
   EntityId assigned_ = 0;
   std::string current_skill_;
   std::string last_decision_;
