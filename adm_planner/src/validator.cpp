@@ -89,6 +89,19 @@ class PlanSimulation {
     }
   }
 
+  void checkPose(std::size_t i) {
+    const Step& step = plan_[i];
+    if (!step.pose) return;
+    const Pose2D& pose = *step.pose;
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+      add(i, ViolationCode::kImplausiblePose, "the pose is not finite");
+    } else if (!ctx_.statics->insideArena(memory::Position(pose.x, pose.y, 0.0))) {
+      add(i, ViolationCode::kImplausiblePose, "the pose lies outside the arena");
+    } else if (ctx_.traversable && !ctx_.traversable(pose.x, pose.y)) {
+      add(i, ViolationCode::kImplausiblePose, "the pose is on an occupied cell of the map");
+    }
+  }
+
   void checkEntity(std::size_t i, const SkillSignature& skill) {
     const Step& step = plan_[i];
     if (step.entity == 0) return;
@@ -162,6 +175,7 @@ class PlanSimulation {
       return;
     }
     checkArguments(i, *skill);
+    checkPose(i);
     checkEntity(i, *skill);
     checkStation(i, *skill);
     checkHand(i, *skill);
@@ -213,6 +227,8 @@ const char* toString(ViolationCode code) {
       return "wrong_status";
     case ViolationCode::kOutOfOrder:
       return "out_of_order";
+    case ViolationCode::kImplausiblePose:
+      return "implausible_pose";
   }
   return "unknown";
 }

@@ -1,6 +1,8 @@
 // Rule 10: every kind of violation, each with its reason.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "adm/planner/validator.hpp"
 #include "fixtures.hpp"
 
@@ -105,6 +107,29 @@ TEST(SkillProfiles, ConfigErrorsNameTheKey) {
   EXPECT_THROW(parseSkillProfiles("p: {s: {effect: pick}}"), memory::MemoryError);
   EXPECT_THROW(parseSkillProfiles("p: {s: {after: nothing}}"), memory::MemoryError);
   EXPECT_EQ(testing::profiles().at("live_pilot").skills().size(), 7u);
+}
+
+TEST_F(ValidatorTest, APoseMustBeFiniteInsideTheArenaAndFreeOnTheMap) {
+  memory::StaticMemory arena({"red_can", "blue_can"},
+                             {{"bin_red", Eigen::Vector3d(3, 1, 0), 0.0, {"red_can"}}},
+                             {{"arena", {{-1, -2}, {4, -2}, {4, 2}, {-1, 2}}}});
+  context_.statics = &arena;
+  const auto navigateTo = [](double x, double y) {
+    Step s = step("navigate");
+    s.pose = Pose2D{x, y, 0.0};
+    return Plan{s};
+  };
+  EXPECT_TRUE(codes(navigateTo(1.0, 1.0)).empty());
+  EXPECT_EQ(codes(navigateTo(1e308, -1e308)), std::vector{ViolationCode::kImplausiblePose});
+  EXPECT_EQ(codes(navigateTo(1e6, 1e6)), std::vector{ViolationCode::kImplausiblePose});
+  EXPECT_EQ(codes(navigateTo(std::nan(""), 0.0)), std::vector{ViolationCode::kImplausiblePose});
+  // With a map: (2, 0) is a pillar.
+  context_.traversable = [](double x, double y) { return std::hypot(x - 2.0, y) > 0.3; };
+  EXPECT_EQ(codes(navigateTo(2.0, 0.1)), std::vector{ViolationCode::kImplausiblePose});
+  EXPECT_TRUE(codes(navigateTo(1.0, 1.0)).empty());
+  EXPECT_NE(describe(validatePlan(navigateTo(1e6, 1e6), context_), navigateTo(1e6, 1e6))[0].find(
+                "implausible_pose: the pose lies outside the arena"),
+            std::string::npos);
 }
 
 }  // namespace

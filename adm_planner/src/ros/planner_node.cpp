@@ -87,6 +87,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
   records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
+  map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
   status_pub_ = nh_.advertise<adm::PlannerStatus>("planner/status", 10, true);
   query_pub_ = nh_.advertise<std_msgs::String>("planner/query", 1, true);
@@ -155,6 +156,16 @@ void PlannerNode::onReconfigure(adm::PlannerConfig& config, std::uint32_t) {
   max_reasks_ = config.max_reasks;
   ROS_INFO_STREAM_NAMED("planner", "reconfigured: backend " << backend_ << ", K " << config.k
                                                             << ", sigma_min " << config.sigma_min);
+}
+
+void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height ||
+      !(msg->info.resolution > 0.0)) {
+    ROS_WARN_THROTTLE_NAMED(5.0, "planner", "ignoring a map whose size does not match its data");
+    return;
+  }
+  map_ = msg;
 }
 
 void PlannerNode::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
@@ -248,6 +259,20 @@ ValidationContext PlannerNode::validationContext(const ExecutionState& state) {
   context.now = ros::Time::now().toSec();
   context.sigma_min = retrieval_.sigma_min;
   context.decay_horizon = retrieval_.decay_horizon;
+  if (map_) {
+    // A pose on an occupied cell (>= 65, as the executor's standoff check) is not a place to
+    // drive to; unknown cells pass, since SLAM maps are mostly unknown at first.
+    context.traversable = [map = map_](double x, double y) {
+      const auto& info = map->info;
+      const int col = static_cast<int>(std::floor((x - info.origin.position.x) / info.resolution));
+      const int row = static_cast<int>(std::floor((y - info.origin.position.y) / info.resolution));
+      if (col < 0 || row < 0 || col >= static_cast<int>(info.width) ||
+          row >= static_cast<int>(info.height)) {
+        return false;
+      }
+      return map->data[static_cast<std::size_t>(row) * info.width + col] < 65;
+    };
+  }
   return context;
 }
 

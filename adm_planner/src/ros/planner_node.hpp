@@ -14,6 +14,7 @@
 #include <adm/PlannerConfig.h>
 #include <adm/RequestPlan.h>
 #include <dynamic_reconfigure/server.h>
+#include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -48,6 +49,7 @@ class PlannerNode {
 
   bool readParameters();
   void onRecords(const adm::MemorySnapshot::ConstPtr& msg);
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onChanges(const adm::MemoryChange::ConstPtr& msg);
   void onReconfigure(adm::PlannerConfig& config, std::uint32_t level);
   void tick(const ros::TimerEvent& event);
@@ -119,6 +121,8 @@ class PlannerNode {
   std::unique_ptr<ActionClient> executor_;
   std::unique_ptr<dynamic_reconfigure::Server<adm::PlannerConfig>> reconfigure_;
   ros::Subscriber records_sub_;
+  ros::Subscriber map_sub_;
+  nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
   ros::Subscriber changes_sub_;
   ros::Publisher status_pub_;
   ros::Publisher query_pub_;

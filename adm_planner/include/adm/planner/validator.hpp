@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ enum class ViolationCode {
   kIncompatibleStation,
   kWrongStatus,
   kOutOfOrder,
+  kImplausiblePose,  ///< not finite, outside the arena, or on an occupied cell of the map
 };
 
 const char* toString(ViolationCode code);
@@ -43,6 +45,8 @@ struct ValidationContext {
   Time now = 0.0;
   double sigma_min = 0.1;
   double decay_horizon = 18.0;
+  /// Whether the robot can stand at (x, y) on the current map; empty while no map is loaded.
+  std::function<bool(double x, double y)> traversable;
 };
 
 /// Rule 10: every violation of the plan, each with a reason, simulating the hand and the
