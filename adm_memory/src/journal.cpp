@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -218,6 +219,19 @@ std::string missionHeaderLine(const std::string& mission, std::uint64_t base_seq
 namespace {
 
 /// Reads a header line into `file`; false when the line is an entry.
+constexpr std::size_t kChainSuffix = 28;  // ,"chain":"<16 hex digits>"}
+
+/// An entry line as it was before its chain link was appended, and the link; nothing when
+/// the line carries none.
+std::optional<std::pair<std::string, std::string>> splitChain(const std::string& line) {
+  if (line.size() < kChainSuffix + 2) return std::nullopt;
+  const std::string tail = line.substr(line.size() - kChainSuffix);
+  if (tail.rfind(",\"chain\":\"", 0) != 0 || tail.substr(kChainSuffix - 2) != "\"}") {
+    return std::nullopt;
+  }
+  return std::make_pair(line.substr(0, line.size() - kChainSuffix) + "}", tail.substr(10, 16));
+}
+
 bool readHeader(const std::string& line, JournalFile& file) {
   if (line.rfind("{\"base_seq\"", 0) != 0 && line.rfind("{\"format\"", 0) != 0 &&
       line.rfind("{\"mission\"", 0) != 0) {
@@ -228,6 +242,7 @@ bool readHeader(const std::string& line, JournalFile& file) {
     if (j.contains("seq") || !j.contains("mission")) return false;
     file.mission = j.at("mission").get<std::string>();
     file.base_seq = j.value("base_seq", std::uint64_t{0});
+    file.chain = nextChainLink("", line);
     return true;
   } catch (const json::exception& e) {
     throw MemoryError(std::string("journal: malformed header: ") + e.what());
@@ -258,6 +273,17 @@ JournalFile readJournalFile(const std::string& path,
           continue;
         }
         file.mission = "unnamed";  // written before journals had missions
+      }
+      if (!file.chain.empty()) {
+        const auto linked = splitChain(line);
+        if (!linked) throw MemoryError("journal: the entry carries no chain link");
+        const std::string expected = nextChainLink(file.chain, linked->first);
+        if (linked->second != expected) {
+          throw MemoryError("journal: chain link " + linked->second + " where " + expected +
+                            " was due: the entry was edited, or a line before it removed or "
+                            "added");
+        }
+        file.chain = expected;
       }
       apply(fromJsonLine(line), line_number);
     } catch (const MemoryError& e) {
@@ -314,8 +340,9 @@ std::string rotatedJournalPath(const std::string& path, const std::string& old_m
 }
 
 FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
-                         const std::string& mission, std::uint64_t base_seq)
-    : path_(path), size_(valid_bytes) {
+                         const std::string& mission, std::uint64_t base_seq,
+                         const std::string& chain)
+    : path_(path), size_(valid_bytes), chain_(chain) {
   std::error_code error;
   if (std::filesystem::exists(path, error)) {
     std::filesystem::resize_file(path, valid_bytes, error);
@@ -327,7 +354,26 @@ FileJournal::FileJournal(const std::string& path, std::uintmax_t valid_bytes,
   if (fd_ < 0) {
     throw MemoryError("journal: cannot open " + path + " for writing: " + std::strerror(errno));
   }
-  if (valid_bytes == 0) writeLine(missionHeaderLine(mission, base_seq));
+  if (valid_bytes == 0) {
+    const std::string header = missionHeaderLine(mission, base_seq);
+    writeLine(header);
+    chain_ = nextChainLink("", header);
+  }
+}
+
+std::string nextChainLink(const std::string& previous, const std::string& line) {
+  std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a 64 offset basis
+  const auto mix = [&hash](const std::string& text) {
+    for (const char c : text) {
+      hash ^= static_cast<unsigned char>(c);
+      hash *= 1099511628211ULL;  // FNV prime
+    }
+  };
+  mix(previous);
+  mix(line);
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
 }
 
 FileJournal::~FileJournal() {
@@ -354,7 +400,16 @@ void FileJournal::writeLine(const std::string& line) {
   size_ += text.size();
 }
 
-void FileJournal::append(const JournalEntry& entry) { writeLine(toJsonLine(entry)); }
+void FileJournal::append(const JournalEntry& entry) {
+  const std::string line = toJsonLine(entry);
+  if (chain_.empty()) {  // a file from before chains: it stays without
+    writeLine(line);
+    return;
+  }
+  const std::string link = nextChainLink(chain_, line);
+  writeLine(line.substr(0, line.size() - 1) + ",\"chain\":\"" + link + "\"}");
+  chain_ = link;
+}
 
 void FileJournal::sync() {
   if (::fdatasync(fd_) != 0) {

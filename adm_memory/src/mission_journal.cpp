@@ -166,7 +166,8 @@ void MissionJournal::restore(const std::string& mission, bool resume) {
   });
   restored_.dropped_torn_tail = file.dropped_tail_lines > 0;
   since_snapshot_ = restored_.replayed;
-  file_ = std::make_unique<FileJournal>(path_, file.valid_bytes, restored_.mission, file.base_seq);
+  file_ = std::make_unique<FileJournal>(path_, file.valid_bytes, restored_.mission, file.base_seq,
+                                        file.chain);
 }
 
 void MissionJournal::append(const JournalEntry& entry) {

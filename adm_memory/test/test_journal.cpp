@@ -158,7 +158,7 @@ TEST_F(FileJournalTest, ATornLastLineIsDroppedAndTrimmed) {
   EXPECT_TRUE(replayed(read.entries).sameStateAs(memory));
   // Reopening trims the torn tail, so new entries start on a clean line.
   {
-    FileJournal file(path_, read.valid_bytes, "m1");
+    FileJournal file(path_, read.valid_bytes, "m1", 0, read.chain);
     DynamicMemory restored = replayed(read.entries);
     restored.setJournal(&file);
     restored.reset(500.0);
@@ -288,7 +288,8 @@ TEST_F(MissionJournalTest, AMissingOrRepeatedLineRefusesToStart) {
     MissionJournal journal(path_, "m1", false, 0, restarted);
     FAIL() << "a gap in seq was loaded";
   } catch (const MemoryError& e) {
-    EXPECT_NE(std::string(e.what()).find(":101: seq 101 follows seq 99"), std::string::npos)
+    // The hash chain sees it first; the seq check stands behind it.
+    EXPECT_NE(std::string(e.what()).find(":101: journal: chain link"), std::string::npos)
         << e.what();
   }
 }
@@ -306,6 +307,53 @@ TEST_F(MissionJournalTest, ANewMissionMovesTheOldFilesAsideAndStartsEmpty) {
   EXPECT_EQ(readJournalFile(path_).mission, "second");
   // The old mission stays readable: its snapshot plus its last segment rebuild it.
   EXPECT_EQ(readJournalFile(aside).mission, "first");
+}
+
+/// The lines of a file, and a writer of them.
+std::vector<std::string> linesOf(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+void writeLines(const std::string& path, const std::vector<std::string>& lines) {
+  std::ofstream out(path, std::ios::trunc);
+  for (const auto& line : lines) out << line << '\n';
+}
+
+std::string restartError(const std::string& path) {
+  DynamicMemory restarted(MemoryConfig{}, statics());
+  try {
+    MissionJournal journal(path, "m1", false, 0, restarted);
+  } catch (const MemoryError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(MissionJournalTest, AnEditedOrDuplicatedLineBreaksTheChainAndRefusesToStart) {
+  DynamicMemory memory(MemoryConfig{}, statics());
+  runMission(memory, 0);
+  const std::vector<std::string> lines = linesOf(path_);
+  EXPECT_EQ(restartError(path_), "");
+  // An edited but valid line: the delivery "moves" to another bin.
+  std::vector<std::string> edited = lines;
+  const std::size_t at = edited[200].find("\"now\":");
+  ASSERT_NE(at, std::string::npos) << edited[200];
+  edited[200].insert(at + 6, "1");  // still valid JSON: another time
+  writeLines(path_, edited);
+  EXPECT_NE(restartError(path_).find(":201: journal: chain link"), std::string::npos)
+      << restartError(path_);
+  // A duplicated line.
+  std::vector<std::string> duplicated = lines;
+  duplicated.insert(duplicated.begin() + 50, lines[49]);
+  writeLines(path_, duplicated);
+  EXPECT_NE(restartError(path_).find(":51: journal: chain link"), std::string::npos)
+      << restartError(path_);
+  // The untouched file still loads.
+  writeLines(path_, lines);
+  EXPECT_EQ(restartError(path_), "");
 }
 
 }  // namespace

@@ -80,6 +80,11 @@ struct JournalFile {
   std::string mission;
   /// The seq of the snapshot this file continues (its first entry is base_seq + 1).
   std::uint64_t base_seq = 0;
+  /// The hash chain after the last whole entry (empty for a file without a header): each
+  /// entry carries FNV-1a-64 of the previous link and its own text, so an edited, deleted
+  /// or inserted line breaks the chain. It detects tampering by accident or by hand, not by
+  /// someone who recomputes the chain.
+  std::string chain;
   std::vector<JournalEntry> entries;
   /// A torn last line (the writer was killed mid-write) is dropped and counted here.
   std::size_t dropped_tail_lines = 0;
@@ -127,7 +132,7 @@ class FileJournal : public JournalSink {
   /// removes a torn tail left by a crash. A new or empty file gets the header of `mission`.
   /// Throws MemoryError if the file cannot be written.
   FileJournal(const std::string& path, std::uintmax_t valid_bytes, const std::string& mission,
-              std::uint64_t base_seq = 0);
+              std::uint64_t base_seq = 0, const std::string& chain = "");
   ~FileJournal() override;
   FileJournal(const FileJournal&) = delete;
   FileJournal& operator=(const FileJournal&) = delete;
@@ -143,6 +148,10 @@ class FileJournal : public JournalSink {
   std::string path_;
   int fd_ = -1;
   std::uintmax_t size_ = 0;  ///< bytes of whole entries
+  std::string chain_;        ///< the last link of the hash chain
 };
+
+/// The next link of a journal's hash chain: FNV-1a-64 of `previous` and `line`, 16 hex digits.
+std::string nextChainLink(const std::string& previous, const std::string& line);
 
 }  // namespace adm::memory
