@@ -127,7 +127,7 @@ install(DIRECTORY config launch
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  foreach(launch_file bench_memory_latency memory memory_demo planner replay sim)
+  foreach(launch_file bench_memory_flood bench_memory_latency memory memory_demo planner replay sim)
     roslaunch_add_file_check(launch/${launch_file}.launch)
     expect_test_result(roslaunch-check_launch_${launch_file}.launch.xml)
   endforeach()

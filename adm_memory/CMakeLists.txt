@@ -28,11 +28,16 @@ target_link_libraries(memory_server ${CORE} ${catkin_LIBRARIES})
 add_executable(${PROJECT_NAME}_journal_restart_bench bench/journal_restart_bench.cpp)
 target_link_libraries(${PROJECT_NAME}_journal_restart_bench ${CORE})
 
+add_executable(memory_flood_bench bench/memory_flood_bench.cpp)
+add_dependencies(memory_flood_bench ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(memory_flood_bench ${catkin_LIBRARIES})
+
 add_executable(memory_latency_bench bench/memory_latency_bench.cpp)
 add_dependencies(memory_latency_bench ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(memory_latency_bench ${catkin_LIBRARIES})
 
-install(TARGETS ${PROJECT_NAME}_journal_restart_bench ${CORE} memory_latency_bench memory_server
+install(TARGETS ${PROJECT_NAME}_journal_restart_bench ${CORE} memory_flood_bench memory_latency_bench
+  memory_server
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

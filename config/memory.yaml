@@ -37,6 +37,7 @@ map_frame: map
 tf_timeout: 0.05            # seconds to wait for a transform at an observation's stamp
 max_transform_lag: 0.5      # a frame whose newest transform is older than this is stale: no wait
 max_array_size: 256         # larger ObservationArrays are rejected whole
+queue_size: 1000            # per observation topic; drops beyond it are counted from header.seq gaps
 observation_topics: [observations/aerial, observations/onboard]
 outcome_topic: skill_outcomes
 records_max_rate: 20.0      # Hz: the latched snapshot coalesces bursts of changes

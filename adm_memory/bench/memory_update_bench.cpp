@@ -2,12 +2,15 @@
 // Run: rosrun adm adm_memory_bench   (or .ws/devel/lib/adm/adm_memory_bench)
 #include <benchmark/benchmark.h>
 
+#include <array>
+
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <vector>
 
 #include "adm/memory/dynamic_memory.hpp"
+#include "adm/memory/mission_journal.hpp"
 
 namespace adm::memory {
 namespace {
@@ -73,26 +76,31 @@ void BM_ObservationUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_ObservationUpdate)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000);
 
-/// The same updates with the audit journal written to a file and flushed per entry.
+/// The same updates with the mission journal on a file, by durability mode: 0 none (written,
+/// never synced), 1 group commit (synced every 50 ms, memory_server's default), 2 per entry.
 void BM_ObservationUpdateJournaled(benchmark::State& state) {
-  Workload w = makeWorkload(state.range(0));
-  const auto path = std::filesystem::temp_directory_path() / "adm_memory_bench_journal.jsonl";
-  std::filesystem::remove(path);
-  FileJournal journal(path.string(), 0, "bench");
-  w.memory->setJournal(&journal);
+  Workload w = makeWorkload(10000);
+  const auto dir = std::filesystem::temp_directory_path() / "adm_memory_bench_journal";
+  std::filesystem::remove_all(dir);
+  const Durability mode = std::array<Durability, 3>{Durability::kNone, Durability::kGroup,
+                                                    Durability::kPerEntry}[state.range(0)];
+  DynamicMemory memory(MemoryConfig{}, w.memory->staticMemory());
+  MissionJournal journal((dir / "journal.jsonl").string(), "bench", false, 10000, memory, mode);
+  memory.setJournal(&journal);
   double t = 1.0;
   std::size_t k = 0;
   for (auto _ : state) {
     Observation& obs = w.ring[k++ % kRing];
     obs.stamp = t;
-    benchmark::DoNotOptimize(w.memory->observe(obs, t));
+    benchmark::DoNotOptimize(memory.observe(obs, t));
     t += 1e-3;
   }
-  w.memory->setJournal(nullptr);
+  memory.setJournal(nullptr);
   state.SetItemsProcessed(state.iterations());
-  std::filesystem::remove(path);
+  state.SetLabel(toString(mode));
+  std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_ObservationUpdateJournaled)->Arg(10000);
+BENCHMARK(BM_ObservationUpdateJournaled)->Arg(0)->Arg(1)->Arg(2);
 
 }  // namespace
 }  // namespace adm::memory

@@ -101,6 +101,12 @@ std::optional<Durability> durabilityFromString(const std::string& name) {
   return std::nullopt;
 }
 
+bool compactionDue(std::uint64_t entries, std::uint64_t compact_every, std::uintmax_t segment_bytes,
+                   std::uintmax_t snapshot_bytes) {
+  return compact_every > 0 && entries >= compact_every &&
+         segment_bytes >= kSegmentToSnapshot * snapshot_bytes;
+}
+
 MissionJournal::MissionJournal(const std::string& path, const std::string& mission, bool resume,
                                std::uint64_t compact_every, DynamicMemory& memory,
                                Durability durability, double group_interval)
@@ -152,6 +158,7 @@ void MissionJournal::restore(const std::string& mission, bool resume) {
   if (snapshot) {
     memory_.restoreState(snapshot->state);
     restored_.snapshot_seq = snapshot->seq;
+    snapshot_bytes_ = snapshot->state.size();
   }
   // Entries up to the snapshot are already in it (a crash right after writing it); every
   // later one must follow without a gap.
@@ -175,7 +182,7 @@ void MissionJournal::append(const JournalEntry& entry) {
   unsynced_ = true;
   if (durability_ == Durability::kPerEntry) sync();
   if (durability_ == Durability::kGroup) syncIfDue();
-  if (compact_every_ > 0 && ++since_snapshot_ >= compact_every_) compact();
+  if (compactionDue(++since_snapshot_, compact_every_, file_->size(), snapshot_bytes_)) compact();
 }
 
 void MissionJournal::sync() {
@@ -193,7 +200,9 @@ void MissionJournal::compact() {
   const json snapshot{{"mission", restored_.mission},
                       {"seq", memory_.seq()},
                       {"state", json::parse(memory_.stateJson())}};
-  writeDurably(snapshotPath(), snapshot.dump());
+  const std::string text = snapshot.dump();
+  writeDurably(snapshotPath(), text);
+  snapshot_bytes_ = text.size();
   // The snapshot holds everything so far: the segment before it is kept one round for audit.
   sync();
   file_.reset();

@@ -46,6 +46,11 @@ std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evi
   return std::nullopt;
 }
 
+std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq) {
+  if (!last || seq <= *last) return 0;
+  return static_cast<std::uint64_t>(seq) - *last - 1;
+}
+
 bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config) {
   const auto source = config.sources.find(obs.source);
   return source != config.sources.end() && !source->second.remote && !obs.absent &&

@@ -260,15 +260,23 @@ TEST_F(MissionJournalTest, ARestartLoadsTheSnapshotAndReplaysOnlyWhatFollows) {
   DynamicMemory memory(MemoryConfig{}, statics());
   runMission(memory, 50);
   ASSERT_GT(memory.seq(), 400u);
-  EXPECT_EQ(compactions_, memory.seq() / 50);
+  EXPECT_GE(compactions_, 1u);
   DynamicMemory restarted(MemoryConfig{});
   MissionJournal journal(path_, "m1", false, 50, restarted);  // a respawn: same mission
   EXPECT_EQ(journal.restored().start, JournalStart::kResume);
-  EXPECT_EQ(journal.restored().snapshot_seq, memory.seq() / 50 * 50);
-  EXPECT_EQ(journal.restored().replayed, memory.seq() % 50);
+  EXPECT_GT(journal.restored().snapshot_seq, 0u);
+  EXPECT_EQ(journal.restored().snapshot_seq + journal.restored().replayed, memory.seq());
   EXPECT_TRUE(restarted.sameStateAs(memory));
   // The journal holds one segment after the snapshot; the one before is kept for audit.
-  EXPECT_EQ(readJournalFile(path_).entries.size(), memory.seq() % 50);
+  EXPECT_EQ(readJournalFile(path_).entries.size(), journal.restored().replayed);
+}
+
+TEST(CompactionDue, AfterEnoughEntriesAndASegmentFourTimesTheSnapshot) {
+  EXPECT_FALSE(compactionDue(9999, 10000, 1 << 30, 100));  // too few entries
+  EXPECT_TRUE(compactionDue(10000, 10000, 400, 100));
+  EXPECT_FALSE(compactionDue(10000, 10000, 399, 100));  // a snapshot would cost too much
+  EXPECT_TRUE(compactionDue(10000, 10000, 1, 0));       // no snapshot yet
+  EXPECT_FALSE(compactionDue(1 << 20, 0, 1 << 30, 0));  // compaction off
 }
 
 TEST_F(MissionJournalTest, AMissingOrRepeatedLineRefusesToStart) {

@@ -186,5 +186,14 @@ TEST(MemoryConfig, ReportsEveryProblem) {
   EXPECT_EQ(config.problems().size(), 3u);
 }
 
+TEST(SeqGap, CountsTheMessagesBetweenTwoSeqsOfOnePublisher) {
+  EXPECT_EQ(seqGap(std::nullopt, 17), 0u);  // the first message from a publisher
+  EXPECT_EQ(seqGap(17u, 18), 0u);
+  EXPECT_EQ(seqGap(18u, 25), 6u);  // 19..24 lost
+  EXPECT_EQ(seqGap(25u, 3), 0u);   // the publisher restarted
+  EXPECT_EQ(seqGap(0u, 0), 0u);    // a publisher that leaves seq at 0
+  EXPECT_EQ(seqGap(0u, 4294967295u), 4294967294u);
+}
+
 }  // namespace
 }  // namespace adm::memory

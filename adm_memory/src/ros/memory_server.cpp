@@ -47,7 +47,8 @@ MemoryServer::MemoryServer(ros::NodeHandle nh, ros::NodeHandle pnh)
   changes_pub_ = nh_.advertise<adm::MemoryChange>("memory/changes", 100);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("memory/markers", 1, true);
   for (const auto& topic : settings_.observation_topics) {
-    observation_subs_.push_back(nh_.subscribe(topic, 100, &MemoryServer::onObservations, this,
+    observation_subs_.push_back(nh_.subscribe(topic, settings_.queue_size,
+                                              &MemoryServer::onObservations, this,
                                               ros::TransportHints().tcpNoDelay()));
   }
   outcome_sub_ = nh_.subscribe(settings_.outcome_topic, 100, &MemoryServer::onOutcome, this);
@@ -130,6 +131,7 @@ bool MemoryServer::readParameters() {
   pnh_.param("map_frame", settings_.map_frame, settings_.map_frame);
   pnh_.param("tf_timeout", settings_.tf_timeout, settings_.tf_timeout);
   pnh_.param("max_transform_lag", settings_.max_transform_lag, settings_.max_transform_lag);
+  pnh_.param("queue_size", settings_.queue_size, settings_.queue_size);
   int max_array = static_cast<int>(settings_.max_array_size);
   pnh_.param("max_array_size", max_array, max_array);
   settings_.max_array_size = static_cast<std::size_t>(std::max(1, max_array));
@@ -283,8 +285,26 @@ bool MemoryServer::staleFrame(const std::string& frame, const ros::Time& stamp,
   }
 }
 
-void MemoryServer::onObservations(const adm::ObservationArray::ConstPtr& msg) {
+void MemoryServer::onObservations(const ros::MessageEvent<adm::ObservationArray const>& event) {
+  const adm::ObservationArray::ConstPtr& msg = event.getConstMessage();
   const ros::Time evidence_stamp = msg->header.stamp;
+  {
+    // The subscriber queue drops the oldest message when it is full; the publisher's seq
+    // shows each one that never reached us.
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++observation_messages_;
+    const std::string publisher =
+        event.getPublisherName() + " " + event.getConnectionHeader()["topic"];
+    auto& last = last_seq_[publisher];
+    const std::uint64_t lost = seqGap(last, msg->header.seq);
+    last = msg->header.seq;
+    if (lost > 0) {
+      dropped_messages_ += lost;
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "memory",
+                                     lost << " observation messages from " << publisher
+                                          << " were dropped before memory_server");
+    }
+  }
   if (msg->observations.size() > settings_.max_array_size) {
     std::lock_guard<std::mutex> lock(mutex_);
     memory_->recordExternalRejection(
@@ -495,6 +515,10 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   const Counters& counters = memory_->counters();
   if (!journal_error_.empty()) {
     status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "journal failed: " + journal_error_);
+  } else if (dropped_messages_ > dropped_reported_) {
+    status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                    "%llu observation messages dropped before memory_server",
+                    static_cast<unsigned long long>(dropped_messages_ - dropped_reported_));
   } else if (memory_->staticMemory().classes().empty()) {
     status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no static memory loaded");
   } else {
@@ -502,6 +526,8 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
                     memory_->records().size());
   }
   status.add("entities", memory_->records().size());
+  status.add("observation messages", observation_messages_);
+  status.add("dropped messages", dropped_messages_);
   status.add("accepted", counters.accepted);
   status.add("rejected", counters.rejected);
   for (const auto& [reason, count] : counters.rejected_by_reason) {
@@ -514,6 +540,7 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add("outcomes refused for the journal", outcomes_not_journaled_);
   status.add("journal compactions", file_journal_ ? file_journal_->compactions() : 0);
   status.add("change sets published", change_seq_);
+  dropped_reported_ = dropped_messages_;
 }
 
 }  // namespace adm::memory

@@ -40,6 +40,7 @@ class MemoryServer {
     /// A frame whose newest transform is this much older than an observation is stale:
     /// rejected at once instead of after tf_timeout.
     double max_transform_lag = 0.5;
+    int queue_size = 1000;  ///< per observation topic
     std::size_t max_array_size = 256;
     std::vector<std::string> observation_topics;
     std::string outcome_topic = "skill_outcomes";
@@ -69,7 +70,7 @@ class MemoryServer {
 
   bool readParameters();
   void restoreJournal();
-  void onObservations(const adm::ObservationArray::ConstPtr& msg);
+  void onObservations(const ros::MessageEvent<adm::ObservationArray const>& event);
   void onOutcome(const adm::SkillOutcome::ConstPtr& msg);
   bool onApplyOutcome(adm::ApplyOutcome::Request& req, adm::ApplyOutcome::Response& res);
   /// Apply an outcome and publish its change set (caller holds the mutex).
@@ -115,6 +116,10 @@ class MemoryServer {
   std::unique_ptr<JournalGuard> journal_guard_;
   std::string journal_error_;
   std::uint64_t outcomes_not_journaled_ = 0;
+  std::uint64_t observation_messages_ = 0;
+  std::uint64_t dropped_messages_ = 0;  ///< seq gaps, summed over publishers
+  std::uint64_t dropped_reported_ = 0;  ///< what the last diagnostics said
+  std::map<std::string, std::optional<std::uint32_t>> last_seq_;  ///< by publisher and topic
   ros::WallTimer sync_timer_;
   std::uint64_t change_seq_ = 0;
   bool records_dirty_ = true;

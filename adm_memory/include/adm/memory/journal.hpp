@@ -141,6 +141,8 @@ class FileJournal : public JournalSink {
   /// fdatasync: everything appended so far is on the disk. Throws MemoryError.
   void sync();
   const std::string& path() const { return path_; }
+  /// Bytes of whole entries (and the header) in the file.
+  std::uintmax_t size() const { return size_; }
 
  private:
   void writeLine(const std::string& line);

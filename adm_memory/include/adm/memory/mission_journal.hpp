@@ -25,6 +25,13 @@ enum class Durability {
 const char* toString(Durability durability);
 std::optional<Durability> durabilityFromString(const std::string& name);
 
+constexpr std::uintmax_t kSegmentToSnapshot = 4;
+
+/// Whether to snapshot now: `entries` since the last snapshot reached `compact_every` (0:
+/// never), and the segment is at least kSegmentToSnapshot (4) times the last snapshot.
+bool compactionDue(std::uint64_t entries, std::uint64_t compact_every, std::uintmax_t segment_bytes,
+                   std::uintmax_t snapshot_bytes);
+
 /// What restoring a mission's journal did (for the log and diagnostics).
 struct MissionRestore {
   std::string mission;  ///< the mission memory now belongs to
@@ -35,9 +42,11 @@ struct MissionRestore {
   bool dropped_torn_tail = false;
 };
 
-/// The journal of one mission at `path`, kept bounded: every `compact_every` entries the
+/// The journal of one mission at `path`, kept bounded: after `compact_every` entries, once
+/// the segment is also at least kSegmentToSnapshot times the size of the last snapshot, the
 /// whole memory is written to `<path>.snapshot` (synced, then renamed into place) and the
 /// journal starts over after it; the segment before is kept as `<stem>.previous.jsonl`.
+/// (The size rule keeps snapshots of a large memory from costing more than its updates.)
 /// A restart loads the snapshot and replays only the entries after it, so its time and
 /// memory do not grow with the mission's length.
 ///
@@ -73,6 +82,7 @@ class MissionJournal : public JournalSink {
   std::unique_ptr<FileJournal> file_;
   MissionRestore restored_;
   std::uint64_t since_snapshot_ = 0;
+  std::uintmax_t snapshot_bytes_ = 0;  ///< size of the last snapshot written or read
   std::uint64_t compactions_ = 0;
   Durability durability_;
   std::chrono::duration<double> group_interval_;

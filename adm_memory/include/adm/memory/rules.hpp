@@ -17,6 +17,11 @@ class StaticMemory;
 std::optional<Rejection> screenObservation(const Observation& obs, const MemoryConfig& config,
                                            const StaticMemory& statics, Time now);
 
+/// Messages lost between a publisher and us: the gap between the last header.seq seen from
+/// it and this one. A seq that does not grow (a restarted publisher, or one that leaves seq
+/// at 0, as roscpp does unless the node sets it) counts no loss.
+std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq);
+
 /// Rule 4: a local observation at or above the verified threshold resets the belief.
 bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config);
 
