@@ -118,7 +118,7 @@ class MemoryServerInputs(unittest.TestCase):
         response = self.load(path="/nonexistent/static.yaml")
         self.assertFalse(response.success)
         self.assertIn("cannot read", response.message)
-        self.client.publish([observation(x=3.3, y=3.3)])
+        self.client.publish([observation(x=3.3, y=2.3)])
         self.assertTrue(wait_for(lambda: len(self.client.snapshot().records) == 1))
         response = self.load(path=os.path.join(PKG_DIR, "config", "static_memory.yaml"))
         self.assertTrue(response.success, response.message)
