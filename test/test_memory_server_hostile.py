@@ -10,6 +10,7 @@ memory_server processes of their own, in namespaces of their own."""
 from __future__ import annotations
 
 import io
+import json
 import os
 import resource
 import signal
@@ -43,6 +44,26 @@ def patched(msg, placeholder: bytes = PLACEHOLDER, replacement: bytes = BAD) -> 
     raw = buffer.getvalue()
     assert raw.count(placeholder) == 1 and len(placeholder) == len(replacement)
     return raw.replace(placeholder, replacement)
+
+
+def chain_link(previous: str, line: str) -> str:
+    """The journal's hash chain: FNV-1a-64 of the previous link and the line, 16 hex digits."""
+    h = 14695981039346656037
+    for byte in (previous + line).encode():
+        h = ((h ^ byte) * 1099511628211) % (1 << 64)
+    return f"{h:016x}"
+
+
+def chained_journal(mission: str, entries) -> str:
+    """A journal file as memory_server writes it, with a valid chain, for hand-made entries."""
+    header = json.dumps({"base_seq": 0, "format": "adm-journal/2", "mission": mission},
+                        separators=(",", ":"), sort_keys=True)
+    lines, link = [header], chain_link("", header)
+    for entry in entries:
+        text = json.dumps(entry, separators=(",", ":"), sort_keys=True)
+        link = chain_link(link, text)
+        lines.append(text[:-1] + f',"chain":"{link}"}}')
+    return "\n".join(lines) + "\n"
 
 
 class RawObservationArray(ObservationArray):
@@ -189,18 +210,27 @@ class MemoryServerHostile(unittest.TestCase):
         self.client.publish([observation("red_can", 1.0, 0.0)])
         self.assertTrue(wait_for(lambda: len(self.client.snapshot().records) == 1))
 
-    def test_a_bad_journal_path_refuses_to_start_and_says_why(self) -> None:
+    def test_a_bad_journal_or_parameter_refuses_to_start_and_says_why(self) -> None:
         folder = tempfile.mkdtemp()
         fifo = os.path.join(folder, "journal.fifo")
         os.mkfifo(fifo)
         corrupt = os.path.join(folder, "corrupt.jsonl")
         with open(corrupt, "w", encoding="utf-8") as f:
             f.write('{"mission": "m", "format": "adm-journal/2", "base_seq": 0}\nnot json\n{}\n')
-        cases = [(fifo, "not a regular file"), ("/dev/zero", "not a regular file"),
-                 (folder, "not a regular file"), (corrupt, "corrupt.jsonl:2"),
-                 ("/proc/version/x.jsonl", "journal")]
-        for n, (path, fragment) in enumerate(cases):
-            process = memory_server(f"refusal{n}", journal_path=path, mission_id="m")
+        diverging = os.path.join(folder, "diverging.jsonl")
+        with open(diverging, "w", encoding="utf-8") as f:
+            f.write(chained_journal("m", [{
+                "seq": 1, "now": 1.0, "kind": "observation", "accepted": True, "reason": "",
+                "entity": 1, "input": {"class": "red_can", "position": [1.0, 0.0, 0.0],
+                                       "confidence": 0.9, "source": "aerial", "sensor": "t",
+                                       "absent": False, "stamp": 1.0}}]))
+        cases = [(fifo, "not a regular file", {}), ("/dev/zero", "not a regular file", {}),
+                 (folder, "not a regular file", {}), (corrupt, "corrupt.jsonl:2", {}),
+                 ("/proc/version/x.jsonl", "journal", {}),
+                 (diverging, "journal replay diverged at seq 1", {}),
+                 ("", "invalid parameters", {"journal_durability": "sometimes"})]
+        for n, (path, fragment, extra) in enumerate(cases):
+            process = memory_server(f"refusal{n}", journal_path=path, mission_id="m", **extra)
             try:
                 _, stderr = process.communicate(timeout=30)
             except subprocess.TimeoutExpired:
