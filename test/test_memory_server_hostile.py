@@ -66,8 +66,9 @@ def chained_journal(mission: str, entries) -> str:
     return "\n".join(lines) + "\n"
 
 
-class RawObservationArray(ObservationArray):
-    """Publishes pre-serialized bytes under ObservationArray's type and md5sum."""
+class RawBytes:
+    """Mixed into a message class: it publishes (or sends as a request) pre-serialized bytes
+    under that class's type and md5sum."""
 
     def __init__(self, raw: bytes) -> None:
         super().__init__()
@@ -77,13 +78,12 @@ class RawObservationArray(ObservationArray):
         buff.write(self.raw)
 
 
-class RawApplyOutcomeRequest(ApplyOutcomeRequest):
-    def __init__(self, raw: bytes) -> None:
-        super().__init__()
-        self.raw = raw
+class RawObservationArray(RawBytes, ObservationArray):
+    pass
 
-    def serialize(self, buff) -> None:
-        buff.write(self.raw)
+
+class RawApplyOutcomeRequest(RawBytes, ApplyOutcomeRequest):
+    pass
 
 
 def memory_server(namespace: str, **params) -> subprocess.Popen:
@@ -92,7 +92,8 @@ def memory_server(namespace: str, **params) -> subprocess.Popen:
     rospy.set_param(f"/{namespace}/memory_server/static_memory", STATIC)
     for key, value in params.items():  # after the YAML, so the test's values win
         rospy.set_param(f"/{namespace}/memory_server/{key}", value)
-    return subprocess.Popen(["rosrun", "adm", "memory_server", f"__ns:=/{namespace}"], stdout=subprocess.PIPE,
+    return subprocess.Popen(["rosrun", "adm", "memory_server", f"__ns:=/{namespace}"],
+                            stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, errors="replace")
 
 
