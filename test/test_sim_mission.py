@@ -6,9 +6,9 @@ and under injected faults:
   executor_restart  skill_executor killed mid-mission and respawned
   tf_gap            no TF map -> base_link for 3 s
   llm_down          the LLM server killed, back after 10 s (backend openai_chat)
-  reset             memory_server ~reset while an entity is held: its next step can no
-                    longer pass the recheck (or its outcome is refused), and the planner plans
-                    again on the next evidence instead of waiting forever.
+  reset             memory_server ~reset during an approach: the approach's outcome is
+                    refused by memory (unknown entity), the next step fails its recheck, and
+                    the planner plans again on the next evidence instead of waiting forever.
 Every wait is on a monotone count (delivered, skills executed) or on an event log, never on
 a state that can come and go between two status messages. Each fault prints the time from
 the fault to the next executed skill."""
@@ -24,7 +24,7 @@ import unittest
 
 import rospy
 import rostest
-from adm.msg import EntityRecord, MemoryChange, ObservationArray, PlannerStatus
+from adm.msg import EntityRecord, ExecuteSkillActionGoal, ObservationArray, PlannerStatus
 from adm.srv import GetSnapshot
 from diagnostic_msgs.msg import DiagnosticArray
 from std_msgs.msg import Duration
@@ -153,35 +153,32 @@ class SimMission(unittest.TestCase):
             self.assertEqual(self.status.fallbacks, 0)
 
     def check_reset(self) -> None:
-        # The change log misses nothing: on each status change, look whether an entity is
-        # held. It stays held until its delivery, so the snapshot shows it.
-        held = []
+        # The executor's goals are an event log nothing can miss. On the first approach,
+        # memory is reset: the approach lasts long enough (it drives the last 0.1 m slowly)
+        # that its outcome, naming an entity memory no longer has, is refused.
+        known = []
 
-        def on_changes(msg: MemoryChange) -> None:
-            if held or not any(c.field == "status" for c in msg.changes):
+        def on_goal(msg: ExecuteSkillActionGoal) -> None:
+            if known or msg.goal.step.skill != "approach":
                 return
-            try:
-                records = self.snapshot().records
-            except rospy.ServiceException:
-                return
-            if any(r.status == EntityRecord.GRASPED for r in records):
-                held.append(records)
+            known.append(self.snapshot().records)
+            rospy.ServiceProxy("memory_server/reset", Trigger)()
 
-        rospy.Subscriber("memory/changes", MemoryChange, on_changes)
-        self.assertTrue(wait_for(lambda: bool(held), timeout=120), f"nothing held: {self.status}")
-        self.assertTrue(rospy.ServiceProxy("memory_server/reset", Trigger)().success)
+        rospy.Subscriber("execute_skill/goal", ExecuteSkillActionGoal, on_goal)
+        self.assertTrue(wait_for(lambda: bool(known), timeout=120), f"no approach: {self.status}")
         before, since = self.skills(), time.monotonic()
         calls_before = self.status.planner_calls
-        # Memory forgot everything, the held entity included: its next step fails the recheck
-        # or its outcome is refused. New evidence then arrives: the drone reports again every
-        # entity that memory had not delivered (the held one where it was grasped).
-        rospy.sleep(1.0)
+        refused = lambda: int(self.memory_counters.get("rejected/unknown_entity", "0"))  # noqa: E731
+        self.assertTrue(wait_for(lambda: refused() >= 1, timeout=30),
+                        f"the approach's outcome was not refused: {self.memory_counters}")
+        # The next step (grasp) fails its recheck instead of leaving the planner waiting for
+        # ever; new evidence arrives: the drone reports again what memory had not delivered.
         report = rospy.Publisher("observations/aerial", ObservationArray, queue_size=1, latch=True)
         msg = ObservationArray()
         msg.header.stamp = rospy.Time.now()
         msg.observations = [observation(r.class_name, r.pose.position.x, r.pose.position.y,
                                         confidence=0.9, source="aerial")
-                            for r in held[0] if r.status != EntityRecord.DELIVERED]
+                            for r in known[0] if r.status != EntityRecord.DELIVERED]
         self.assertTrue(msg.observations, "nothing left to report")
         report.publish(msg)
         self.assertTrue(wait_for(lambda: self.status.planner_calls > calls_before, timeout=60),
