@@ -186,6 +186,8 @@ class OnboardDetector {
       }
     }
     if (!out.observations.empty()) {
+      // roscpp leaves header.seq to the node; memory_server counts drops from its gaps.
+      out.header.seq = ++published_seq_;
       observations_pub_.publish(out);
       count("published");
     }
@@ -235,6 +237,7 @@ class OnboardDetector {
   std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
   ros::Subscriber info_sub_, records_sub_;
   ros::Publisher observations_pub_, target_pub_, diagnostics_pub_;
+  std::uint32_t published_seq_ = 0;
   ros::Timer timer_;
   std::mutex mutex_;
   sensor_msgs::CameraInfo::ConstPtr info_;
