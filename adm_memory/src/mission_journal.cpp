@@ -1,6 +1,7 @@
 #include "adm/memory/mission_journal.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -116,7 +117,33 @@ MissionJournal::MissionJournal(const std::string& path, const std::string& missi
       durability_(durability),
       group_interval_(group_interval) {
   if (memory_.seq() != 0) throw MemoryError("journal: restore needs a fresh memory");
-  restore(mission, resume);
+  lock();
+  try {
+    restore(mission, resume);
+  } catch (...) {
+    ::close(lock_fd_);
+    throw;
+  }
+}
+
+MissionJournal::~MissionJournal() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+void MissionJournal::lock() {
+  std::error_code error;
+  if (fs::path(path_).has_parent_path())
+    fs::create_directories(fs::path(path_).parent_path(), error);
+  const std::string lock_path = path_ + ".lock";
+  lock_fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) {
+    throw MemoryError("journal: cannot open " + lock_path + ": " + std::strerror(errno));
+  }
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    throw MemoryError("journal: " + path_ + " is in use by another memory_server (" + lock_path +
+                      " is locked)");
+  }
 }
 
 void MissionJournal::restore(const std::string& mission, bool resume) {

@@ -364,5 +364,18 @@ TEST_F(MissionJournalTest, AnEditedOrDuplicatedLineBreaksTheChainAndRefusesToSta
   EXPECT_EQ(restartError(path_), "");
 }
 
+TEST_F(MissionJournalTest, ASecondWriterOfTheSameJournalIsRefused) {
+  DynamicMemory first_memory(MemoryConfig{}, statics());
+  MissionJournal first(path_, "m1", false, 0, first_memory);
+  DynamicMemory second_memory(MemoryConfig{}, statics());
+  try {
+    MissionJournal second(path_, "m2", false, 0, second_memory);
+    FAIL() << "two writers of one journal";
+  } catch (const MemoryError& e) {
+    EXPECT_NE(std::string(e.what()).find("is in use by another memory_server"), std::string::npos);
+  }
+  EXPECT_EQ(readJournalFile(path_).mission, "m1");  // the first one's files were not moved
+}
+
 }  // namespace
 }  // namespace adm::memory

@@ -59,6 +59,9 @@ class MissionJournal : public JournalSink {
   MissionJournal(const std::string& path, const std::string& mission, bool resume,
                  std::uint64_t compact_every, DynamicMemory& memory,
                  Durability durability = Durability::kGroup, double group_interval = 0.05);
+  ~MissionJournal() override;
+  MissionJournal(const MissionJournal&) = delete;
+  MissionJournal& operator=(const MissionJournal&) = delete;
   /// Throws MemoryError when the entry could not be written (it is then not in the file).
   void append(const JournalEntry& entry) override;
   /// Sync every entry appended so far (an outcome, before it is acknowledged).
@@ -75,8 +78,12 @@ class MissionJournal : public JournalSink {
 
  private:
   void restore(const std::string& mission, bool resume);
+  /// Holds `<path>.lock` for the journal's lifetime: a second memory_server on the same
+  /// journal would interleave its entries or move the first one's files aside.
+  void lock();
 
   std::string path_;
+  int lock_fd_ = -1;
   std::uint64_t compact_every_;
   DynamicMemory& memory_;
   std::unique_ptr<FileJournal> file_;
