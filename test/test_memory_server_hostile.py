@@ -23,6 +23,7 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
+from catkin.find_in_workspaces import find_in_workspaces
 from adm.msg import EntityRecord, ObservationArray, SkillOutcome
 from geometry_msgs.msg import TransformStamped
 from adm.srv import ApplyOutcome, ApplyOutcomeRequest, GetSnapshot, LoadStaticMemory
@@ -92,7 +93,11 @@ def memory_server(namespace: str, **params) -> subprocess.Popen:
     rospy.set_param(f"/{namespace}/memory_server/static_memory", STATIC)
     for key, value in params.items():  # after the YAML, so the test's values win
         rospy.set_param(f"/{namespace}/memory_server/{key}", value)
-    return subprocess.Popen(["rosrun", "adm", "memory_server", f"__ns:=/{namespace}"],
+    # The devel-space binary itself: rosrun searches the package folder too and finds a
+    # second memory_server in any workspace built inside the checkout.
+    binary = find_in_workspaces(search_dirs=["libexec"], project="adm", path="memory_server",
+                                first_match_only=True)[0]
+    return subprocess.Popen([binary, f"__ns:=/{namespace}"],
                             stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, errors="replace")
 
