@@ -380,22 +380,27 @@ FileJournal::~FileJournal() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void FileJournal::writeLine(const std::string& line) {
-  const std::string text = line + '\n';
+std::string writeAll(int fd, const std::string& text) {
   std::size_t written = 0;
   while (written < text.size()) {
-    const ssize_t n = ::write(fd_, text.data() + written, text.size() - written);
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = n < 0 ? std::strerror(errno) : "no space written";
-      // Cut off what part of the entry made it, so the file ends on a whole entry.
-      if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
-        throw MemoryError("journal: write to " + path_ + " failed (" + why +
-                          ") and the partial entry could not be cut off");
-      }
-      throw MemoryError("journal: write to " + path_ + " failed: " + why);
-    }
+    if (n <= 0) return n < 0 ? std::strerror(errno) : "no space written";
     written += static_cast<std::size_t>(n);
+  }
+  return {};
+}
+
+void FileJournal::writeLine(const std::string& line) {
+  const std::string text = line + '\n';
+  const std::string why = writeAll(fd_, text);
+  if (!why.empty()) {
+    // Cut off what part of the entry made it, so the file ends on a whole entry.
+    if (::ftruncate(fd_, static_cast<off_t>(size_)) != 0) {
+      throw MemoryError("journal: write to " + path_ + " failed (" + why +
+                        ") and the partial entry could not be cut off");
+    }
+    throw MemoryError("journal: write to " + path_ + " failed: " + why);
   }
   size_ += text.size();
 }

@@ -23,16 +23,10 @@ void writeDurably(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw MemoryError("snapshot: cannot create " + tmp + ": " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      throw MemoryError("snapshot: write to " + tmp + " failed: " + why);
-    }
-    written += static_cast<std::size_t>(n);
+  const std::string why = writeAll(fd, text);
+  if (!why.empty()) {
+    ::close(fd);
+    throw MemoryError("snapshot: write to " + tmp + " failed: " + why);
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     throw MemoryError("snapshot: sync of " + tmp + " failed: " + std::strerror(errno));

@@ -7,6 +7,12 @@
 
 namespace adm::memory {
 
+std::optional<Rejection> screenStamp(Time stamp, const MemoryConfig& config, Time now) {
+  if (stamp > now + config.max_stamp_future) return Rejection::kStampInFuture;
+  if (stamp < now - config.max_stamp_age) return Rejection::kStampTooOld;
+  return std::nullopt;
+}
+
 std::optional<Rejection> screenObservation(const Observation& obs, const MemoryConfig& config,
                                            const StaticMemory& statics, Time now) {
   if (!obs.position.allFinite() || !std::isfinite(obs.stamp)) return Rejection::kNonFinitePose;
@@ -15,8 +21,7 @@ std::optional<Rejection> screenObservation(const Observation& obs, const MemoryC
   const auto source = config.sources.find(obs.source);
   if (source == config.sources.end()) return Rejection::kUnknownSource;
   if (!(obs.confidence >= 0.0 && obs.confidence <= 1.0)) return Rejection::kConfidenceOutOfRange;
-  if (obs.stamp > now + config.max_stamp_future) return Rejection::kStampInFuture;
-  if (obs.stamp < now - config.max_stamp_age) return Rejection::kStampTooOld;
+  if (const auto stale = screenStamp(obs.stamp, config, now)) return stale;
   if (source->second.remote) {
     if (obs.absent) return Rejection::kAbsenceFromRemoteSource;
     if (obs.confidence < config.acceptance_threshold) return Rejection::kBelowAcceptanceThreshold;
@@ -29,8 +34,7 @@ std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evi
                                        bool other_held, const MemoryConfig& config,
                                        const StaticMemory& statics, Time now) {
   if (!std::isfinite(outcome.stamp)) return Rejection::kStampTooOld;
-  if (outcome.stamp > now + config.max_stamp_future) return Rejection::kStampInFuture;
-  if (outcome.stamp < now - config.max_stamp_age) return Rejection::kStampTooOld;
+  if (const auto stale = screenStamp(outcome.stamp, config, now)) return stale;
   if (evidence == Evidence::kGraspVerified && other_held) return Rejection::kAlreadyHolding;
   if (evidence == Evidence::kDeliverVerified) {
     const Station* station = statics.station(outcome.station_id);

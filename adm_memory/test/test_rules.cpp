@@ -195,5 +195,13 @@ TEST(SeqGap, CountsTheMessagesBetweenTwoSeqsOfOnePublisher) {
   EXPECT_EQ(seqGap(0u, 4294967295u), 4294967294u);
 }
 
+TEST(ScreenStamp, BoundsAStampByMaxFutureAndMaxAge) {
+  const MemoryConfig config;  // max_stamp_future 1 s, max_stamp_age 60 s
+  EXPECT_EQ(screenStamp(101.0, config, 100.0), std::nullopt);
+  EXPECT_EQ(screenStamp(101.5, config, 100.0), Rejection::kStampInFuture);
+  EXPECT_EQ(screenStamp(40.0, config, 100.0), std::nullopt);
+  EXPECT_EQ(screenStamp(39.5, config, 100.0), Rejection::kStampTooOld);
+}
+
 }  // namespace
 }  // namespace adm::memory

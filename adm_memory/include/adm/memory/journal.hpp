@@ -153,6 +153,10 @@ class FileJournal : public JournalSink {
   std::string chain_;        ///< the last link of the hash chain
 };
 
+/// Writes all of `text` to `fd`, retrying short writes and EINTR. On failure returns the
+/// reason (errno text), with part of `text` possibly written; empty on success.
+std::string writeAll(int fd, const std::string& text);
+
 /// The next link of a journal's hash chain: FNV-1a-64 of `previous` and `line`, 16 hex digits.
 std::string nextChainLink(const std::string& previous, const std::string& line);
 

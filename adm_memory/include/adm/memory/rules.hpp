@@ -14,6 +14,10 @@ class StaticMemory;
 /// Rule 4 and input hygiene: why an observation must not touch memory, or nullopt.
 /// Checks finiteness, class, source, confidence range, stamp window and, for remote
 /// sources, the acceptance threshold. Verified absence must come from a local source.
+/// The stamp checks that observations and outcomes share: not further than max_stamp_future
+/// ahead of `now`, not older than max_stamp_age.
+std::optional<Rejection> screenStamp(Time stamp, const MemoryConfig& config, Time now);
+
 std::optional<Rejection> screenObservation(const Observation& obs, const MemoryConfig& config,
                                            const StaticMemory& statics, Time now);
 
