@@ -5,6 +5,7 @@ set(PLANNER_CORE ${PROJECT_NAME}_planner_core)
 add_library(${PLANNER_CORE}
   src/affects.cpp
   src/controller.cpp
+  src/llm_health.cpp
   src/llm_transport.cpp
   src/plan_io.cpp
   src/policy.cpp
@@ -30,6 +31,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_planner_core
     test/test_affects.cpp
     test/test_controller.cpp
+    test/test_llm_health.cpp
     test/test_llm_transport.cpp
     test/test_main.cpp
     test/test_plan_io.cpp

@@ -3,7 +3,8 @@
 backend: policy            # policy | openai_responses | openai_chat
 k: 8                       # paper, task-level study (live pilot: 6)
 sigma_min: 0.1             # below this decayed confidence a record is not retrieved
-max_reasks: 2              # re-asks with the validator's reasons, then the policy answers
+max_reasks: 2              # the one re-ask budget per planning call (schema or validator
+                           # rejections), then the policy answers
 decay_horizon: 18.0        # beta, as in config/memory.yaml
 use_distance: true         # Eq. 6 distance term (false: ablation)
 skill_profile: default     # a profile of config/skills.yaml

@@ -5,9 +5,11 @@ uint32 delivered
 uint32 total                 # expected containers (0: unknown)
 uint32 skills_executed       # skills dispatched to the executor and finished
 uint32 planner_calls         # planning events (Algorithm 1, line 5)
-uint32 backend_calls         # requests to the configured backend, re-asks included
-uint32 reasks                # re-asks with the validator's reasons
+uint32 backend_calls         # asks to the configured backend, re-asks included
+uint32 reasks                # re-asks with the reasons the previous answer was rejected
 uint32 fallbacks             # plans that came from the policy after the LLM failed
+uint32 http_posts            # HTTP POSTs llm_client made for the asks: retries and probes included
+uint32 http_retries          # of them, repeats after a transient failure
 uint32 rejected_plans        # plans the validator refused
 string[] replan_reasons
 uint32[] replan_counts

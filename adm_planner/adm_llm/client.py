@@ -1,4 +1,5 @@
-"""HTTP transport of the LLM planner backends: retries, backoff, Retry-After, re-asks."""
+"""HTTP transport of the LLM planner backends: dialects, failure classes, retries, backoff,
+Retry-After. One call is one ask; the caller owns the re-asks."""
 from __future__ import annotations
 
 import email.utils
@@ -6,6 +7,7 @@ import http.client
 import json
 import random
 import socket
+import sys
 import threading
 import time
 import urllib.parse
@@ -16,41 +18,46 @@ import jsonschema
 
 from adm_llm import wire
 
-RETRYABLE_STATUS = {408, 409, 429}
-
-
 @dataclass
 class ClientConfig:
     api: str = "responses"                 # responses | chat
+    dialect: str = "auto"                  # auto | openai | json_object_schema | json_object
     base_url: str = "https://api.openai.com"
     model: str = "gpt-5-mini"
     timeout: float = 60.0                  # seconds for one HTTP request, all of it
-    max_retries: int = 4                   # extra tries on 408/409/429/5xx and connection errors
+    max_retries: int = 4                   # extra tries on transient failures only
     backoff_base: float = 1.0              # seconds; doubles per retry, with jitter
     backoff_max: float = 30.0
     max_retry_after: float = 5.0           # cap on a server's Retry-After
-    max_reasks: int = 2                    # re-asks on refusal, incomplete or invalid output
     max_output_tokens: int = 2000
-    deadline: float = 120.0                # seconds for a whole plan request: tries, waits, re-asks
+    deadline: float = 120.0                # seconds for one plan request: tries and waits
     max_response_bytes: int = 4 << 20      # a larger answer is refused unread
 
 
 @dataclass
 class PlanResult:
+    """One ask: the caller owns the re-ask budget (the planner's or the benchmark's
+    max_reasks), so re-asks never nest. `failure` is "" on success, else the kind of the
+    last error; a kind in wire.REASKABLE is worth a re-ask with `errors` as feedback."""
     success: bool
     plan_json: str = ""
     errors: List[str] = field(default_factory=list)
-    attempts: int = 0
+    failure: str = ""
+    posts: int = 0                         # HTTP POSTs, retries and dialect probes included
+    retries: int = 0                       # POSTs repeated after a transient failure
+    api: str = ""
+    dialect: str = ""
     usage: wire.Usage = field(default_factory=wire.Usage)
     latency: float = 0.0
 
 
-class TransportError(Exception):
-    """No usable HTTP answer after all retries."""
+class Rejected(Exception):
+    """No usable HTTP answer; `kind` is transport, invalid_request, format_rejected or
+    no_responses_api."""
 
-    def __init__(self, message: str, attempts: int) -> None:
-        super().__init__(message)
-        self.attempts = attempts
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(f"{kind}: {message}")
+        self.kind = kind
 
 
 class HttpFailure(Exception):
@@ -81,13 +88,21 @@ def retry_after_seconds(value: Optional[str], now: Optional[float] = None) -> Op
     return max(0.0, when.timestamp() - (time.time() if now is None else now))
 
 
+def error_text(data: bytes) -> str:
+    """An error body as text for classification and messages, whatever its bytes."""
+    return data[:2000].decode("utf-8", errors="replace")
+
+
 class PlanClient:
-    """Asks an OpenAI-compatible server for a plan that follows the plan schema."""
+    """Asks an OpenAI-compatible server for a plan that follows the plan schema. With dialect
+    auto it finds the structured-output dialect (and, for a server without /v1/responses, the
+    chat API) that the server accepts, remembers it for later requests and logs it."""
 
     def __init__(self, config: ClientConfig, schema: Dict[str, Any], system_prompt: str,
                  api_key: Optional[str], sleep: Callable[[float], None] = time.sleep,
-                 rng: Optional[random.Random] = None) -> None:
-        if config.api not in ("responses", "chat"):
+                 rng: Optional[random.Random] = None,
+                 log: Callable[[str], None] = lambda message: print(message, file=sys.stderr)) -> None:
+        if config.api not in wire.APIS:
             raise ValueError(f"api must be responses or chat, not {config.api!r}")
         self.config = config
         self.schema = schema
@@ -96,6 +111,20 @@ class PlanClient:
         self._api_key = api_key  # never logged, never put in an error message
         self._sleep = sleep
         self._rng = rng or random.Random()
+        self._log = log
+        self._lock = threading.Lock()  # the node serves requests on several threads
+        self._api = config.api
+        self._dialects = wire.dialects_to_try(config.api, config.dialect)
+        self._dialect = 0
+        self._confirmed = False
+
+    @property
+    def api(self) -> str:
+        return self._api
+
+    @property
+    def dialect(self) -> str:
+        return self._dialects[self._dialect]
 
     def backoff(self, retry: int) -> float:
         """Exponential backoff with equal jitter for the retry-th retry (1-based)."""
@@ -103,48 +132,80 @@ class PlanClient:
         return cap / 2 + self._rng.uniform(0, cap / 2)
 
     def request_plan(self, query_json: str, feedback: List[str]) -> PlanResult:
-        """Never raises: every failure ends up in `errors`, with the API key redacted."""
+        """One ask. Never raises: every failure ends up in `errors`, with the key redacted."""
         start = time.monotonic()
         self._deadline = start + self.config.deadline
         result = PlanResult(success=False)
         try:
-            self._request_plan(query_json, feedback, result)
+            self._ask(query_json, feedback, result)
         except Exception as error:  # noqa: BLE001 - the service must answer whatever happens
             result.errors.append(f"internal: {type(error).__name__}: {error}")
-        result.errors = [redact(e, self._api_key) for e in result.errors]
+            result.failure = "internal"
+        # A model may write lone surrogates, which json.loads keeps and which rospy cannot
+        # encode: the errors quote them, so they are escaped here.
+        result.errors = [redact(e, self._api_key).encode("utf-8", "backslashreplace").decode("utf-8")
+                         for e in result.errors]
         result.latency = time.monotonic() - start
         return result
 
-    def _request_plan(self, query_json: str, feedback: List[str], result: PlanResult) -> None:
-        asked_with = list(feedback)
-        for _ in range(self.config.max_reasks + 1):
-            body = wire.request_body(self.config.api, self.config.model, self.schema,
-                                     self.system_prompt, query_json, asked_with,
-                                     self.config.max_output_tokens)
+    def _ask(self, query_json: str, feedback: List[str], result: PlanResult) -> None:
+        while True:
+            with self._lock:
+                api, dialect = self._api, self.dialect
+            result.api, result.dialect = api, dialect
+            body = wire.request_body(api, self.config.model, self.schema, self.system_prompt,
+                                     query_json, feedback, self.config.max_output_tokens, dialect)
             try:
-                answer_json, attempts = self._post_with_retries(body)
-                result.attempts += attempts
-            except TransportError as error:
-                result.attempts += error.attempts
+                answer_json = self._post_with_retries(api, body, result)
+            except Rejected as error:
+                if self._switch_after(error, api, dialect):
+                    result.errors.append(str(error))
+                    continue
                 result.errors.append(str(error))
+                result.failure = ("invalid_request" if error.kind == "format_rejected"
+                                  else error.kind)
                 return
+            self._confirm(api, dialect)
+            result.usage.add(wire.usage_of(api, answer_json))
             try:
-                result.usage.add(wire.usage_of(self.config.api, answer_json))
-                result.plan_json = self._plan_text(answer_json)
+                result.plan_json = self._plan_text(api, answer_json)
                 result.success = True
-                return
             except wire.WireError as error:
                 result.errors.append(str(error))
-                asked_with = list(feedback) + [str(error)]
-            if self._remaining() <= 0:
-                result.errors.append(f"deadline: no plan within {self.config.deadline:g} s")
+                result.failure = error.kind
+            return
+
+    def _switch_after(self, error: Rejected, api: str, dialect: str) -> bool:
+        """Under auto: the next dialect after a format rejection, chat after a missing
+        Responses route. Each is tried once; the switch holds for later requests."""
+        if self.config.dialect != "auto":
+            return False
+        with self._lock:
+            if (api, dialect) != (self._api, self.dialect):
+                return True  # another request switched meanwhile: use what it found
+            if error.kind == "format_rejected" and self._dialect + 1 < len(self._dialects):
+                self._dialect += 1
+                self._log(f"llm_client: {self.config.base_url} refused dialect {dialect} "
+                          f"({error}); trying {self.dialect}")
+                return True
+            if error.kind == "no_responses_api" and self._api == "responses":
+                self._api, self._dialects, self._dialect = "chat", wire.DIALECTS, 0
+                self._log(f"llm_client: {self.config.base_url} has no Responses API; "
+                          "using chat (set api chat, backend openai_chat, to skip this probe)")
+                return True
+        return False
+
+    def _confirm(self, api: str, dialect: str) -> None:
+        with self._lock:
+            if self._confirmed or (api, dialect) != (self._api, self.dialect):
                 return
+            self._confirmed = True
+        if self.config.dialect == "auto":
+            self._log(f"llm_client: {self.config.base_url} accepts api {api}, "
+                      f"dialect {dialect}; using it from now on")
 
-    def _remaining(self) -> float:
-        return self._deadline - time.monotonic()
-
-    def _plan_text(self, answer_json: Any) -> str:
-        text = wire.parse(self.config.api, answer_json).text
+    def _plan_text(self, api: str, answer_json: Any) -> str:
+        text = wire.parse(api, answer_json).text
         try:
             plan = json.loads(text)
         except json.JSONDecodeError as error:
@@ -155,27 +216,37 @@ class PlanClient:
             raise wire.WireError("schema_invalid", "; ".join(f"{where(e)}: {e.message}" for e in problems[:5]))
         return json.dumps(plan, separators=(",", ":"), sort_keys=True)
 
-    def _post_with_retries(self, body: Dict[str, Any]) -> Tuple[Any, int]:
-        url = wire.endpoint(self.config.api, self.config.base_url)
+    def _remaining(self) -> float:
+        return self._deadline - time.monotonic()
+
+    def _post_with_retries(self, api: str, body: Dict[str, Any], result: PlanResult) -> Any:
+        """The answer's JSON, or Rejected. Only transient failures are retried."""
+        url = wire.endpoint(api, self.config.base_url)
         last = ""
         tries = self.config.max_retries + 1
         for attempt in range(1, tries + 1):
             wait = None
+            result.posts += 1
             try:
                 status, headers, data = self._post(url, body)
             except HttpFailure as error:
                 if not error.retryable:
-                    raise TransportError(str(error), attempt) from None
+                    raise Rejected("transport", str(error)) from None
                 last = str(error)
             else:
                 if status == 200:
                     try:
-                        return json.loads(data), attempt
+                        return json.loads(data)
                     except (ValueError, RecursionError):
-                        raise TransportError("HTTP 200 with a body that is not JSON", attempt) from None
-                last = f"HTTP {status}: {data[:200]!r}"
-                if status not in RETRYABLE_STATUS and status < 500:
-                    raise TransportError(last, attempt)
+                        raise Rejected("transport", "HTTP 200 with a body that is not JSON") from None
+                text = error_text(data)
+                last = f"HTTP {status}: {text[:200]!r}"
+                kind = wire.classify_rejection(api, status, text, list(body))
+                if kind == "no_responses_api":
+                    raise Rejected(kind, f"this server has no Responses API (HTTP 404 on "
+                                         f"{url}); use api chat (backend openai_chat)")
+                if kind != "transient":
+                    raise Rejected(kind, last)
                 wait = retry_after_seconds(headers.get("retry-after"))
             if attempt == tries:
                 break
@@ -183,10 +254,11 @@ class PlanClient:
             if wait is not None:
                 delay = max(delay, min(wait, self.config.max_retry_after))
             if delay >= self._remaining():
-                raise TransportError(f"deadline: {self.config.deadline:g} s would pass before "
-                                     f"try {attempt + 1}, last: {last}", attempt)
+                raise Rejected("transport", f"deadline: {self.config.deadline:g} s would pass "
+                                            f"before try {attempt + 1}, last: {last}")
             self._sleep(delay)
-        raise TransportError(f"gave up after {tries} attempts, last: {last}", tries)
+            result.retries += 1
+        raise Rejected("transport", f"gave up after {tries} attempts, last: {last}")
 
     def _post(self, url: str, body: Dict[str, Any]) -> Tuple[int, Dict[str, str], bytes]:
         """One POST with a total time limit, no redirects and a size limit on the answer."""

@@ -6,8 +6,15 @@ Behaviours (one per request, taken from a script, then `default`):
   client's timeout), malformed (plan text is not JSON), schema_invalid, refusal,
   incomplete, hallucinated (names an entity memory does not hold), grasp_while_holding.
 
-Control: POST /control {"script": [...], "default": "valid", "retry_after": "1"};
-GET /requests returns what was received (the Authorization header as a boolean only).
+Profiles (what the server accepts, beside the behaviour):
+  openai            both APIs, every structured-output dialect (OpenAI, vLLM).
+  llama_cpp_python  llama-cpp-python's server (0.3.36, observed on the real one): no
+                    /v1/responses (404 {"detail": "Not Found"}); a response_format type other
+                    than text or json_object is HTTP 500 with its pydantic validation error.
+
+Control: POST /control {"script": [...], "default": "valid", "retry_after": "1",
+"profile": "openai"}; GET /requests returns what was received (the Authorization header as a
+boolean only).
 """
 from __future__ import annotations
 
@@ -18,6 +25,7 @@ import time
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any, Dict, List, Optional, Tuple
 
+PROFILES = ("openai", "llama_cpp_python")
 BEHAVIOURS = ("valid", "rate_limited", "server_error", "stall", "malformed", "schema_invalid",
               "refusal", "incomplete", "hallucinated", "grasp_while_holding")
 
@@ -68,6 +76,7 @@ class FakeLlm:
         self.default = "valid"
         self.retry_after = "1"
         self.stall_seconds = 3.0
+        self.profile = "openai"
         self.requests: List[Dict[str, Any]] = []
 
     def next_behaviour(self) -> str:
@@ -88,7 +97,29 @@ class FakeLlm:
                              step("grasp", e)]
         return json.dumps(plan)
 
+    def profile_refusal(self, path: str,
+                        body: Dict[str, Any]) -> Optional[Tuple[int, Dict[str, str], Dict[str, Any]]]:
+        """What the profile's server answers to a request it cannot take, else None."""
+        if self.profile != "llama_cpp_python":
+            return None
+        if path.endswith("/responses"):
+            return 404, {}, {"detail": "Not Found"}
+        kind = (body.get("response_format") or {}).get("type", "text")
+        if kind in ("text", "json_object"):
+            return None
+        message = ("1 validation error:\n  {'type': 'literal_error', 'loc': ('body', "
+                   "'response_format', 'type'), 'msg': \"Input should be 'text' or "
+                   f"'json_object'\", 'input': '{kind}', 'ctx': {{'expected': \"'text' or "
+                   "'json_object'\"}}\n\n  File \"llama_cpp/server/app.py\", line 376, in "
+                   "create_chat_completion\n    POST /v1/chat/completions")
+        return 500, {}, {"error": {"message": message, "type": "internal_server_error",
+                                   "param": None, "code": None}}
+
     def answer(self, path: str, body: Dict[str, Any]) -> Tuple[int, Dict[str, str], Dict[str, Any]]:
+        with self.lock:
+            refusal = self.profile_refusal(path, body)
+        if refusal is not None:
+            return refusal
         behaviour = self.next_behaviour()
         api = "responses" if path.endswith("/responses") else "chat"
         messages = body.get("input") if api == "responses" else body.get("messages")
@@ -185,6 +216,7 @@ def make_handler(state: FakeLlm):
                     state.default = body.get("default", "valid")
                     state.retry_after = str(body.get("retry_after", "1"))
                     state.stall_seconds = float(body.get("stall_seconds", state.stall_seconds))
+                    state.profile = body.get("profile", "openai")
                     state.requests.clear()
                 self.send(200, {}, {"ok": True})
                 return
@@ -218,8 +250,9 @@ class FakeLlmServer:
         return self
 
     def script(self, behaviours: List[str], default: str = "valid", retry_after: str = "1",
-               stall_seconds: float = 3.0) -> None:
+               stall_seconds: float = 3.0, profile: str = "openai") -> None:
         with self.state.lock:
+            self.state.profile = profile
             self.state.script = list(behaviours)
             self.state.default = default
             self.state.retry_after = retry_after
@@ -237,9 +270,10 @@ def main() -> None:
     parser.add_argument("--port", type=int, default=18080)
     parser.add_argument("--script", default="", help="comma-separated behaviours")
     parser.add_argument("--default", default="valid", choices=BEHAVIOURS)
+    parser.add_argument("--profile", default="openai", choices=PROFILES)
     args, _ = parser.parse_known_args()
     server = FakeLlmServer(args.port)
-    server.script([b for b in args.script.split(",") if b], args.default)
+    server.script([b for b in args.script.split(",") if b], args.default, profile=args.profile)
     print(f"fake LLM server on {server.base_url}", flush=True)
     try:
         server.httpd.serve_forever()

@@ -1,13 +1,29 @@
-"""Request bodies and response parsing of the two OpenAI wire formats.
+"""Request bodies, response parsing and failure classes of the two OpenAI wire formats.
 
 responses: POST {base_url}/v1/responses with text.format = json_schema, strict, store false.
-chat:      POST {base_url}/v1/chat/completions with response_format = json_schema (Ollama,
-           llama.cpp server, vLLM and other OpenAI-compatible servers).
+chat:      POST {base_url}/v1/chat/completions with a structured-output dialect:
+  openai              response_format {type: json_schema, json_schema: {name, schema, strict}}:
+                      OpenAI, llama.cpp's llama-server, Ollama, vLLM.
+  json_object_schema  response_format {type: json_object, schema}: llama-cpp-python's server,
+                      which answers json_schema with HTTP 500 "Input should be 'text' or
+                      'json_object'" and turns this schema into a grammar (also vLLM).
+  json_object         response_format {type: json_object}, the schema in the system prompt:
+                      any server with a JSON mode; the client's schema check does the rest.
+The C++ transport (llm_transport.cpp) implements the same; test/fixtures/llm_exchanges.json
+holds the cases both are tested on.
 """
 from __future__ import annotations
 
+import json
+import re
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
+
+APIS = ("responses", "chat")
+DIALECTS = ("openai", "json_object_schema", "json_object")
+# Failure kinds of an unusable answer that a new request with the reason can fix.
+REASKABLE = frozenset({"refusal", "incomplete", "no_output", "malformed_answer", "malformed_json",
+                       "schema_invalid"})
 
 def load_system_prompt(path: str) -> str:
     """The system prompt shared with the C++ transport (config/llm_system_prompt.txt)."""
@@ -52,9 +68,40 @@ def user_message(query_json: str, feedback: List[str]) -> str:
             "Answer with a corrected plan.")
 
 
+def dialects_to_try(api: str, setting: str) -> Tuple[str, ...]:
+    """The dialects `auto` tries in order, or the one chosen. The Responses API has one."""
+    if setting == "auto":
+        return DIALECTS if api == "chat" else ("openai",)
+    if setting not in DIALECTS:
+        raise ValueError(f"unknown dialect {setting!r} (auto, {', '.join(DIALECTS)})")
+    if api == "responses" and setting != "openai":
+        raise ValueError(f"dialect {setting} is a chat dialect: use api chat (backend openai_chat)")
+    return (setting,)
+
+
+def response_format(dialect: str, schema: Dict[str, Any]) -> Dict[str, Any]:
+    if dialect == "openai":
+        return {"type": "json_schema",
+                "json_schema": {"name": SCHEMA_NAME, "schema": schema, "strict": True}}
+    if dialect == "json_object_schema":
+        return {"type": "json_object", "schema": schema}
+    if dialect == "json_object":
+        return {"type": "json_object"}
+    raise ValueError(f"unknown dialect {dialect!r}")
+
+
+def system_message(dialect: str, system_prompt: str, schema: Dict[str, Any]) -> str:
+    """json_object carries no schema on the wire, so the prompt states it."""
+    if dialect != "json_object":
+        return system_prompt
+    return (f"{system_prompt}\nAnswer with JSON that follows this JSON Schema:\n"
+            f"{json.dumps(schema, separators=(',', ':'), sort_keys=True)}")
+
+
 def request_body(api: str, model: str, schema: Dict[str, Any], system_prompt: str,
-                 query_json: str, feedback: List[str], max_output_tokens: int) -> Dict[str, Any]:
-    messages = [{"role": "system", "content": system_prompt},
+                 query_json: str, feedback: List[str], max_output_tokens: int,
+                 dialect: str = "openai") -> Dict[str, Any]:
+    messages = [{"role": "system", "content": system_message(dialect, system_prompt, schema)},
                 {"role": "user", "content": user_message(query_json, feedback)}]
     if api == "responses":
         return {
@@ -69,9 +116,7 @@ def request_body(api: str, model: str, schema: Dict[str, Any], system_prompt: st
         return {
             "model": model,
             "messages": messages,
-            "response_format": {"type": "json_schema",
-                                "json_schema": {"name": SCHEMA_NAME, "schema": schema,
-                                                "strict": True}},
+            "response_format": response_format(dialect, schema),
             "max_tokens": max_output_tokens,
         }
     raise ValueError(f"unknown api {api!r}")
@@ -80,6 +125,45 @@ def request_body(api: str, model: str, schema: Dict[str, Any], system_prompt: st
 def endpoint(api: str, base_url: str) -> str:
     path = "/v1/responses" if api == "responses" else "/v1/chat/completions"
     return base_url.rstrip("/") + path
+
+
+_NAMES_FORMAT = re.compile(r"response_format|text\.format|json_schema")
+_VALIDATION = re.compile(r"validation error|invalid request|unrecognized request argument",
+                         re.IGNORECASE)
+
+
+def names_request_field(error_text: str, request_keys: List[str]) -> bool:
+    """Whether an error body points at a field of the request: a validation error, a key
+    with an underscore (max_tokens), or a plain key quoted or in a path ('model', body.model)."""
+    if _VALIDATION.search(error_text):
+        return True
+    for key in request_keys:
+        if "_" in key and re.search(rf"\b{re.escape(key)}\b", error_text):
+            return True
+        if re.search(rf"['\"]{re.escape(key)}['\"]|\.{re.escape(key)}\b|\b{re.escape(key)}\.\w",
+                     error_text):
+            return True
+    return False
+
+
+def classify_rejection(api: str, status: int, error_text: str,
+                       request_keys: List[str]) -> str:
+    """What a non-200 answer means for the next step:
+      no_responses_api  404 on /v1/responses: the server has only chat (say so; auto falls back)
+      format_rejected   the server refused the structured-output format (try the next dialect)
+      invalid_request   a 4xx, or a 5xx that names a request field: the same request fails again
+      transient         408, 409, 429 and other 5xx: retry with backoff"""
+    if status in (408, 409, 429):
+        return "transient"
+    if status == 404 and api == "responses":
+        return "no_responses_api"
+    if status >= 400 and _NAMES_FORMAT.search(error_text):
+        return "format_rejected"
+    if 400 <= status < 500:
+        return "invalid_request"
+    if status >= 500 and names_request_field(error_text, request_keys):
+        return "invalid_request"
+    return "transient"
 
 
 def _int(value: Any) -> int:

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <iostream>
 #include <mutex>
+#include <regex>
 #include <thread>
 
 #include <curl/curl.h>
@@ -55,6 +57,70 @@ void initCurlOnce() {
 
 }  // namespace
 
+std::string apiName(WireApi api) { return api == WireApi::kResponses ? "responses" : "chat"; }
+
+std::string dialectName(Dialect dialect) {
+  switch (dialect) {
+    case Dialect::kOpenai:
+      return "openai";
+    case Dialect::kJsonObjectSchema:
+      return "json_object_schema";
+    case Dialect::kJsonObject:
+      return "json_object";
+  }
+  return "?";
+}
+
+std::vector<Dialect> dialectsToTry(WireApi api, const std::string& setting) {
+  const std::vector<Dialect> all = {Dialect::kOpenai, Dialect::kJsonObjectSchema,
+                                    Dialect::kJsonObject};
+  if (setting == "auto") return api == WireApi::kChat ? all : std::vector<Dialect>{all[0]};
+  for (const Dialect d : all) {
+    if (dialectName(d) != setting) continue;
+    if (api == WireApi::kResponses && d != Dialect::kOpenai) {
+      throw memory::MemoryError("dialect " + setting +
+                                " is a chat dialect: use api chat (backend openai_chat)");
+    }
+    return {d};
+  }
+  throw memory::MemoryError("unknown dialect '" + setting +
+                            "' (auto, openai, json_object_schema, json_object)");
+}
+
+bool namesRequestField(const std::string& error_text,
+                       const std::vector<std::string>& request_keys) {
+  static const std::regex validation(
+      "validation error|invalid request|unrecognized request argument", std::regex::icase);
+  if (std::regex_search(error_text, validation)) return true;
+  for (const auto& key : request_keys) {
+    // Keys are the request's own field names: letters and underscores, nothing to escape.
+    const std::string pattern =
+        key.find('_') != std::string::npos
+            ? "\\b" + key + "\\b"
+            : "['\"]" + key + "['\"]|\\." + key + "\\b|\\b" + key + "\\.\\w";
+    if (std::regex_search(error_text, std::regex(pattern))) return true;
+  }
+  return false;
+}
+
+Rejection classifyRejection(WireApi api, long status, const std::string& error_text,
+                            const std::vector<std::string>& request_keys) {
+  static const std::regex names_format("response_format|text\\.format|json_schema");
+  if (status == 408 || status == 409 || status == 429) return Rejection::kTransient;
+  if (status == 404 && api == WireApi::kResponses) return Rejection::kNoResponsesApi;
+  if (status >= 400 && std::regex_search(error_text, names_format))
+    return Rejection::kFormatRejected;
+  if (status >= 400 && status < 500) return Rejection::kInvalidRequest;
+  if (status >= 500 && namesRequestField(error_text, request_keys))
+    return Rejection::kInvalidRequest;
+  return Rejection::kTransient;
+}
+
+bool reaskableFailure(const std::string& kind) {
+  return kind == "refusal" || kind == "incomplete" || kind == "no_output" ||
+         kind == "malformed_answer" || kind == "malformed_json" || kind == "schema_invalid";
+}
+
 WireApi wireApiFromBackend(const std::string& backend) {
   if (backend == "openai_responses" || backend == "responses") return WireApi::kResponses;
   if (backend == "openai_chat" || backend == "chat") return WireApi::kChat;
@@ -62,11 +128,30 @@ WireApi wireApiFromBackend(const std::string& backend) {
                             "' (openai_responses, openai_chat)");
 }
 
+json responseFormat(Dialect dialect, const json& schema) {
+  switch (dialect) {
+    case Dialect::kOpenai:
+      return {{"type", "json_schema"},
+              {"json_schema", {{"name", kSchemaName}, {"schema", schema}, {"strict", true}}}};
+    case Dialect::kJsonObjectSchema:
+      return {{"type", "json_object"}, {"schema", schema}};
+    case Dialect::kJsonObject:
+      break;
+  }
+  return {{"type", "json_object"}};
+}
+
 json requestBody(WireApi api, const std::string& model, const json& schema,
                  const std::string& system_prompt, const std::string& query,
-                 const std::vector<std::string>& feedback, int max_output_tokens) {
+                 const std::vector<std::string>& feedback, int max_output_tokens, Dialect dialect) {
+  // json_object carries no schema on the wire, so the prompt states it (sorted keys, compact,
+  // as Python's json.dumps(sort_keys=True, separators=(",", ":")) writes it).
+  const std::string system =
+      dialect == Dialect::kJsonObject
+          ? system_prompt + "\nAnswer with JSON that follows this JSON Schema:\n" + schema.dump()
+          : system_prompt;
   const json messages =
-      json::array({{{"role", "system"}, {"content", system_prompt}},
+      json::array({{{"role", "system"}, {"content", system}},
                    {{"role", "user"}, {"content", userMessage(query, feedback)}}});
   if (api == WireApi::kResponses) {
     return {{"model", model},
@@ -82,9 +167,7 @@ json requestBody(WireApi api, const std::string& model, const json& schema,
   }
   return {{"model", model},
           {"messages", messages},
-          {"response_format",
-           {{"type", "json_schema"},
-            {"json_schema", {{"name", kSchemaName}, {"schema", schema}, {"strict", true}}}}},
+          {"response_format", responseFormat(dialect, schema)},
           {"max_tokens", max_output_tokens}};
 }
 
@@ -163,8 +246,12 @@ double retryAfterSeconds(const std::string& value, double now_epoch) {
 }
 
 LlmClient::LlmClient(LlmConfig config, JsonSchema schema, std::string system_prompt,
-                     std::string api_key, std::function<void(double)> sleep)
+                     std::string api_key, std::function<void(double)> sleep,
+                     std::function<void(const std::string&)> log)
     : config_(std::move(config)),
+      api_(config_.api),
+      dialects_(dialectsToTry(config_.api, config_.dialect)),
+      log_(log ? std::move(log) : [](const std::string& m) { std::cerr << m << "\n"; }),
       schema_(std::move(schema)),
       system_prompt_(std::move(system_prompt)),
       api_key_(std::move(api_key)),
@@ -210,13 +297,15 @@ HttpResponse LlmClient::post(const std::string& url, const std::string& body) co
   return response;
 }
 
-json LlmClient::postWithRetries(const json& body, int& attempts) {
-  const std::string url = endpoint(config_.api, config_.base_url);
+json LlmClient::postWithRetries(const json& body, LlmAnswer& answer) {
+  const std::string url = endpoint(api_, config_.base_url);
   const std::string payload = body.dump();
+  std::vector<std::string> keys;
+  for (const auto& item : body.items()) keys.push_back(item.key());
   const int tries = config_.max_retries + 1;
   std::string last;
   for (int attempt = 1; attempt <= tries; ++attempt) {
-    ++attempts;
+    ++answer.posts;
     const HttpResponse r = post(url, payload);
     double wait = -1.0;
     if (r.status == 0) {
@@ -225,13 +314,18 @@ json LlmClient::postWithRetries(const json& body, int& attempts) {
       try {
         return json::parse(r.body);
       } catch (const json::parse_error&) {
-        throw memory::MemoryError("HTTP 200 with a body that is not JSON");
+        throw Rejected{Rejection::kTransient, "transport: HTTP 200 with a body that is not JSON"};
       }
     } else {
-      last = "HTTP " + std::to_string(r.status) + ": " + r.body.substr(0, 200);
-      const bool retryable =
-          r.status == 408 || r.status == 409 || r.status == 429 || r.status >= 500;
-      if (!retryable) throw memory::MemoryError(last);
+      const std::string text = r.body.substr(0, 2000);
+      last = "HTTP " + std::to_string(r.status) + ": " + text.substr(0, 200);
+      const Rejection kind = classifyRejection(api_, r.status, text, keys);
+      if (kind == Rejection::kNoResponsesApi) {
+        throw Rejected{kind, "no_responses_api: this server has no Responses API (HTTP 404 on " +
+                                 url + "); use api chat (backend openai_chat)"};
+      }
+      if (kind == Rejection::kFormatRejected) throw Rejected{kind, "format_rejected: " + last};
+      if (kind == Rejection::kInvalidRequest) throw Rejected{kind, "invalid_request: " + last};
       const auto header = r.headers.find("retry-after");
       if (header != r.headers.end()) {
         wait = retryAfterSeconds(header->second, static_cast<double>(std::time(nullptr)));
@@ -241,12 +335,34 @@ json LlmClient::postWithRetries(const json& body, int& attempts) {
     double delay = backoff(attempt);
     if (wait >= 0.0) delay = std::max(delay, std::min(wait, config_.max_retry_after));
     sleep_(delay);
+    ++answer.retries;
   }
-  throw memory::MemoryError("gave up after " + std::to_string(tries) + " attempts, last: " + last);
+  throw Rejected{Rejection::kTransient,
+                 "transport: gave up after " + std::to_string(tries) + " attempts, last: " + last};
+}
+
+bool LlmClient::switchAfter(const Rejected& rejected) {
+  if (config_.dialect != "auto") return false;
+  if (rejected.kind == Rejection::kFormatRejected && dialect_index_ + 1 < dialects_.size()) {
+    const std::string refused = dialectName(dialect());
+    ++dialect_index_;
+    log_("llm transport: " + config_.base_url + " refused dialect " + refused + " (" +
+         rejected.message + "); trying " + dialectName(dialect()));
+    return true;
+  }
+  if (rejected.kind == Rejection::kNoResponsesApi && api_ == WireApi::kResponses) {
+    api_ = WireApi::kChat;
+    dialects_ = dialectsToTry(api_, "auto");
+    dialect_index_ = 0;
+    log_("llm transport: " + config_.base_url +
+         " has no Responses API; using chat (--live-api openai_chat skips this probe)");
+    return true;
+  }
+  return false;
 }
 
 std::string LlmClient::checkedPlan(const json& answer) const {
-  const std::string text = planText(config_.api, answer);
+  const std::string text = planText(api_, answer);
   json plan;
   try {
     plan = json::parse(text);
@@ -267,31 +383,43 @@ LlmAnswer LlmClient::requestPlan(const std::string& query,
                                  const std::vector<std::string>& feedback) {
   const auto start = std::chrono::steady_clock::now();
   LlmAnswer answer;
-  std::vector<std::string> asked_with = feedback;
-  for (int ask = 0; ask <= config_.max_reasks; ++ask) {
-    json reply;
+  json reply;
+  for (bool asked = false; !asked;) {
     try {
-      reply =
-          postWithRetries(requestBody(config_.api, config_.model, schema_.document(),
-                                      system_prompt_, query, asked_with, config_.max_output_tokens),
-                          answer.attempts);
-    } catch (const memory::MemoryError& e) {
-      answer.errors.push_back(e.what());
-      break;
+      reply = postWithRetries(requestBody(api_, config_.model, schema_.document(), system_prompt_,
+                                          query, feedback, config_.max_output_tokens, dialect()),
+                              answer);
+      asked = true;
+    } catch (const Rejected& rejected) {
+      answer.errors.push_back(rejected.message);
+      if (switchAfter(rejected)) continue;
+      answer.failure = rejected.kind == Rejection::kTransient ? "transport" : "invalid_request";
+      if (rejected.kind == Rejection::kNoResponsesApi) answer.failure = "no_responses_api";
+      answer.latency =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return answer;
     }
-    const TokenUsage usage = usageOf(config_.api, reply);
-    answer.usage.input += usage.input;
-    answer.usage.output += usage.output;
-    answer.usage.total += usage.total;
-    try {
-      answer.plan_json = checkedPlan(reply);
-      answer.success = true;
-      break;
-    } catch (const WireError& e) {
-      answer.errors.push_back(e.what());
-      asked_with = feedback;
-      asked_with.push_back(e.what());
+  }
+  if (!confirmed_) {
+    confirmed_ = true;
+    if (config_.dialect == "auto") {
+      log_("llm transport: " + config_.base_url + " accepts api " + apiName(api_) + ", dialect " +
+           dialectName(dialect()) + "; using it from now on");
     }
+  }
+  const TokenUsage usage = usageOf(api_, reply);
+  answer.usage.input += usage.input;
+  answer.usage.output += usage.output;
+  answer.usage.total += usage.total;
+  try {
+    answer.plan_json = checkedPlan(reply);
+    answer.success = true;
+  } catch (const WireError& e) {
+    answer.errors.push_back(e.what());
+    answer.failure = e.kind;
+  } catch (const json::exception& e) {  // a shape planText did not expect: a list, a number
+    answer.errors.push_back(std::string("malformed_answer: unexpected shape: ") + e.what());
+    answer.failure = "malformed_answer";
   }
   answer.latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return answer;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
 #include "adm/planner/llm_transport.hpp"
 #include "fake_llm_process.hpp"
@@ -64,6 +65,44 @@ TEST(RecordedExchanges, RequestBodiesEqualThePythonOnes) {
             recorded["chat"]);
 }
 
+TEST(RecordedExchanges, ChatDialectBodiesEqualThePythonOnes) {
+  const auto recorded = fixtures()["chat_dialects"];
+  const std::vector<std::string> feedback{
+      "step 1 (grasp): out_of_order: grasp must follow approach"};
+  for (const Dialect d : {Dialect::kJsonObjectSchema, Dialect::kJsonObject}) {
+    EXPECT_EQ(requestBody(WireApi::kChat, "gpt-5-mini", schema().document(), prompt(),
+                          R"({"records":[]})", feedback, 2000, d),
+              recorded[dialectName(d)])
+        << dialectName(d);
+  }
+}
+
+TEST(RecordedExchanges, RejectionsAreClassifiedAsThePythonClientDoes) {
+  const std::map<std::string, Rejection> names = {{"transient", Rejection::kTransient},
+                                                  {"no_responses_api", Rejection::kNoResponsesApi},
+                                                  {"format_rejected", Rejection::kFormatRejected},
+                                                  {"invalid_request", Rejection::kInvalidRequest}};
+  for (const auto& c : fixtures()["rejections"]) {
+    SCOPED_TRACE(c["name"].get<std::string>());
+    EXPECT_EQ(classifyRejection(wireApiFromBackend(c["api"].get<std::string>()),
+                                c["status"].get<long>(), c["body"].get<std::string>(),
+                                c["request_keys"].get<std::vector<std::string>>()),
+              names.at(c["expect"].get<std::string>()));
+  }
+}
+
+TEST(Dialects, AutoTriesAllForChatAndOnlyOpenaiForResponses) {
+  EXPECT_EQ(dialectsToTry(WireApi::kChat, "auto").size(), 3u);
+  EXPECT_EQ(dialectsToTry(WireApi::kResponses, "auto"), std::vector<Dialect>{Dialect::kOpenai});
+  EXPECT_EQ(dialectsToTry(WireApi::kChat, "json_object"),
+            std::vector<Dialect>{Dialect::kJsonObject});
+  EXPECT_THROW(dialectsToTry(WireApi::kResponses, "json_object_schema"), memory::MemoryError);
+  EXPECT_THROW(dialectsToTry(WireApi::kChat, "grammar"), memory::MemoryError);
+  EXPECT_TRUE(reaskableFailure("schema_invalid"));
+  EXPECT_FALSE(reaskableFailure("invalid_request"));
+  EXPECT_FALSE(reaskableFailure("transport"));
+}
+
 TEST(RetryAfter, ReadsSecondsAndHttpDates) {
   EXPECT_DOUBLE_EQ(retryAfterSeconds("3", 0), 3.0);
   EXPECT_LT(retryAfterSeconds("", 0), 0.0);
@@ -89,13 +128,16 @@ class LiveServer : public ::testing::Test {
     return c;
   }
   void script(const std::string& control) { ASSERT_TRUE(server_->control(control)); }
-  LlmClient client(WireApi api, int max_retries = 4) {
+  LlmClient client(WireApi api, int max_retries = 4, const std::string& dialect = "auto") {
     LlmConfig c = config(api);
     c.max_retries = max_retries;
-    return LlmClient(c, schema(), prompt(), "test-key-not-real",
-                     [this](double s) { sleeps_.push_back(s); });
+    c.dialect = dialect;
+    return LlmClient(
+        c, schema(), prompt(), "test-key-not-real", [this](double s) { sleeps_.push_back(s); },
+        [this](const std::string& line) { logged_.push_back(line); });
   }
   std::vector<double> sleeps_;
+  std::vector<std::string> logged_;
   static testing::FakeLlmProcess* server_;
 };
 testing::FakeLlmProcess* LiveServer::server_ = nullptr;
@@ -106,7 +148,8 @@ TEST_F(LiveServer, AValidPlanInBothFormats) {
     const LlmAnswer a = client(api).requestPlan(kQuery, {});
     ASSERT_TRUE(a.success) << a.errors.front();
     EXPECT_EQ(json::parse(a.plan_json)["steps"][0]["entity_id"], 4);
-    EXPECT_EQ(a.attempts, 1);
+    EXPECT_EQ(a.posts, 1);
+    EXPECT_EQ(a.failure, "");
     EXPECT_GT(a.usage.input, 0);
   }
 }
@@ -115,7 +158,8 @@ TEST_F(LiveServer, RetriesHonourRetryAfterAndBackOff) {
   script(R"({"script": ["rate_limited", "server_error"], "retry_after": "2"})");
   const LlmAnswer a = client(WireApi::kResponses).requestPlan(kQuery, {});
   ASSERT_TRUE(a.success);
-  EXPECT_EQ(a.attempts, 3);
+  EXPECT_EQ(a.posts, 3);
+  EXPECT_EQ(a.retries, 2);
   ASSERT_EQ(sleeps_.size(), 2u);
   EXPECT_GE(sleeps_[0], 2.0);
   EXPECT_LE(sleeps_[1], 0.1);  // second retry: base 0.05 * 2
@@ -125,27 +169,62 @@ TEST_F(LiveServer, AStallPastTheTimeoutIsRetried) {
   script(R"({"script": ["stall"], "stall_seconds": 2.0})");
   const LlmAnswer a = client(WireApi::kChat).requestPlan(kQuery, {});
   EXPECT_TRUE(a.success);
-  EXPECT_EQ(a.attempts, 2);
+  EXPECT_EQ(a.posts, 2);
 }
 
-TEST_F(LiveServer, UnusableAnswersAreReAskedWithTheReason) {
-  for (const char* behaviour : {"malformed", "refusal", "incomplete", "schema_invalid"}) {
-    script(std::string(R"({"script": [")") + behaviour + R"("]})");
+TEST_F(LiveServer, AnUnusableAnswerIsOneAskWithAReaskableFailure) {
+  const std::map<std::string, std::string> kind = {{"malformed", "malformed_json"},
+                                                   {"refusal", "refusal"},
+                                                   {"incomplete", "incomplete"},
+                                                   {"schema_invalid", "schema_invalid"}};
+  for (const auto& [behaviour, failure] : kind) {
+    script(R"({"script": [")" + behaviour + R"("]})");
     const LlmAnswer a = client(WireApi::kResponses).requestPlan(kQuery, {});
-    EXPECT_TRUE(a.success) << behaviour;
+    EXPECT_FALSE(a.success) << behaviour;
+    EXPECT_EQ(a.failure, failure);
+    EXPECT_TRUE(reaskableFailure(a.failure));
+    EXPECT_EQ(a.posts, 1) << behaviour;  // the caller owns the re-asks
     ASSERT_EQ(a.errors.size(), 1u) << behaviour;
   }
-  script(R"({"script": [], "default": "refusal"})");
-  const LlmAnswer a = client(WireApi::kChat).requestPlan(kQuery, {});
-  EXPECT_FALSE(a.success);
-  EXPECT_EQ(a.errors.size(), 3u);
+}
+
+TEST_F(LiveServer, AutoFindsTheDialectOfLlamaCppPythonAndKeepsIt) {
+  script(R"({"script": [], "profile": "llama_cpp_python"})");
+  LlmClient c = client(WireApi::kResponses);
+  const LlmAnswer first = c.requestPlan(kQuery, {});
+  ASSERT_TRUE(first.success) << first.errors.front();
+  // 404 on /v1/responses, json_schema refused on chat (HTTP 500), json_object_schema answered
+  EXPECT_EQ(first.posts, 3);
+  EXPECT_EQ(first.retries, 0);
+  EXPECT_TRUE(sleeps_.empty());
+  EXPECT_EQ(c.api(), WireApi::kChat);
+  EXPECT_EQ(c.dialect(), Dialect::kJsonObjectSchema);
+  EXPECT_EQ(c.requestPlan(kQuery, {}).posts, 1);
+  ASSERT_EQ(logged_.size(), 3u);
+  EXPECT_NE(logged_[0].find("has no Responses API"), std::string::npos);
+  EXPECT_NE(logged_[1].find("refused dialect openai"), std::string::npos);
+  EXPECT_NE(logged_[2].find("using it from now on"), std::string::npos);
+}
+
+TEST_F(LiveServer, AChosenDialectOrApiTheServerLacksIsNotRetried) {
+  script(R"({"script": [], "profile": "llama_cpp_python"})");
+  const LlmAnswer chat = client(WireApi::kChat, 4, "openai").requestPlan(kQuery, {});
+  EXPECT_FALSE(chat.success);
+  EXPECT_EQ(chat.failure, "invalid_request");
+  EXPECT_EQ(chat.posts, 1);
+  const LlmAnswer responses = client(WireApi::kResponses, 4, "openai").requestPlan(kQuery, {});
+  EXPECT_EQ(responses.failure, "no_responses_api");
+  EXPECT_EQ(responses.posts, 1);
+  EXPECT_NE(responses.errors.front().find("use api chat"), std::string::npos);
+  EXPECT_TRUE(sleeps_.empty());
 }
 
 TEST_F(LiveServer, RetriesRunOutAndConnectionErrorsAreReported) {
   script(R"({"script": [], "default": "server_error"})");
   const LlmAnswer a = client(WireApi::kResponses, 2).requestPlan(kQuery, {});
   EXPECT_FALSE(a.success);
-  EXPECT_EQ(a.attempts, 3);
+  EXPECT_EQ(a.failure, "transport");
+  EXPECT_EQ(a.posts, 3);
   LlmConfig c = config(WireApi::kResponses);
   c.base_url = "http://127.0.0.1:1";
   c.max_retries = 1;

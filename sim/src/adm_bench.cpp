@@ -40,6 +40,7 @@ struct Options {
   std::string live_url;
   std::string live_api = "openai_responses";
   std::string live_model = "gpt-5-mini";
+  std::string live_dialect = "auto";
   int live_seeds = 3;
   bool live_only = false;
 };
@@ -205,6 +206,8 @@ int parse(int argc, char** argv, Options& o) {
       o.live_api = value();
     else if (a == "--live-model")
       o.live_model = value();
+    else if (a == "--live-dialect")
+      o.live_dialect = value();
     else if (a == "--live-seeds")
       o.live_seeds = std::stoi(value());
     else if (a == "--live-only")
@@ -214,7 +217,9 @@ int parse(int argc, char** argv, Options& o) {
           "usage: adm_bench [--out DIR] [--seeds N] [--first-seed S] [--threads T]\n"
           "                 [--config benchmark.yaml] [--no-ablations] [--no-plot] [--quiet]\n"
           "                 [--live-url URL [--live-api openai_responses|openai_chat]\n"
-          "                  [--live-model M] [--live-seeds N] [--live-only]]\n"
+          "                  [--live-model M] [--live-dialect "
+          "auto|openai|json_object_schema|json_object]\n"
+          "                  [--live-seeds N] [--live-only]]\n"
           "The live mode plans through an OpenAI-compatible server; the key comes from\n"
           "OPENAI_API_KEY.\n");
       return 0;
@@ -239,32 +244,35 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   llm.api = adm::planner::wireApiFromBackend(o.live_api);
   llm.base_url = o.live_url;
   llm.model = o.live_model;
+  llm.dialect = o.live_dialect;
   const char* key = std::getenv("OPENAI_API_KEY");
   adm::planner::LlmClient client(llm, schema, prompt, key ? key : "");
+  adm::planner::LlmHealth health(/*window=*/60.0, /*warn_period=*/10.0);
   const Scenario& s = config.live_pilot;
   std::ofstream csv(o.out + "/live.csv");
-  csv << "scenario,method,seed,success,context,steps,planner_calls,llm_requests,fallbacks,"
-         "input_tokens,output_tokens,latency\n";
+  csv << "scenario,method,seed,success,context,steps,planner_calls,asks,reasks,http_posts,"
+         "http_retries,fallbacks,input_tokens,output_tokens,latency\n";
   std::printf(
       "\nLive-LLM pilot: %dx%d grid, %d containers, %d steps, K = %zu, beta = %.0f, %s via %s\n",
       s.grid, s.grid, s.containers, s.budget, config.live_pilot_adm.k,
       config.live_pilot_adm.decay_horizon, o.live_model.c_str(), o.live_api.c_str());
-  std::printf("  %-20s %5s %8s %6s %9s %9s %10s %11s\n", "method", "seed", "success", "calls",
-              "requests", "fallback", "in_tokens", "out_tokens");
+  std::printf("  %-20s %5s %8s %6s %5s %7s %6s %8s %9s %10s %11s\n", "method", "seed", "success",
+              "calls", "asks", "reasks", "posts", "retries", "fallback", "in_tokens", "out_tokens");
   for (const Method m : {Method::kAdm, Method::kUnfiltered}) {
     double tokens = 0, calls = 0;
     for (int i = 0; i < o.live_seeds; ++i) {
       const int seed = o.first_seed + i;
       const Tape tape = makeTape(s, static_cast<std::uint64_t>(seed));
-      LlmChooser chooser(client, schema, skills, tape, 2);
+      LlmChooser chooser(client, schema, skills, tape, /*max_reasks=*/2, health);
       const EpisodeResult r = runEpisode(s, config.live_pilot_adm, m, tape, &chooser);
       const auto& t = chooser.totals();
-      std::printf("  %-20s %5d %8s %6d %9d %9d %10ld %11ld\n", toString(m), seed,
-                  r.success ? "yes" : "no", r.planner_calls, t.requests, t.fallbacks,
-                  t.input_tokens, t.output_tokens);
+      std::printf("  %-20s %5d %8s %6d %5d %7d %6d %8d %9d %10ld %11ld\n", toString(m), seed,
+                  r.success ? "yes" : "no", r.planner_calls, t.asks, t.reasks, t.posts, t.retries,
+                  t.fallbacks, t.input_tokens, t.output_tokens);
       csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
-          << ',' << r.steps << ',' << r.planner_calls << ',' << t.requests << ',' << t.fallbacks
-          << ',' << t.input_tokens << ',' << t.output_tokens << ',' << t.latency << '\n';
+          << ',' << r.steps << ',' << r.planner_calls << ',' << t.asks << ',' << t.reasks << ','
+          << t.posts << ',' << t.retries << ',' << t.fallbacks << ',' << t.input_tokens << ','
+          << t.output_tokens << ',' << t.latency << '\n';
       tokens += static_cast<double>(t.input_tokens);
       calls += r.planner_calls;
     }

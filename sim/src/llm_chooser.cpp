@@ -1,5 +1,7 @@
 #include "adm/sim/llm_chooser.hpp"
 
+#include <chrono>
+#include <cstdio>
 #include <map>
 
 #include "adm/planner/query.hpp"
@@ -9,10 +11,15 @@ namespace adm::sim {
 namespace {
 using memory::EntityId;
 const char* const kClass[2] = {"red", "blue"};
+
+double wallSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 }  // namespace
 
 LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
-                       const planner::SkillProfile& skills, const Tape& tape, int max_reasks)
+                       const planner::SkillProfile& skills, const Tape& tape, int max_reasks,
+                       planner::LlmHealth& health)
     : client_(client),
       schema_(schema),
       skills_(skills),
@@ -28,7 +35,8 @@ LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& sc
                {},
                {"Carry at most one container at a time.",
                 "Deliver each container to the station that accepts its class."}),
-      max_reasks_(max_reasks) {}
+      max_reasks_(max_reasks),
+      health_(health) {}
 
 int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& robot, int step, int) {
   auto policy = [&]() {
@@ -70,25 +78,44 @@ int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& rob
   const planner::Query query =
       planner::buildQuery(planner::Goal{}, state, statics_, skills_, retrieved, {});
   std::vector<std::string> feedback;
+  std::string why;
   for (int ask = 0; ask <= max_reasks_; ++ask) {
     const planner::LlmAnswer answer = client_.requestPlan(query.text, feedback);
-    ++totals_.requests;
+    ++totals_.asks;
+    if (ask > 0) ++totals_.reasks;
+    totals_.posts += answer.posts;
+    totals_.retries += answer.retries;
     totals_.input_tokens += answer.usage.input;
     totals_.output_tokens += answer.usage.output;
     totals_.latency += answer.latency;
-    if (!answer.success) break;
+    if (!answer.success) {
+      why = answer.errors.empty() ? answer.failure : answer.errors.back();
+      if (!planner::reaskableFailure(answer.failure)) break;
+      feedback = {why};
+      continue;
+    }
     const planner::ParsedPlan parsed = planner::parsePlan(answer.plan_json, schema_);
     const auto violations = parsed.ok() ? planner::validatePlan(parsed.plan, context)
                                         : std::vector<planner::Violation>{};
     if (parsed.ok() && violations.empty()) {
       for (const auto& s : parsed.plan) {
-        if (s.entity != 0 && index_of.count(s.entity)) return index_of[s.entity];
+        if (s.entity != 0 && index_of.count(s.entity)) {
+          health_.record(wallSeconds(), false);
+          return index_of[s.entity];
+        }
       }
     }
     feedback = parsed.ok() ? planner::describe(violations, parsed.plan) : parsed.errors;
     if (feedback.empty()) feedback = {"the plan fetches no entity from records"};
+    why = "plan rejected: " + feedback.front();
   }
   ++totals_.fallbacks;
+  if (health_.record(wallSeconds(), true)) {
+    std::fprintf(stderr,
+                 "adm_bench: LLM call fell back to the policy (%zu more since the last "
+                 "warning): %s\n",
+                 health_.suppressedBefore(), why.c_str());
+  }
   return policy();
 }
 

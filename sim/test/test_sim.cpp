@@ -131,22 +131,33 @@ TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   planner::LlmClient client(llm, schema, "plan", "", [](double) {});
   const Tape tape = makeTape(c.live_pilot, 1);
 
+  planner::LlmHealth health(60.0, 10.0);
   ASSERT_TRUE(server.control(R"({"script": []})"));
-  LlmChooser chooser(client, schema, skills, tape, 2);
+  LlmChooser chooser(client, schema, skills, tape, 2, health);
   const EpisodeResult r = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &chooser);
   EXPECT_TRUE(r.success);
-  EXPECT_GT(chooser.totals().requests, 0);
+  EXPECT_EQ(chooser.totals().asks, chooser.totals().calls);
+  EXPECT_EQ(chooser.totals().posts, chooser.totals().asks);
   EXPECT_GT(chooser.totals().input_tokens, 0);
   EXPECT_EQ(chooser.totals().fallbacks, 0);
   EXPECT_LE(chooser.totals().calls, r.planner_calls);
 
   // A server that names entities memory does not hold: re-asked, then the policy answers.
   ASSERT_TRUE(server.control(R"({"script": [], "default": "hallucinated"})"));
-  LlmChooser fooled(client, schema, skills, tape, 2);
+  LlmChooser fooled(client, schema, skills, tape, 2, health);
   const EpisodeResult f = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &fooled);
   EXPECT_TRUE(f.success);
   EXPECT_EQ(fooled.totals().fallbacks, fooled.totals().calls);
-  EXPECT_EQ(fooled.totals().requests, 3 * fooled.totals().calls);
+  EXPECT_EQ(fooled.totals().asks, 3 * fooled.totals().calls);  // one budget: 1 + 2 re-asks
+  EXPECT_EQ(fooled.totals().reasks, 2 * fooled.totals().calls);
+  EXPECT_EQ(fooled.totals().posts, fooled.totals().asks);  // never nested, never retried
+
+  // Schema-invalid answers are re-asked from the same budget, not by the transport as well.
+  ASSERT_TRUE(server.control(R"({"script": [], "default": "schema_invalid"})"));
+  LlmChooser invalid(client, schema, skills, tape, 2, health);
+  runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &invalid);
+  EXPECT_EQ(invalid.totals().fallbacks, invalid.totals().calls);
+  EXPECT_EQ(invalid.totals().posts, 3 * invalid.totals().calls);
 }
 
 }  // namespace

@@ -3,12 +3,15 @@ from __future__ import annotations
 
 import json
 import socket
+import threading
 from email.utils import formatdate
+from http.server import BaseHTTPRequestHandler, HTTPServer
 from pathlib import Path
 from typing import List
 
 import pytest
 
+from adm_llm import wire
 from adm_llm.client import ClientConfig, PlanClient, retry_after_seconds
 from adm_llm.fake_server import FakeLlmServer
 
@@ -42,11 +45,12 @@ class Recorder:
         self.sleeps.append(seconds)
 
 
-def make_client(server: FakeLlmServer, api: str = "responses", **overrides) -> tuple:
+def make_client(server: FakeLlmServer, api: str = "responses", log=None, **overrides) -> tuple:
     sleeps = Recorder()
     config = ClientConfig(api=api, base_url=server.base_url, timeout=2.0, backoff_base=0.1,
                           **overrides)
-    return PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps), sleeps
+    return PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps,
+                      log=log or (lambda message: None)), sleeps
 
 
 @pytest.mark.parametrize("api", ["responses", "chat"])
@@ -59,7 +63,8 @@ def test_a_valid_plan_with_usage_and_the_real_request_shape(server, api):
     assert [s["skill"] for s in plan["steps"]] == ["navigate", "approach", "grasp", "navigate",
                                                    "deliver"]
     assert plan["steps"][0]["entity_id"] == 4
-    assert result.attempts == 1
+    assert result.posts == 1 and result.retries == 0 and result.failure == ""
+    assert (result.api, result.dialect) == (api, "openai")
     assert result.usage.input_tokens > 0 and result.usage.total_tokens == (
         result.usage.input_tokens + result.usage.output_tokens)
     request = server.state.requests[-1]
@@ -81,7 +86,7 @@ def test_429_honours_retry_after(server):
     server.script(["rate_limited"], retry_after="2")
     client, sleeps = make_client(server)
     result = client.request_plan(QUERY, [])
-    assert result.success and result.attempts == 2
+    assert result.success and result.posts == 2 and result.retries == 1
     assert sleeps.sleeps and sleeps.sleeps[0] >= 2.0
 
 
@@ -89,7 +94,7 @@ def test_500s_back_off_exponentially_then_succeed(server):
     server.script(["server_error", "server_error", "server_error"])
     client, sleeps = make_client(server)
     result = client.request_plan(QUERY, [])
-    assert result.success and result.attempts == 4
+    assert result.success and result.posts == 4 and result.retries == 3
     # equal jitter: the n-th retry waits between base*2^(n-1)/2 and base*2^(n-1)
     for n, delay in enumerate(sleeps.sleeps, start=1):
         assert 0.1 * 2 ** (n - 1) / 2 <= delay <= 0.1 * 2 ** (n - 1)
@@ -100,8 +105,9 @@ def test_retries_run_out(server):
     client, sleeps = make_client(server, max_retries=2)
     result = client.request_plan(QUERY, [])
     assert not result.success
-    assert result.attempts == 3 and len(sleeps.sleeps) == 2
-    assert "gave up after 3 attempts" in result.errors[0]
+    assert result.posts == 3 and len(sleeps.sleeps) == 2
+    assert result.failure == "transport"
+    assert result.errors[0].startswith("transport: gave up after 3 attempts")
 
 
 def test_a_stall_past_the_timeout_is_retried(server):
@@ -109,7 +115,7 @@ def test_a_stall_past_the_timeout_is_retried(server):
     sleeps = Recorder()
     config = ClientConfig(base_url=server.base_url, timeout=0.5, backoff_base=0.01)
     result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
-    assert result.success and result.attempts == 2
+    assert result.success and result.posts == 2
 
 
 @pytest.mark.parametrize("api", ["responses", "chat"])
@@ -117,34 +123,28 @@ def test_a_stall_past_the_timeout_is_retried(server):
                                             ("schema_invalid", "schema_invalid"),
                                             ("refusal", "refusal"),
                                             ("incomplete", "incomplete")])
-def test_unusable_answers_are_re_asked_with_the_reason(server, api, behaviour, kind):
+def test_an_unusable_answer_is_one_ask_with_a_reaskable_failure(server, api, behaviour, kind):
+    """The client never re-asks by itself: the caller's budget is the only one."""
     server.script([behaviour])
-    client, _ = make_client(server, api)
+    client, sleeps = make_client(server, api)
     result = client.request_plan(QUERY, ["step 1 (grasp): out_of_order: earlier feedback"])
-    assert result.success, result.errors
-    assert result.errors[0].startswith(kind)
-    second = server.state.requests[-1]["body"]
-    messages = second["input"] if api == "responses" else second["messages"]
-    assert kind in messages[-1]["content"]
+    assert not result.success
+    assert result.failure == kind and kind in wire.REASKABLE
+    assert result.errors == [result.errors[0]] and result.errors[0].startswith(kind)
+    assert result.posts == 1 and not sleeps.sleeps
+    sent = server.state.requests[-1]["body"]
+    messages = sent["input"] if api == "responses" else sent["messages"]
     assert "earlier feedback" in messages[-1]["content"]
     assert result.usage.input_tokens > 0  # the unusable answer's tokens count too
-
-
-def test_re_asks_run_out(server):
-    server.script([], default="refusal")
-    client, _ = make_client(server, max_reasks=2)
-    result = client.request_plan(QUERY, [])
-    assert not result.success
-    assert len(result.errors) == 3 and all(e.startswith("refusal") for e in result.errors)
 
 
 def test_a_client_error_is_not_retried(server):
     server.script([])
     sleeps = Recorder()
-    config = ClientConfig(base_url=server.base_url + "/wrong", timeout=1.0)
+    config = ClientConfig(api="chat", base_url=server.base_url + "/wrong", timeout=1.0)
     result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
-    assert not result.success and result.attempts == 1 and not sleeps.sleeps
-    assert "HTTP 404" in result.errors[0]
+    assert not result.success and result.posts == 1 and not sleeps.sleeps
+    assert result.failure == "invalid_request" and "HTTP 404" in result.errors[0]
 
 
 def test_connection_refused_is_retried_and_reported():
@@ -154,8 +154,8 @@ def test_connection_refused_is_retried_and_reported():
     sleeps = Recorder()
     config = ClientConfig(base_url=f"http://127.0.0.1:{port}", timeout=1.0, max_retries=2)
     result = PlanClient(config, SCHEMA, PROMPT, KEY, sleep=sleeps).request_plan(QUERY, [])
-    assert not result.success and result.attempts == 3
-    assert "connection error" in result.errors[0]
+    assert not result.success and result.posts == 3 and result.retries == 2
+    assert result.failure == "transport" and "connection error" in result.errors[0]
 
 
 def test_the_key_never_appears_in_errors(server):
@@ -171,3 +171,90 @@ def test_retry_after_accepts_seconds_and_http_dates():
     assert retry_after_seconds(None) is None
     assert retry_after_seconds("soon") is None
     assert 9.0 <= retry_after_seconds(formatdate(1000.0 + 10.0, usegmt=True), now=1000.0) <= 10.0
+
+
+def test_auto_finds_the_dialect_of_llama_cpp_python_and_keeps_it(server):
+    server.script([], profile="llama_cpp_python")
+    logged: List[str] = []
+    client, sleeps = make_client(server, "chat", log=logged.append)
+    first = client.request_plan(QUERY, [])
+    assert first.success, first.errors
+    assert (first.posts, first.retries, first.dialect) == (2, 0, "json_object_schema")
+    assert first.errors[0].startswith("format_rejected: HTTP 500")
+    assert not sleeps.sleeps  # a refused format is not a transient failure
+    sent = [r["body"]["response_format"] for r in server.state.requests]
+    assert sent[0]["type"] == "json_schema"
+    assert sent[1] == {"type": "json_object", "schema": SCHEMA}
+    second = client.request_plan(QUERY, [])
+    assert second.success and second.posts == 1 and second.errors == []
+    assert len(server.state.requests) == 3
+    assert any("refused dialect openai" in line for line in logged)
+    assert sum("using it from now on" in line for line in logged) == 1
+
+
+def test_a_chosen_dialect_the_server_refuses_is_an_invalid_request_not_retried(server):
+    server.script([], profile="llama_cpp_python")
+    client, sleeps = make_client(server, "chat", dialect="openai")
+    result = client.request_plan(QUERY, [])
+    assert not result.success
+    assert (result.failure, result.posts, result.retries) == ("invalid_request", 1, 0)
+    assert not sleeps.sleeps and result.failure not in wire.REASKABLE
+
+
+def test_no_responses_api_says_so_and_auto_falls_back_to_chat(server):
+    server.script([], profile="llama_cpp_python")
+    client, _ = make_client(server, "responses", dialect="openai")
+    result = client.request_plan(QUERY, [])
+    assert (result.success, result.failure, result.posts) == (False, "no_responses_api", 1)
+    assert "this server has no Responses API" in result.errors[0]
+    assert "use api chat" in result.errors[0]
+    logged: List[str] = []
+    auto, _ = make_client(server, "responses", log=logged.append)
+    first = auto.request_plan(QUERY, [])
+    assert first.success, first.errors
+    # 404 on /v1/responses, json_schema refused on chat, json_object_schema answered
+    assert (first.posts, first.api, first.dialect) == (3, "chat", "json_object_schema")
+    assert auto.request_plan(QUERY, []).posts == 1
+    assert any("has no Responses API" in line for line in logged)
+
+
+def test_a_500_that_names_a_request_field_is_not_retried():
+    """vLLM and FastAPI servers report a bad field as a 5xx now and then; the same request
+    would fail again, so it is not retried (a plain 500 is: see above)."""
+    class Handler(BaseHTTPRequestHandler):
+        def do_POST(self) -> None:
+            self.rfile.read(int(self.headers["Content-Length"]))
+            body = b'{"error": "max_tokens must be at most 1024"}'
+            self.send_response(500)
+            self.send_header("Content-Length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
+        def log_message(self, *args) -> None:
+            pass
+
+    httpd = HTTPServer(("127.0.0.1", 0), Handler)
+    threading.Thread(target=httpd.serve_forever, daemon=True).start()
+    try:
+        sleeps = Recorder()
+        config = ClientConfig(api="chat", base_url=f"http://127.0.0.1:{httpd.server_address[1]}",
+                              timeout=2.0)
+        result = PlanClient(config, SCHEMA, PROMPT, None, sleep=sleeps,
+                            log=lambda m: None).request_plan(QUERY, [])
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    assert (result.failure, result.posts, result.retries) == ("invalid_request", 1, 0)
+    assert not sleeps.sleeps
+
+
+def test_a_lone_surrogate_in_an_error_is_escaped_for_ros(server):
+    """json.loads keeps lone surrogates; rospy cannot encode them, so errors escape them."""
+    client, _ = make_client(server, "chat")
+    client._plan_text = lambda api, answer: (_ for _ in ()).throw(
+        wire.WireError("schema_invalid", "'\ud800' is not one of ['navigate']"))
+    server.script([])
+    result = client.request_plan(QUERY, [])
+    assert result.failure == "schema_invalid"
+    result.errors[0].encode("utf-8")  # would raise UnicodeEncodeError unescaped
+    assert "\\ud800" in result.errors[0]

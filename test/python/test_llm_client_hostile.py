@@ -77,10 +77,10 @@ def json_answer(payload) -> Callable[[socket.socket, bytes], None]:
 
 
 def client_for(url: str, api: str = "responses", **overrides) -> PlanClient:
-    settings = dict(api=api, base_url=url, timeout=3.0, max_retries=1, backoff_base=0.01,
-                    max_reasks=0)
+    settings = dict(api=api, base_url=url, timeout=3.0, max_retries=1, backoff_base=0.01)
     settings.update(overrides)
-    return PlanClient(ClientConfig(**settings), SCHEMA, PROMPT, KEY, sleep=Recorder())
+    return PlanClient(ClientConfig(**settings), SCHEMA, PROMPT, KEY, sleep=Recorder(),
+                      log=lambda message: None)
 
 
 @pytest.fixture
@@ -111,7 +111,7 @@ def test_a_redirect_to_another_host_is_not_followed_and_gets_no_key(serve):
     assert_clean(result)
     assert "redirect to localhost:" in result.errors[0] and "not followed" in result.errors[0]
     assert other.requests == []
-    assert result.attempts == 1  # not retried
+    assert result.posts == 1  # not retried
 
 
 def test_a_key_that_the_server_reflects_is_redacted(serve):
@@ -155,7 +155,7 @@ def test_broken_http_is_a_retried_connection_error(serve, raw):
     result = client_for(server.url).request_plan(QUERY, [])
     assert_clean(result)
     assert "connection error" in result.errors[0]
-    assert result.attempts == 2 and len(server.requests) == 2  # retried once
+    assert result.posts == 2 and len(server.requests) == 2  # retried once
 
 
 def test_a_server_that_answers_one_byte_a_second_is_cut_off_at_the_deadline(serve):
@@ -203,7 +203,7 @@ def test_a_50_mb_answer_is_refused_without_being_read(serve):
     result = client_for(server.url).request_plan(QUERY, [])
     assert_clean(result)
     assert "larger than max_response_bytes" in result.errors[0]
-    assert result.attempts == 1
+    assert result.posts == 1
 
 
 def test_a_large_answer_without_length_is_cut_at_the_limit(serve):

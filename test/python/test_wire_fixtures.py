@@ -56,3 +56,32 @@ def test_recorded_requests_are_what_the_client_sends():
         assert wire.request_body(api, "gpt-5-mini", SCHEMA, prompt, '{"records":[]}',
                                  ["step 1 (grasp): out_of_order: grasp must follow approach"],
                                  2000) == body
+
+
+FIXTURES = json.loads((ROOT / "test" / "fixtures" / "llm_exchanges.json").read_text())
+
+
+@pytest.mark.parametrize("case", FIXTURES["rejections"], ids=[c["name"] for c in FIXTURES["rejections"]])
+def test_rejections_are_classified_as_the_cpp_transport_does(case):
+    assert wire.classify_rejection(case["api"], case["status"], case["body"],
+                                   case["request_keys"]) == case["expect"]
+
+
+def test_chat_dialect_bodies_are_what_the_cpp_transport_sends_too():
+    prompt = wire.load_system_prompt(str(ROOT / "config" / "llm_system_prompt.txt"))
+    for dialect, body in FIXTURES["chat_dialects"].items():
+        assert wire.request_body("chat", "gpt-5-mini", SCHEMA, prompt, '{"records":[]}',
+                                 ["step 1 (grasp): out_of_order: grasp must follow approach"],
+                                 2000, dialect) == body
+    schema_in_prompt = FIXTURES["chat_dialects"]["json_object"]["messages"][0]["content"]
+    assert json.loads(schema_in_prompt.split("JSON Schema:\n", 1)[1]) == SCHEMA
+
+
+def test_dialect_settings():
+    assert wire.dialects_to_try("chat", "auto") == ("openai", "json_object_schema", "json_object")
+    assert wire.dialects_to_try("responses", "auto") == ("openai",)
+    assert wire.dialects_to_try("chat", "json_object_schema") == ("json_object_schema",)
+    with pytest.raises(ValueError, match="chat dialect"):
+        wire.dialects_to_try("responses", "json_object")
+    with pytest.raises(ValueError, match="unknown dialect"):
+        wire.dialects_to_try("chat", "grammar")

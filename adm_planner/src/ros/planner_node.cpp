@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <thread>
 
+#include "adm/planner/llm_transport.hpp"
 #include "adm/planner/policy.hpp"
 
 namespace adm::planner {
@@ -104,6 +105,10 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh_.param("tick_rate", rate, rate);
   tick_timer_ = nh_.createTimer(ros::Duration(1.0 / rate), &PlannerNode::tick, this);
   status_timer_ = nh_.createTimer(ros::Duration(1.0), &PlannerNode::publishStatus, this);
+  diagnostics_.setHardwareID("adm_planner");
+  diagnostics_.add("llm", this, &PlannerNode::fillLlmDiagnostics);
+  diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0),
+                                       [this](const ros::TimerEvent&) { diagnostics_.update(); });
   ROS_INFO_STREAM_NAMED("planner", "planner ready: backend " << backend_ << ", K " << retrieval_.k
                                                              << ", skills " << skills_.name());
 }
@@ -435,6 +440,8 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
     max_reasks = max_reasks_;
     backend = backend_;
   }
+  // The one re-ask budget: llm_client asks once per call, so an unusable answer (refusal,
+  // schema) and a plan the validator rejects are re-asked here alike.
   std::vector<std::string> feedback;
   std::string why;
   for (int attempt = 0; attempt <= max_reasks; ++attempt) {
@@ -455,25 +462,33 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
     input_tokens_ += srv.response.input_tokens;
     output_tokens_ += srv.response.output_tokens;
     total_tokens_ += srv.response.total_tokens;
+    http_posts_ += srv.response.posts;
+    http_retries_ += srv.response.retries;
+    if (!srv.response.api.empty()) llm_dialect_ = srv.response.api + " " + srv.response.dialect;
     if (!srv.response.success) {
-      why = "llm_client failed: " + join(srv.response.errors);
-      break;  // it already retried and re-asked for transport and format problems
+      why = "llm_client failed (" + srv.response.failure + "): " + join(srv.response.errors);
+      if (!reaskableFailure(srv.response.failure)) break;  // retried already, or hopeless
+      feedback = {srv.response.errors.empty() ? srv.response.failure : srv.response.errors.back()};
+      continue;
     }
     const ParsedPlan parsed = parsePlan(srv.response.plan_json, *schema_);
     if (!parsed.ok()) {
       feedback = parsed.errors;
     } else {
       const auto violations = validatePlan(parsed.plan, context);
-      if (violations.empty()) return {parsed.plan, parsed.rationale, backend};
+      if (violations.empty()) {
+        recordLlmCall(false, "");
+        return {parsed.plan, parsed.rationale, backend};
+      }
       ++rejected_plans_;
       feedback = describe(violations, parsed.plan);
     }
     why = "plan rejected: " + join(feedback);
-    ROS_WARN_STREAM_NAMED("planner", "LLM plan rejected (attempt " << attempt + 1 << "): " << why);
+    ROS_DEBUG_STREAM_NAMED("planner", "LLM plan rejected (ask " << attempt + 1 << "): " << why);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   ++fallbacks_;
-  ROS_WARN_STREAM_NAMED("planner", "falling back to the policy: " << why);
+  recordLlmCall(true, why);
   if (fallback.plan.empty()) return {{}, "fallback: " + fallback.rationale, "policy (fallback)"};
   const auto violations = validatePlan(fallback.plan, context);
   if (!violations.empty()) {
@@ -481,6 +496,50 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
         {}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
   }
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
+}
+
+void PlannerNode::recordLlmCall(bool fell_back, const std::string& why) {
+  if (fell_back) last_fallback_reason_ = why;
+  if (llm_health_.record(ros::WallTime::now().toSec(), fell_back)) {
+    ROS_WARN_STREAM_NAMED("planner", "LLM call fell back to the policy ("
+                                         << llm_health_.suppressedBefore()
+                                         << " more since the last warning): " << why);
+  }
+}
+
+void PlannerNode::fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = ros::WallTime::now().toSec();
+  const std::size_t calls = llm_health_.callsInWindow(now);
+  const std::size_t fallbacks = llm_health_.fallbacksInWindow(now);
+  switch (llm_health_.level(now)) {
+    case LlmHealth::Level::kIdle:
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK,
+                     backend_ == "policy" ? "backend policy: no LLM" : "no LLM call in 60 s");
+      break;
+    case LlmHealth::Level::kOk:
+      status.summaryf(diagnostic_msgs::DiagnosticStatus::OK,
+                      "%zu LLM calls in 60 s, none fell back", calls);
+      break;
+    case LlmHealth::Level::kWarn:
+      status.summaryf(diagnostic_msgs::DiagnosticStatus::WARN,
+                      "%zu of %zu LLM calls in 60 s fell back to the policy", fallbacks, calls);
+      break;
+    case LlmHealth::Level::kError:
+      status.summaryf(diagnostic_msgs::DiagnosticStatus::ERROR,
+                      "every LLM call in 60 s (%zu) fell back to the policy: %s", calls,
+                      last_fallback_reason_.c_str());
+      break;
+  }
+  status.add("backend", backend_);
+  status.add("api and dialect", llm_dialect_.empty() ? "(none yet)" : llm_dialect_);
+  status.add("planner calls", planner_calls_);
+  status.add("asks", backend_calls_);
+  status.add("re-asks", reasks_);
+  status.add("http posts", http_posts_);
+  status.add("http retries", http_retries_);
+  status.add("fallbacks", fallbacks_);
+  status.add("last fallback reason", last_fallback_reason_);
 }
 
 PlannerNode::LlmCall PlannerNode::callLlm(adm::RequestPlan& srv) {
@@ -625,6 +684,8 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.backend_calls = backend_calls_;
   msg.reasks = reasks_;
   msg.fallbacks = fallbacks_;
+  msg.http_posts = http_posts_;
+  msg.http_retries = http_retries_;
   msg.rejected_plans = rejected_plans_;
   for (const auto& [reason, count] : loop_->replansByReason()) {
     msg.replan_reasons.push_back(reason);

@@ -13,6 +13,7 @@
 #include <adm/MemorySnapshot.h>
 #include <adm/PlannerConfig.h>
 #include <adm/RequestPlan.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -21,6 +22,7 @@
 
 #include "adm/memory/static_memory.hpp"
 #include "adm/planner/controller.hpp"
+#include "adm/planner/llm_health.hpp"
 #include "adm/planner/plan_io.hpp"
 #include "adm/planner/policy.hpp"
 #include "adm/planner/query.hpp"
@@ -78,6 +80,9 @@ class PlannerNode {
                    const adm::ExecuteSkillResultConstPtr& result, const Step& step,
                    std::uint64_t goal_id);
   std::size_t deliveredCount() const;
+  /// Records a planning call that asked the LLM; a fallback gets a throttled warning.
+  void recordLlmCall(bool fell_back, const std::string& why);
+  void fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -113,6 +118,10 @@ class PlannerNode {
   // Counters for the status topic.
   std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0,
                 fallbacks_ = 0, rejected_plans_ = 0;
+  std::uint32_t http_posts_ = 0, http_retries_ = 0;
+  std::string llm_dialect_;  ///< api and dialect of llm_client's last answer
+  std::string last_fallback_reason_;
+  LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
   std::uint32_t last_query_bytes_ = 0, last_exposed_ = 0;
   std::uint64_t context_proxy_total_ = 0, input_tokens_ = 0, output_tokens_ = 0, total_tokens_ = 0;
 
@@ -132,6 +141,8 @@ class PlannerNode {
   ros::ServiceClient llm_client_;
   ros::Timer tick_timer_;
   ros::Timer status_timer_;
+  diagnostic_updater::Updater diagnostics_;
+  ros::Timer diagnostics_timer_;
 };
 
 }  // namespace adm::planner

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "adm/memory/static_memory.hpp"
+#include "adm/planner/llm_health.hpp"
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/skills.hpp"
 #include "adm/sim/episode.hpp"
@@ -12,20 +13,28 @@ namespace adm::sim {
 /// Live-LLM mode: at each planning call the query u_t is built from the presented records
 /// with the product's query builder, sent through the C++ transport, parsed with the plan
 /// schema and checked by the validator. The first entity the plan fetches becomes the
-/// target. An invalid plan is re-asked with the validator's reasons; then the policy answers.
+/// target. An unusable or invalid plan is re-asked with the reasons, within the one budget
+/// max_reasks (the transport never re-asks by itself); then the policy answers. At most
+/// (max_reasks + 1) x (max_retries + 1) posts per planning call, plus the dialect probes of
+/// the client's first ask (up to 3 more).
 class LlmChooser : public TargetChooser {
  public:
   struct Totals {
     int calls = 0;  ///< planning calls that asked the LLM
-    int requests = 0;
+    int asks = 0;   ///< plan requests, re-asks included
+    int reasks = 0;
+    int posts = 0;  ///< HTTP POSTs, retries and dialect probes included
+    int retries = 0;
     int fallbacks = 0;
     long input_tokens = 0;
     long output_tokens = 0;
     double latency = 0.0;
   };
 
+  /// `health` is shared across episodes: it throttles the fallback warnings on stderr.
   LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
-             const planner::SkillProfile& skills, const Tape& tape, int max_reasks);
+             const planner::SkillProfile& skills, const Tape& tape, int max_reasks,
+             planner::LlmHealth& health);
   int choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
              int held_cls) override;
   const Totals& totals() const { return totals_; }
@@ -36,6 +45,7 @@ class LlmChooser : public TargetChooser {
   const planner::SkillProfile& skills_;
   memory::StaticMemory statics_;
   int max_reasks_;
+  planner::LlmHealth& health_;
   Totals totals_;
 };
 
