@@ -5,6 +5,8 @@
   <arg name="skill_profile" default="default"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
+  <arg name="dialect" default="auto"
+       doc="structured output of the chat API: auto, openai, json_object_schema or json_object"/>
   <arg name="output" default="screen"/>
   <arg name="api_key_file" default=""
        doc="file with the API key, mode 0600; keeps it out of roslaunch's log (which records
@@ -24,6 +26,7 @@
     <rosparam command="load" file="$(find adm)/config/llm_client.yaml"/>
     <param name="base_url" value="$(arg base_url)"/>
     <param name="model" value="$(arg model)"/>
+    <param name="dialect" value="$(arg dialect)"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
     <param name="system_prompt" value="$(find adm)/config/llm_system_prompt.txt"/>
     <param name="api_key_file" value="$(arg api_key_file)"/>

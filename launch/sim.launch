@@ -6,6 +6,7 @@
   <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
+  <arg name="dialect" default="auto" doc="auto, openai, json_object_schema or json_object"/>
   <arg name="mission" default="$(find adm)/config/sim_mission.yaml"/>
   <arg name="robot_speed" default="0.0" doc="m/s; 0 takes the mission file's"/>
   <arg name="journal_path" default=""/>
@@ -30,6 +31,7 @@
     <arg name="expected_entities" value="5"/>
     <arg name="base_url" value="$(arg base_url)"/>
     <arg name="model" value="$(arg model)"/>
+    <arg name="dialect" value="$(arg dialect)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)"

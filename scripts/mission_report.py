@@ -32,8 +32,9 @@ class MissionReport:
         return "\n".join([
             f"mission {'complete' if s.state == 'done' else 'NOT complete'}: delivered {s.delivered}/{s.total}",
             f"  skills executed {s.skills_executed}, time {elapsed:.1f} s",
-            f"  planner calls {s.planner_calls} (backend calls {s.backend_calls}, re-asks {s.reasks}, "
-            f"fallbacks {s.fallbacks}, rejected plans {s.rejected_plans})",
+            f"  planner calls {s.planner_calls}: backend asks {s.backend_calls} (re-asks {s.reasks}), "
+            f"HTTP posts {s.http_posts} (retries {s.http_retries}), fallbacks {s.fallbacks}, "
+            f"rejected plans {s.rejected_plans}",
             f"  context: last query {s.last_query_bytes} bytes, n_t {s.last_exposed}, "
             f"proxy {s.last_context_proxy}; total proxy {s.context_proxy_total}",
             f"  tokens: input {s.input_tokens}, output {s.output_tokens}",

@@ -16,6 +16,7 @@ import urllib.request
 import rospy
 import rostest
 from adm.msg import PlannerStatus
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -32,11 +33,18 @@ class PlannerMission(unittest.TestCase):
         rospy.init_node("test_planner_mission")
         cls.client = MemoryClient()
         cls.status = None
+        cls.llm_levels = []  # every level planner: llm reported: a log nothing can miss
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
 
     @classmethod
     def on_status(cls, msg: PlannerStatus) -> None:
         cls.status = msg
+
+    @classmethod
+    def on_diagnostics(cls, msg: DiagnosticArray) -> None:
+        cls.llm_levels += [ord(s.level) if isinstance(s.level, bytes) else s.level
+                           for s in msg.status if s.name == "planner: llm"]
 
     def server_requests(self):
         with urllib.request.urlopen(FAKE_SERVER + "/requests", timeout=5) as response:
@@ -85,8 +93,17 @@ class PlannerMission(unittest.TestCase):
             self.assertEqual(s.total_tokens, 0)
         if SCENARIO == "fallback":
             self.assertGreaterEqual(s.fallbacks, 1, s)
-            paths = {r["path"] for r in self.server_requests()}
-            self.assertEqual(paths, {"/v1/chat/completions"})
+            requests = self.server_requests()
+            self.assertEqual({r["path"] for r in requests}, {"/v1/chat/completions"})
+            # One budget: every planning call asks 1 + max_reasks (2) times, one post each;
+            # the refusals are neither retried nor re-asked inside llm_client.
+            self.assertEqual(s.backend_calls, 3 * s.fallbacks, s)
+            self.assertEqual(s.reasks, 2 * s.fallbacks, s)
+            self.assertEqual(s.http_posts, s.backend_calls, s)
+            self.assertEqual(s.http_retries, 0, s)
+            self.assertEqual(len(requests), s.http_posts)
+            self.assertTrue(wait_for(lambda: DiagnosticStatus.ERROR in self.llm_levels, timeout=10),
+                            f"planner: llm never reported ERROR: {self.llm_levels}")
 
 
 if __name__ == "__main__":

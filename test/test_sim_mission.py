@@ -6,6 +6,9 @@ and under injected faults:
   executor_restart  skill_executor killed mid-mission and respawned
   tf_gap            no TF map -> base_link for 3 s
   llm_down          the LLM server killed, back after 10 s (backend openai_chat)
+  local_llm         backend openai_chat against llama-cpp-python's server on a tiny random
+                    model: llm_client finds the dialect, the validator rejects every plan,
+                    each planning call asks 1 + 2 times, and the policy delivers.
   reset             memory_server ~reset during an approach: the approach's outcome is
                     refused by memory (unknown entity), the next step fails its recheck, and
                     the planner plans again on the next evidence instead of waiting forever.
@@ -50,6 +53,8 @@ class SimMission(unittest.TestCase):
         rospy.init_node("test_sim_mission")
         cls.status = None
         cls.memory_counters = {}
+        cls.llm_client_values = {}
+        cls.planner_llm_levels = []  # every level "planner: llm" reported: nothing is missed
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         rospy.wait_for_service("memory_server/snapshot", timeout=30.0)
@@ -63,6 +68,11 @@ class SimMission(unittest.TestCase):
         for status in msg.status:
             if status.name.endswith("memory"):
                 cls.memory_counters = {kv.key: kv.value for kv in status.values}
+            if status.name == "llm_client: usage":
+                cls.llm_client_values = {kv.key: kv.value for kv in status.values}
+            if status.name == "planner: llm":
+                cls.planner_llm_levels.append(
+                    ord(status.level) if isinstance(status.level, bytes) else status.level)
 
     def snapshot(self):
         return rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)().snapshot
@@ -142,7 +152,7 @@ class SimMission(unittest.TestCase):
         if SCENARIO in FAULTS:
             self.inject()
         done = wait_for(lambda: self.status is not None and self.status.state == "done",
-                        timeout=200)
+                        timeout=800 if SCENARIO == "local_llm" else 200)
         self.assertTrue(done, f"mission did not complete: {self.status}")
         self.assertEqual(self.status.delivered, 5)
         self.assertEqual(len(self.delivered_in_memory()), 5)
@@ -151,6 +161,29 @@ class SimMission(unittest.TestCase):
             self.assertGreater(self.status.total_tokens, 0)
             self.assertGreaterEqual(self.status.rejected_plans, 1)
             self.assertEqual(self.status.fallbacks, 0)
+        if SCENARIO == "local_llm":
+            self.check_local_llm()
+
+    def check_local_llm(self) -> None:
+        s = self.status
+        print(f"local_llm mission: planner calls {s.planner_calls}, asks {s.backend_calls}, "
+              f"re-asks {s.reasks}, HTTP posts {s.http_posts}, retries {s.http_retries}, "
+              f"fallbacks {s.fallbacks}, rejected plans {s.rejected_plans}, "
+              f"tokens {s.input_tokens}/{s.output_tokens}", file=sys.stderr)
+        self.assertGreater(s.fallbacks, 0, s)
+        # No plan of a random model passes the validator: each LLM planning call asks 1 + 2
+        # times (one budget), one post each, plus the one dialect probe of the first ask. The
+        # only retries are for a server still loading its model when the mission starts
+        # (connection refused), at most max_retries (4) of them.
+        self.assertEqual(s.backend_calls, 3 * s.fallbacks, s)
+        self.assertEqual(s.reasks, 2 * s.fallbacks, s)
+        self.assertEqual(s.http_posts, s.backend_calls + 1 + s.http_retries, s)
+        self.assertLessEqual(s.http_retries, 4, s)
+        self.assertGreater(s.input_tokens, 0, s)
+        self.assertTrue(wait_for(lambda: self.llm_client_values.get("dialect/chat")
+                                 == "chat json_object_schema", timeout=10),
+                        f"llm_client diagnostics: {self.llm_client_values}")
+        self.assertIn(2, self.planner_llm_levels)  # ERROR: every call in the window fell back
 
     def check_reset(self) -> None:
         # The executor's goals are an event log nothing can miss. On the first approach,
@@ -191,7 +224,7 @@ class SimMission(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--scenario", default="policy",
-                        choices=["policy", "restart", "llm", "reset"] + list(FAULTS))
+                        choices=["policy", "restart", "llm", "local_llm", "reset"] + list(FAULTS))
     args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario
     rostest.rosrun("adm", "sim_mission_" + SCENARIO, SimMission, [sys.argv[0]] + rest)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import email.utils
 import http.client
 import json
+import math
 import random
 import socket
 import sys
@@ -86,6 +87,14 @@ def retry_after_seconds(value: Optional[str], now: Optional[float] = None) -> Op
     except (TypeError, ValueError):
         return None
     return max(0.0, when.timestamp() - (time.time() if now is None else now))
+
+
+def finite_float(text: str) -> float:
+    """A JSON number that fits a double: 1e999 would become inf, which no JSON can carry on."""
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"number {text[:24]} is out of range")
+    return value
 
 
 def error_text(data: bytes) -> str:
@@ -207,9 +216,15 @@ class PlanClient:
     def _plan_text(self, api: str, answer_json: Any) -> str:
         text = wire.parse(api, answer_json).text
         try:
-            plan = json.loads(text)
+            # strict=False: raw control characters inside strings, which the grammar of
+            # llama-cpp-python's server lets a model write (seen with a tiny model); the plan
+            # is written out again below as strict JSON.
+            plan = json.loads(text, strict=False, parse_float=finite_float,
+                              parse_constant=finite_float)
         except json.JSONDecodeError as error:
             raise wire.WireError("malformed_json", f"the plan is not JSON ({error.msg})") from None
+        except ValueError as error:
+            raise wire.WireError("malformed_json", f"the plan is not JSON ({error})") from None
         problems = sorted(self.validator.iter_errors(plan), key=lambda e: list(e.path))
         if problems:
             where = lambda e: "$" + "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in e.path)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <mutex>
@@ -26,6 +27,36 @@ std::string userMessage(const std::string& query, const std::vector<std::string>
   for (const auto& line : feedback) out += "- " + line + "\n";
   return out + "Answer with a corrected plan.";
 }
+
+}  // namespace
+
+std::string escapeControlCharactersInStrings(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  bool escaped = false;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (in_string && byte < 0x20) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\u%04x", byte);
+      out += code;
+      escaped = false;
+      continue;
+    }
+    out += c;
+    if (escaped) {
+      escaped = false;
+    } else if (in_string && c == '\\') {
+      escaped = true;
+    } else if (c == '"') {
+      in_string = !in_string;
+    }
+  }
+  return out;
+}
+
+namespace {
 
 long integer(const json& j, const char* key) {
   return j.contains(key) && j[key].is_number_integer() ? j[key].get<long>() : 0;
@@ -365,8 +396,8 @@ std::string LlmClient::checkedPlan(const json& answer) const {
   const std::string text = planText(api_, answer);
   json plan;
   try {
-    plan = json::parse(text);
-  } catch (const json::parse_error& e) {
+    plan = json::parse(escapeControlCharactersInStrings(text));
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (1e999)
     throw WireError("malformed_json", std::string("the plan is not JSON (") + e.what() + ")");
   }
   const auto problems = schema_.validate(plan);

@@ -38,7 +38,7 @@ TEST(RecordedExchanges, ReadTheSameAsThePythonClient) {
     std::string kind = "ok";
     json plan;
     try {
-      plan = json::parse(planText(api, exchange["response"]));
+      plan = json::parse(escapeControlCharactersInStrings(planText(api, exchange["response"])));
       if (!s.validate(plan).empty()) kind = "schema_invalid";
     } catch (const WireError& e) {
       kind = e.kind;
@@ -101,6 +101,13 @@ TEST(Dialects, AutoTriesAllForChatAndOnlyOpenaiForResponses) {
   EXPECT_TRUE(reaskableFailure("schema_invalid"));
   EXPECT_FALSE(reaskableFailure("invalid_request"));
   EXPECT_FALSE(reaskableFailure("transport"));
+}
+
+TEST(ControlCharacters, AreEscapedInsideStringsOnly) {
+  // A raw tab and newline inside the string, an escaped quote before them, a newline outside.
+  EXPECT_EQ(escapeControlCharactersInStrings("{\"a\":\"x\\\"\t\ny\"}\n"),
+            "{\"a\":\"x\\\"\\u0009\\u000ay\"}\n");
+  EXPECT_EQ(escapeControlCharactersInStrings("\"\\\\\"\x01"), "\"\\\\\"\x01");  // "\\" closes
 }
 
 TEST(RetryAfter, ReadsSecondsAndHttpDates) {

@@ -250,7 +250,8 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   adm::planner::LlmHealth health(/*window=*/60.0, /*warn_period=*/10.0);
   const Scenario& s = config.live_pilot;
   std::ofstream csv(o.out + "/live.csv");
-  csv << "scenario,method,seed,success,context,steps,planner_calls,asks,reasks,http_posts,"
+  csv << "scenario,method,seed,success,context,steps,planner_calls,llm_calls,asks,reasks,"
+         "http_posts,"
          "http_retries,fallbacks,input_tokens,output_tokens,latency\n";
   std::printf(
       "\nLive-LLM pilot: %dx%d grid, %d containers, %d steps, K = %zu, beta = %.0f, %s via %s\n",
@@ -270,9 +271,9 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
                   r.success ? "yes" : "no", r.planner_calls, t.asks, t.reasks, t.posts, t.retries,
                   t.fallbacks, t.input_tokens, t.output_tokens);
       csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
-          << ',' << r.steps << ',' << r.planner_calls << ',' << t.asks << ',' << t.reasks << ','
-          << t.posts << ',' << t.retries << ',' << t.fallbacks << ',' << t.input_tokens << ','
-          << t.output_tokens << ',' << t.latency << '\n';
+          << ',' << r.steps << ',' << r.planner_calls << ',' << t.calls << ',' << t.asks << ','
+          << t.reasks << ',' << t.posts << ',' << t.retries << ',' << t.fallbacks << ','
+          << t.input_tokens << ',' << t.output_tokens << ',' << t.latency << '\n';
       tokens += static_cast<double>(t.input_tokens);
       calls += r.planner_calls;
     }

@@ -258,3 +258,14 @@ def test_a_lone_surrogate_in_an_error_is_escaped_for_ros(server):
     assert result.failure == "schema_invalid"
     result.errors[0].encode("utf-8")  # would raise UnicodeEncodeError unescaped
     assert "\\ud800" in result.errors[0]
+
+
+@pytest.mark.parametrize("number", ["1e999", "-44e36992", "NaN", "Infinity"])
+def test_a_number_no_double_holds_is_malformed_json(server, number):
+    """json.loads would read 1e999 as inf, which json.dumps writes as Infinity: not JSON."""
+    client, _ = make_client(server, "chat")
+    plan = ('{"rationale": "r", "steps": [{"skill": "navigate", "entity_id": null, '
+            '"station_id": null, "pose": {"x": %s, "y": 0, "yaw": 0}}]}' % number)
+    with pytest.raises(wire.WireError, match="malformed_json"):
+        client._plan_text("chat", {"choices": [{"message": {"content": plan},
+                                                "finish_reason": "stop"}]})

@@ -24,7 +24,7 @@ def test_recorded_exchange(exchange):
     plan = None
     try:
         text = wire.parse(api, body).text
-        plan = json.loads(text)
+        plan = json.loads(text, strict=False)  # as PlanClient reads it
         errors = list(jsonschema.Draft7Validator(SCHEMA).iter_errors(plan))
         if errors:
             kind = "schema_invalid"

@@ -70,6 +70,10 @@ std::string endpoint(WireApi api, const std::string& base_url);
 TokenUsage usageOf(WireApi api, const nlohmann::json& body);
 /// The plan text of an answer. Throws WireError (refusal, incomplete, no_output, api_error).
 std::string planText(WireApi api, const nlohmann::json& body);
+/// `text` with raw control characters inside JSON strings escaped (\u000a): the grammar of
+/// llama-cpp-python's server lets a model write them, and JSON forbids them. Python's
+/// json.loads(strict=False) reads the same.
+std::string escapeControlCharactersInStrings(const std::string& text);
 /// Retry-After as seconds (delta-seconds or HTTP date), or a negative value.
 double retryAfterSeconds(const std::string& value, double now_epoch);
 
