@@ -7,14 +7,9 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from workspace import bench_binary
 
 
-def bench_binary() -> Path:
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = Path(prefix) / "lib" / "adm" / "adm_bench"
-        if prefix and candidate.exists():
-            return candidate
-    pytest.skip("adm_bench is not built here (source devel/setup.bash of a built workspace)")
 
 
 def test_reduced_table_csv_and_figures(tmp_path: Path) -> None:

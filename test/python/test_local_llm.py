@@ -23,6 +23,7 @@ from typing import List
 
 import jsonschema
 import pytest
+from workspace import bench_binary
 
 from adm_llm import wire
 from adm_llm.client import ClientConfig, PlanClient
@@ -112,12 +113,6 @@ def test_the_missing_responses_route_is_named_and_auto_falls_back_to_chat(server
     assert (first.api, first.dialect, first.posts) == ("chat", "json_object_schema", 3)
 
 
-def bench_binary() -> Path:
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = Path(prefix) / "lib" / "adm" / "adm_bench"
-        if prefix and candidate.exists():
-            return candidate
-    pytest.fail("adm_bench is not built here (source devel/setup.bash of a built workspace)")
 
 
 def test_the_cpp_transport_plans_the_pilot_and_the_validator_rejects_the_nonsense(server, tmp_path):
