@@ -28,6 +28,8 @@ adm:
   association_radius: 0.5   # cells: reports of one container share its cell
   pose_tolerance: 0.1
 
-# Live-LLM pilot of the paper: 6x6 grid, 6 containers, 110 steps, K = 6, beta = 16.
-live_pilot: {containers: 6, grid: 6, budget: 110, relocation: 0.0125, false_report: 0.175,
-             latency: 3, detection: 0.765, k: 6, decay_horizon: 16.0}
+# Live-LLM pilot, as the paper ran it ("Live LLM Planning"): 6x6 grid, 6 containers, a
+# 110-step budget, 0.02 relocation, 0.80 detection, 0.25 false-report probability, two-step
+# latency; attention K = 6, threshold 0.55, 16-step decay. (Not D-10's midpoints.)
+live_pilot: {containers: 6, grid: 6, budget: 110, relocation: 0.02, false_report: 0.25,
+             latency: 2, detection: 0.80, k: 6, decay_horizon: 16.0}

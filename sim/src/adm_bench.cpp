@@ -39,7 +39,7 @@ struct Options {
   // Live-LLM mode (the paper's pilot): planned through an OpenAI-compatible server.
   std::string live_url;
   std::string live_api = "openai_responses";
-  std::string live_model = "gpt-5-mini";
+  std::string live_model = "gpt-5-mini-2025-08-07";  // the paper's frozen snapshot
   std::string live_dialect = "auto";
   int live_seeds = 3;
   bool live_only = false;

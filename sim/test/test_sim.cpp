@@ -47,6 +47,11 @@ TEST(Config, HoldsTheThreeScenariosOfThePaper) {
   EXPECT_EQ(c.adm.k, 8u);
   EXPECT_DOUBLE_EQ(c.adm.decay_horizon, 18.0);
   EXPECT_EQ(c.live_pilot.grid, 6);
+  // The paper's pilot rates, not D-10's midpoints.
+  EXPECT_DOUBLE_EQ(c.live_pilot.relocation, 0.02);
+  EXPECT_DOUBLE_EQ(c.live_pilot.detection, 0.80);
+  EXPECT_DOUBLE_EQ(c.live_pilot.false_report, 0.25);
+  EXPECT_EQ(c.live_pilot.latency, 2);
   EXPECT_EQ(c.live_pilot_adm.k, 6u);
 }
 
