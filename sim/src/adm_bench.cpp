@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include <unistd.h>
+
 #include "adm/memory/types.hpp"
 #include "adm/planner/llm_transport.hpp"
 #include "adm/sim/episode.hpp"
@@ -36,6 +38,8 @@ struct Options {
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   bool ablations = true;
   bool quiet = false;
+  /// Progress as one \r-updated line on a terminal; elsewhere (a CI log) one line per run.
+  bool tty = isatty(fileno(stderr)) != 0;
   // Live-LLM mode (the paper's pilot): planned through an OpenAI-compatible server.
   std::string live_url;
   std::string live_api = "openai_responses";
@@ -61,9 +65,10 @@ std::vector<EpisodeResult> runSeeds(const Scenario& s, const AdmParameters& adm,
       const Tape tape = makeTape(s, static_cast<std::uint64_t>(o.first_seed + i));
       results[static_cast<std::size_t>(i)] = runEpisode(s, adm, method, tape);
       const int finished = ++done;
-      if (!o.quiet && (finished % 10 == 0 || finished == o.seeds)) {
+      if (!o.quiet && (finished == o.seeds || (o.tty && finished % 10 == 0))) {
         std::lock_guard<std::mutex> lock(print);
-        std::fprintf(stderr, "\r  %-44s %4d/%d", label.c_str(), finished, o.seeds);
+        std::fprintf(stderr, o.tty ? "\r  %-44s %4d/%d" : "  %-44s %4d/%d\n", label.c_str(),
+                     finished, o.seeds);
         std::fflush(stderr);
       }
     }
@@ -328,7 +333,7 @@ int main(int argc, char** argv) {
   }
   summary.close();  // the plot script reads them
   episodes.close();
-  if (!o.quiet) std::fprintf(stderr, "\n");
+  if (!o.quiet && o.tty) std::fprintf(stderr, "\n");
   std::printf("Task-level memory evaluation, %d paired seeds per scenario (Table II)\n", o.seeds);
   for (const auto& name : order) {
     printHeader(name);
@@ -355,7 +360,7 @@ int main(int argc, char** argv) {
           Row row{name, "adm", label,
                   runSeeds(config.scenarios.at(name), p, Method::kAdm, o, name + " " + label)};
           writeSummary(csv, row);
-          if (!o.quiet) std::fprintf(stderr, "\n");
+          if (!o.quiet && o.tty) std::fprintf(stderr, "\n");
           std::printf(" %-6s", name.c_str());
           printRow(row, label.c_str());
           if (ablation.name == "task_relevance" || ablation.name == "distance_term") {
