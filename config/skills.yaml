@@ -31,20 +31,22 @@ default:
     args: {target: entity|station}
     hand: any
 
-# The paper's live pilot skills.
+# The paper's live pilot skills. align_base and extend_arm serve the container and, holding
+# it, the bin; retract_arm follows the grasp and the place alike. The paper's own example
+# plan is navigate_to_container, align_base, extend_arm, grasp, retract_arm, navigate_to_bin,
+# align_base, extend_arm, place_inside_bin, retract_arm.
 live_pilot:
   navigate_to_container:
     args: {entity: entity}
     hand: empty
     statuses: [observed, assigned, failed]
   align_base:
-    args: {entity: entity}
-    hand: empty
+    args: {target: entity|station}
+    hand: any
     statuses: [observed, assigned, failed]
-    after: navigate_to_container
   extend_arm:
-    args: {entity: entity}
-    hand: empty
+    args: {target: entity|station}
+    hand: any
     statuses: [observed, assigned, failed]
     after: align_base
   grasp:
@@ -55,7 +57,7 @@ live_pilot:
     after: extend_arm
   retract_arm:
     args: {}
-    hand: holding
+    hand: any
   navigate_to_bin:
     args: {station: station}
     hand: holding
@@ -63,4 +65,4 @@ live_pilot:
     args: {station: station}
     hand: holding
     effect: place
-    after: navigate_to_bin
+    after: extend_arm

@@ -88,16 +88,28 @@ TEST_F(ValidatorTest, DescribesViolationsForTheLlm) {
             "step 2 (grasp): out_of_order: grasp must follow approach to the same target");
 }
 
-TEST_F(ValidatorTest, TheLivePilotProfileValidatesItsOwnSequence) {
+TEST_F(ValidatorTest, TheLivePilotProfileAcceptsThePapersExamplePlan) {
+  // The ten actions of the paper's abbreviated exchange ("Live LLM Planning").
   context_.skills = &profiles_.at("live_pilot");
-  const Plan plan{step("navigate_to_container", 1),
-                  step("align_base", 1),
-                  step("extend_arm", 1),
-                  step("grasp", 1),
-                  step("retract_arm"),
-                  step("navigate_to_bin", 0, "bin_red"),
-                  step("place_inside_bin", 0, "bin_red")};
-  EXPECT_TRUE(codes(plan).empty());
+  const Plan paper{step("navigate_to_container", 1),
+                   step("align_base", 1),
+                   step("extend_arm", 1),
+                   step("grasp", 1),
+                   step("retract_arm"),
+                   step("navigate_to_bin", 0, "bin_red"),
+                   step("align_base", 0, "bin_red"),
+                   step("extend_arm", 0, "bin_red"),
+                   step("place_inside_bin", 0, "bin_red"),
+                   step("retract_arm")};
+  EXPECT_TRUE(codes(paper).empty()) << describe(validatePlan(paper, context_), paper).front();
+  // The order still holds: placing without extending the arm to the bin is refused.
+  const Plan unextended{step("navigate_to_container", 1),
+                        step("align_base", 1),
+                        step("extend_arm", 1),
+                        step("grasp", 1),
+                        step("navigate_to_bin", 0, "bin_red"),
+                        step("place_inside_bin", 0, "bin_red")};
+  EXPECT_EQ(codes(unextended), std::vector<ViolationCode>{ViolationCode::kOutOfOrder});
   EXPECT_EQ(codes({step("navigate", 1)}), std::vector<ViolationCode>{ViolationCode::kUnknownSkill});
 }
 
