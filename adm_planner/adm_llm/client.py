@@ -251,7 +251,9 @@ class PlanClient:
             else:
                 if status == 200:
                     try:
-                        return json.loads(data)
+                        # Bytes that are not UTF-8 become U+FFFD: the answer and its usage
+                        # are still read, and the plan check says what is wrong with it.
+                        return json.loads(data.decode("utf-8", errors="replace"))
                     except (ValueError, RecursionError):
                         raise Rejected("transport", "HTTP 200 with a body that is not JSON") from None
                 text = error_text(data)

@@ -330,7 +330,9 @@ HttpResponse LlmClient::post(const std::string& url, const std::string& body) co
 
 json LlmClient::postWithRetries(const json& body, LlmAnswer& answer) {
   const std::string url = endpoint(api_, config_.base_url);
-  const std::string payload = body.dump();
+  // Feedback quotes the model and the parser, whose bytes may stop inside a UTF-8 sequence
+  // (nlohmann's "last read: '\xe4'"); they go out as U+FFFD instead of throwing.
+  const std::string payload = body.dump(-1, ' ', false, json::error_handler_t::replace);
   std::vector<std::string> keys;
   for (const auto& item : body.items()) keys.push_back(item.key());
   const int tries = config_.max_retries + 1;
@@ -407,7 +409,7 @@ std::string LlmClient::checkedPlan(const json& answer) const {
       joined += (i ? "; " : "") + problems[i];
     throw WireError("schema_invalid", joined);
   }
-  return plan.dump();
+  return plan.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 LlmAnswer LlmClient::requestPlan(const std::string& query,

@@ -78,7 +78,7 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
     ++count;
   }
   u["terminal"] = {{"delivered", delivered}, {"count", count}};
-  query.text = u.dump();
+  query.text = u.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return query;
 }
 

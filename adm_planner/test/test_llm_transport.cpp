@@ -195,6 +195,15 @@ TEST_F(LiveServer, AnUnusableAnswerIsOneAskWithAReaskableFailure) {
   }
 }
 
+TEST_F(LiveServer, FeedbackThatIsNotUtf8IsSentAsReplacementCharacters) {
+  // A parser message that quotes half of a UTF-8 sequence, as nlohmann's do ("last read").
+  script(R"({"script": []})");
+  const LlmAnswer a =
+      client(WireApi::kChat).requestPlan(kQuery, {"malformed_json: last read: '\xe4'"});
+  ASSERT_TRUE(a.success) << a.errors.front();
+  EXPECT_EQ(a.posts, 1);
+}
+
 TEST_F(LiveServer, AutoFindsTheDialectOfLlamaCppPythonAndKeepsIt) {
   script(R"({"script": [], "profile": "llama_cpp_python"})");
   LlmClient c = client(WireApi::kResponses);

@@ -137,6 +137,22 @@ def test_answers_of_the_wrong_shape_are_classified(serve, payload, kind):
     assert result.errors[0].startswith(kind + ":"), result.errors
 
 
+def test_an_answer_whose_bytes_are_not_utf8_is_read_with_replacement_characters(serve):
+    """The plan's text carries \\xe4 followed by a quote (half a UTF-8 sequence): the answer
+    is still read, its usage counted, and the plan checked: nothing is lost to a decode error."""
+    plan = json.dumps({"rationale": "PLACEHOLDER", "steps": [
+        {"skill": "navigate", "entity_id": 4, "station_id": None, "pose": None}]})
+    content = json.dumps(plan).encode().replace(b"PLACEHOLDER", b"bad \xe4' byte")
+    body = (b'{"choices": [{"index": 0, "message": {"role": "assistant", "content": ' + content
+            + b'}, "finish_reason": "stop"}], "usage": {"prompt_tokens": 5, '
+            b'"completion_tokens": 3, "total_tokens": 8}}')
+    server = serve(lambda conn, _h: conn.sendall(answer("200 OK", body)))
+    result = client_for(server.url, api="chat").request_plan(QUERY, [])
+    assert result.success, result.errors
+    assert result.usage.total_tokens == 8
+    assert "\\ufffd" in result.plan_json  # U+FFFD, written as strict ASCII JSON
+
+
 def test_json_nested_100k_deep_is_an_error_not_a_crash(serve):
     body = b"[" * 100000 + b"]" * 100000
     server = serve(lambda conn, _h: conn.sendall(answer("200 OK", body)))
