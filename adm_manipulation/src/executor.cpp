@@ -2,16 +2,32 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace adm::manipulation {
 
+std::optional<Primitive> primitiveOf(const std::string& skill, bool has_station) {
+  static const std::map<std::string, Primitive> kFixed{
+      {"navigate", Primitive::kNavigate},
+      {"approach", Primitive::kApproach},
+      {"grasp", Primitive::kGrasp},
+      {"deliver", Primitive::kDeliver},
+      {"verify", Primitive::kVerify},
+      {"navigate_to_container", Primitive::kNavigate},
+      {"extend_arm", Primitive::kExtendArm},
+      {"retract_arm", Primitive::kRetractArm},
+      {"navigate_to_bin", Primitive::kNavigate},
+      {"place_inside_bin", Primitive::kDeliver}};
+  if (skill == "align_base") return has_station ? Primitive::kNavigate : Primitive::kApproach;
+  const auto found = kFixed.find(skill);
+  if (found == kFixed.end()) return std::nullopt;
+  return found->second;
+}
+
 Resolution resolveStep(const planner::Step& step, const std::vector<planner::MemoryRecord>& records,
                        const memory::StaticMemory& statics) {
-  static const std::vector<std::string> kSkills{"navigate", "approach", "grasp", "deliver",
-                                                "verify"};
-  if (std::find(kSkills.begin(), kSkills.end(), step.skill) == kSkills.end()) {
-    return {std::nullopt, "unknown skill '" + step.skill + "'"};
-  }
+  const auto primitive = primitiveOf(step.skill, !step.station.empty());
+  if (!primitive) return {std::nullopt, "unknown skill '" + step.skill + "'"};
   SkillRequest request;
   request.skill = step.skill;
   request.pose = step.pose;
@@ -33,12 +49,13 @@ Resolution resolveStep(const planner::Step& step, const std::vector<planner::Mem
     request.station_position = station->position;
     request.station_yaw = station->yaw;
   }
-  const bool needs_entity = step.skill == "approach" || step.skill == "grasp";
+  const bool needs_entity = *primitive == Primitive::kApproach || *primitive == Primitive::kGrasp;
   if (needs_entity && request.entity == 0) return {std::nullopt, step.skill + " needs an entity"};
-  if (step.skill == "deliver" && request.station.empty())
-    return {std::nullopt, "deliver needs a station"};
-  if ((step.skill == "navigate" || step.skill == "verify") && request.entity == 0 &&
-      request.station.empty() && !request.pose) {
+  if (*primitive == Primitive::kDeliver && request.station.empty())
+    return {std::nullopt, step.skill + " needs a station"};
+  const bool needs_target = *primitive == Primitive::kNavigate ||
+                            *primitive == Primitive::kVerify || *primitive == Primitive::kExtendArm;
+  if (needs_target && request.entity == 0 && request.station.empty() && !request.pose) {
     return {std::nullopt, step.skill + " needs a target"};
   }
   return {request, ""};
@@ -46,19 +63,32 @@ Resolution resolveStep(const planner::Step& step, const std::vector<planner::Mem
 
 SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
                          const Preempted& preempted) {
+  const auto primitive = primitiveOf(request.skill, !request.station.empty());
+  if (!primitive) return {false, false, "unknown skill '" + request.skill + "'"};
   SkillResult result;
-  if (request.skill == "navigate")
-    result = backend.navigate(request, preempted);
-  else if (request.skill == "approach")
-    result = backend.approach(request, preempted);
-  else if (request.skill == "grasp")
-    result = backend.grasp(request, preempted);
-  else if (request.skill == "deliver")
-    result = backend.deliver(request, preempted);
-  else if (request.skill == "verify")
-    result = backend.verify(request, preempted);
-  else
-    return {false, false, "unknown skill '" + request.skill + "'"};
+  switch (*primitive) {
+    case Primitive::kNavigate:
+      result = backend.navigate(request, preempted);
+      break;
+    case Primitive::kApproach:
+      result = backend.approach(request, preempted);
+      break;
+    case Primitive::kGrasp:
+      result = backend.grasp(request, preempted);
+      break;
+    case Primitive::kDeliver:
+      result = backend.deliver(request, preempted);
+      break;
+    case Primitive::kVerify:
+      result = backend.verify(request, preempted);
+      break;
+    case Primitive::kExtendArm:
+      result = backend.extendArm(request, preempted);
+      break;
+    case Primitive::kRetractArm:
+      result = backend.retractArm(request, preempted);
+      break;
+  }
   if (preempted()) return {false, false, "preempted"};
   return result;
 }

@@ -100,6 +100,8 @@ class Recorder : public SkillBackend {
   SkillResult grasp(const SkillRequest&, const Preempted&) override { return hit("grasp"); }
   SkillResult deliver(const SkillRequest&, const Preempted&) override { return hit("deliver"); }
   SkillResult verify(const SkillRequest&, const Preempted&) override { return hit("verify"); }
+  SkillResult extendArm(const SkillRequest&, const Preempted&) override { return hit("extend"); }
+  SkillResult retractArm(const SkillRequest&, const Preempted&) override { return hit("retract"); }
   std::string last;
 
  private:
@@ -118,6 +120,34 @@ TEST(ExecuteSkill, DispatchesByNameAndReportsPreemption) {
   const SkillResult preempted = executeSkill(request, backend, [] { return true; });
   EXPECT_FALSE(preempted.success);
   EXPECT_EQ(preempted.reason, "preempted");
+}
+
+TEST(ExecuteSkill, RunsThePapersPilotPlanOnTheBackendPrimitives) {
+  // The ten actions of the paper's example plan, each to the primitive it runs.
+  const std::vector<std::pair<planner::Step, std::string>> plan = {
+      {{"navigate_to_container", 4, "", std::nullopt}, "navigate"},
+      {{"align_base", 4, "", std::nullopt}, "approach"},
+      {{"extend_arm", 4, "", std::nullopt}, "extend"},
+      {{"grasp", 4, "", std::nullopt}, "grasp"},
+      {{"retract_arm", 0, "", std::nullopt}, "retract"},
+      {{"navigate_to_bin", 0, "bin_red", std::nullopt}, "navigate"},
+      {{"align_base", 0, "bin_red", std::nullopt}, "navigate"},
+      {{"extend_arm", 0, "bin_red", std::nullopt}, "extend"},
+      {{"place_inside_bin", 0, "bin_red", std::nullopt}, "deliver"},
+      {{"retract_arm", 0, "", std::nullopt}, "retract"}};
+  const std::vector<planner::MemoryRecord> records = {record()};
+  Recorder backend;
+  for (const auto& [step, primitive] : plan) {
+    const Resolution resolution = resolveStep(step, records, statics());
+    ASSERT_TRUE(resolution.request) << step.skill << ": " << resolution.error;
+    EXPECT_TRUE(executeSkill(*resolution.request, backend, [] { return false; }).success);
+    EXPECT_EQ(backend.last, primitive) << step.skill;
+  }
+  EXPECT_EQ(resolveStep({"place_inside_bin", 4, "", std::nullopt}, records, statics()).error,
+            "place_inside_bin needs a station");
+  EXPECT_EQ(resolveStep({"align_base", 0, "", std::nullopt}, records, statics()).error,
+            "align_base needs an entity");
+  EXPECT_FALSE(primitiveOf("teleport", false));
 }
 
 }  // namespace

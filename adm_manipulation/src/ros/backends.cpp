@@ -183,6 +183,17 @@ SkillResult SimBackend::verify(const SkillRequest& request, const Preempted&) {
   return {near, true, near ? "target in view" : "target not in view"};
 }
 
+SkillResult SimBackend::extendArm(const SkillRequest& request, const Preempted&) {
+  return {
+      true, false,
+      "sim_world models no arm: extended over " +
+          (request.station.empty() ? "entity " + std::to_string(request.entity) : request.station)};
+}
+
+SkillResult SimBackend::retractArm(const SkillRequest&, const Preempted&) {
+  return {true, false, "sim_world models no arm: retracted"};
+}
+
 // ---------------------------------------------------------------------------------------
 JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
     : RosBackendBase(nh, pnh) {
@@ -304,6 +315,19 @@ SkillResult JetroverBackend::grasp(const SkillRequest&, const Preempted& preempt
   const bool captured = servo > capture_min_ && servo < capture_max_;
   return {captured, true,
           captured ? "gripper servo stopped on the can" : "gripper closed on nothing"};
+}
+
+SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {
+  const std::string pose = request.station.empty() ? "pre_grasp" : "place";
+  if (!armTo(pose, preempted))
+    return {false, false, preempted() ? "preempted" : "arm did not reach " + pose};
+  return {true, false, "arm at " + pose};
+}
+
+SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& preempted) {
+  if (!armTo("carry", preempted))
+    return {false, false, preempted() ? "preempted" : "arm did not reach carry"};
+  return {true, false, "arm at carry"};
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {

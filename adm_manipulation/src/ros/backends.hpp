@@ -62,6 +62,9 @@ class SimBackend : public RosBackendBase {
   SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult deliver(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult verify(const SkillRequest& request, const Preempted& preempted) override;
+  /// sim_world models no arm: these succeed, unverified, and say so.
+  SkillResult extendArm(const SkillRequest& request, const Preempted& preempted) override;
+  SkillResult retractArm(const SkillRequest& request, const Preempted& preempted) override;
 
  private:
   SkillResult driveTo(const planner::Pose2D& goal, const Preempted& preempted);
@@ -80,6 +83,10 @@ class JetroverBackend : public RosBackendBase {
   SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult deliver(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult verify(const SkillRequest& request, const Preempted& preempted) override;
+  /// ~arm_poses pre_grasp over a container, place over a bin.
+  SkillResult extendArm(const SkillRequest& request, const Preempted& preempted) override;
+  /// ~arm_poses carry.
+  SkillResult retractArm(const SkillRequest& request, const Preempted& preempted) override;
 
  private:
   SkillResult moveBase(const planner::Pose2D& goal, const Preempted& preempted);

@@ -84,7 +84,9 @@ class SkillExecutorNode {
     }
     adm::SkillOutcome outcome;
     outcome.skill = step.skill;
-    outcome.entity_id = step.skill == "deliver" && step.entity == 0 ? held : step.entity;
+    // A delivery names the bin; the entity it delivers is the one held.
+    const bool delivers = primitiveOf(step.skill, !step.station.empty()) == Primitive::kDeliver;
+    outcome.entity_id = delivers && step.entity == 0 ? held : step.entity;
     outcome.station_id = step.station;
     outcome.success = result.success;
     outcome.verified = result.verified;

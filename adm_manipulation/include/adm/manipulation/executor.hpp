@@ -45,7 +45,18 @@ class SkillBackend {
   virtual SkillResult grasp(const SkillRequest& request, const Preempted& preempted) = 0;
   virtual SkillResult deliver(const SkillRequest& request, const Preempted& preempted) = 0;
   virtual SkillResult verify(const SkillRequest& request, const Preempted& preempted) = 0;
+  /// The arm out to the target: over the container, or over the bin (request.station).
+  virtual SkillResult extendArm(const SkillRequest& request, const Preempted& preempted) = 0;
+  /// The arm back to its carry pose.
+  virtual SkillResult retractArm(const SkillRequest& request, const Preempted& preempted) = 0;
 };
+
+/// What a backend does for a skill. The default profile's skills are primitives; the live
+/// pilot's seven (config/skills.yaml, profile live_pilot) map onto them.
+enum class Primitive { kNavigate, kApproach, kGrasp, kDeliver, kVerify, kExtendArm, kRetractArm };
+/// The primitive of `skill` with these targets, or nullopt for a skill no profile has.
+/// align_base is the approach to a container and, given a station, the navigation to the bin.
+std::optional<Primitive> primitiveOf(const std::string& skill, bool has_station);
 
 /// A resolved request, or why the step cannot run.
 struct Resolution {
