@@ -9,6 +9,8 @@ and under injected faults:
   local_llm         backend openai_chat against llama-cpp-python's server on a tiny random
                     model: llm_client finds the dialect, the validator rejects every plan,
                     each planning call asks 1 + 2 times, and the policy delivers.
+  pilot             skill_profile live_pilot: the loopback server answers with the paper's
+                    ten-action plans; the executor runs exactly the pilot's seven skills.
   reset             memory_server ~reset during an approach: the approach's outcome is
                     refused by memory (unknown entity), the next step fails its recheck, and
                     the planner plans again on the next evidence instead of waiting forever.
@@ -57,6 +59,9 @@ class SimMission(unittest.TestCase):
         cls.planner_llm_levels = []  # every level "planner: llm" reported: nothing is missed
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
+        cls.dispatched = []  # the executor's goals: an event log nothing can miss
+        rospy.Subscriber("execute_skill/goal", ExecuteSkillActionGoal,
+                         lambda msg: cls.dispatched.append(msg.goal.step.skill))
         rospy.wait_for_service("memory_server/snapshot", timeout=30.0)
 
     @classmethod
@@ -163,6 +168,12 @@ class SimMission(unittest.TestCase):
             self.assertEqual(self.status.fallbacks, 0)
         if SCENARIO == "local_llm":
             self.check_local_llm()
+        if SCENARIO == "pilot":
+            self.assertEqual(self.status.fallbacks, 0, self.status)
+            self.assertEqual(self.status.rejected_plans, 0, self.status)
+            self.assertEqual(set(self.dispatched), {
+                "navigate_to_container", "align_base", "extend_arm", "grasp", "retract_arm",
+                "navigate_to_bin", "place_inside_bin"})
 
     def check_local_llm(self) -> None:
         s = self.status
@@ -224,7 +235,8 @@ class SimMission(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--scenario", default="policy",
-                        choices=["policy", "restart", "llm", "local_llm", "reset"] + list(FAULTS))
+                        choices=["policy", "restart", "llm", "local_llm", "pilot", "reset"]
+                        + list(FAULTS))
     args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario
     rostest.rosrun("adm", "sim_mission_" + SCENARIO, SimMission, [sys.argv[0]] + rest)

@@ -41,8 +41,40 @@ def station_for(query: Dict[str, Any], cls: str) -> Optional[str]:
     return None
 
 
+PILOT_SKILLS = {"navigate_to_container", "align_base", "extend_arm", "grasp", "retract_arm",
+                "navigate_to_bin", "place_inside_bin"}
+
+
+def pilot_plan(query: Dict[str, Any]) -> Dict[str, Any]:
+    """The paper's pilot answer, in its shape (the seed's abbreviated exchange): the ten
+    actions for the first record, or the second half of them for what is held."""
+    holding = query.get("robot", {}).get("holding")
+    if holding:
+        bin_id = station_for(query, holding.get("class", ""))
+        return {"rationale": "place the held container",
+                "steps": [step("navigate_to_bin", station=bin_id), step("align_base", station=bin_id),
+                          step("extend_arm", station=bin_id),
+                          step("place_inside_bin", station=bin_id), step("retract_arm")]}
+    for record in query.get("records", []):
+        bin_id = station_for(query, record["class"])
+        if bin_id:
+            e = record["id"]
+            return {"rationale": "closest high-confidence target",
+                    "steps": [step("navigate_to_container", e), step("align_base", e),
+                              step("extend_arm", e), step("grasp", e), step("retract_arm"),
+                              step("navigate_to_bin", station=bin_id),
+                              step("align_base", station=bin_id),
+                              step("extend_arm", station=bin_id),
+                              step("place_inside_bin", station=bin_id), step("retract_arm")]}
+    return {"rationale": "nothing to fetch", "steps": [step("retract_arm")]}
+
+
 def policy_plan(query: Dict[str, Any]) -> Dict[str, Any]:
-    """What a competent planner answers: deliver what is held, else fetch the first record."""
+    """What a competent planner answers: deliver what is held, else fetch the first record.
+    A query that exposes the live pilot's skills gets the pilot's plan."""
+    skills = {s.get("name") for s in query.get("static", {}).get("skills", [])}
+    if PILOT_SKILLS <= skills:
+        return pilot_plan(query)
     holding = query.get("robot", {}).get("holding")
     if holding:
         station = station_for(query, holding.get("class", ""))
