@@ -209,14 +209,14 @@ std::string endpoint(WireApi api, const std::string& base_url) {
 }
 
 TokenUsage usageOf(WireApi api, const json& body) {
-  const json usage = body.value("usage", json::object());
-  if (!usage.is_object()) return {};
+  if (!body.is_object() || !body.contains("usage") || !body["usage"].is_object()) return {};
+  const json& usage = body["usage"];
   if (api == WireApi::kResponses) {
     return {integer(usage, "input_tokens"), integer(usage, "output_tokens"),
-            integer(usage, "total_tokens")};
+            integer(usage, "total_tokens"), true};
   }
   return {integer(usage, "prompt_tokens"), integer(usage, "completion_tokens"),
-          integer(usage, "total_tokens")};
+          integer(usage, "total_tokens"), true};
 }
 
 std::string planText(WireApi api, const json& body) {
@@ -444,6 +444,7 @@ LlmAnswer LlmClient::requestPlan(const std::string& query,
   answer.usage.input += usage.input;
   answer.usage.output += usage.output;
   answer.usage.total += usage.total;
+  answer.usage.reported = usage.reported;
   try {
     answer.plan_json = checkedPlan(reply);
     answer.success = true;

@@ -103,6 +103,17 @@ TEST(Dialects, AutoTriesAllForChatAndOnlyOpenaiForResponses) {
   EXPECT_FALSE(reaskableFailure("transport"));
 }
 
+TEST(Usage, SaysWhetherTheServerReportedIt) {
+  const json with = json::parse(R"({"usage": {"prompt_tokens": 7, "completion_tokens": 2,
+                                              "total_tokens": 9}})");
+  const TokenUsage reported = usageOf(WireApi::kChat, with);
+  EXPECT_TRUE(reported.reported);
+  EXPECT_EQ(reported.total, 9);
+  EXPECT_FALSE(usageOf(WireApi::kChat, json::parse(R"({"choices": []})")).reported);
+  EXPECT_FALSE(usageOf(WireApi::kResponses, json::parse(R"({"usage": 3})")).reported);
+  EXPECT_FALSE(usageOf(WireApi::kResponses, json::parse("[1]")).reported);
+}
+
 TEST(ControlCharacters, AreEscapedInsideStringsOnly) {
   // A raw tab and newline inside the string, an escaped quote before them, a newline outside.
   EXPECT_EQ(escapeControlCharactersInStrings("{\"a\":\"x\\\"\t\ny\"}\n"),

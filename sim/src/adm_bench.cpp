@@ -257,7 +257,7 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   std::ofstream csv(o.out + "/live.csv");
   csv << "scenario,method,seed,success,context,steps,planner_calls,llm_calls,asks,reasks,"
          "http_posts,"
-         "http_retries,fallbacks,input_tokens,output_tokens,latency\n";
+         "http_retries,fallbacks,input_tokens,output_tokens,asks_without_usage,latency\n";
   std::printf(
       "\nLive-LLM pilot: %dx%d grid, %d containers, %d steps, K = %zu, beta = %.0f, %s via %s\n",
       s.grid, s.grid, s.containers, s.budget, config.live_pilot_adm.k,
@@ -278,7 +278,8 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
       csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
           << ',' << r.steps << ',' << r.planner_calls << ',' << t.calls << ',' << t.asks << ','
           << t.reasks << ',' << t.posts << ',' << t.retries << ',' << t.fallbacks << ','
-          << t.input_tokens << ',' << t.output_tokens << ',' << t.latency << '\n';
+          << t.input_tokens << ',' << t.output_tokens << ',' << t.asks_without_usage << ','
+          << t.latency << '\n';
       tokens += static_cast<double>(t.input_tokens);
       calls += r.planner_calls;
     }

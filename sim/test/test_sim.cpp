@@ -143,6 +143,7 @@ TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   EXPECT_TRUE(r.success);
   EXPECT_EQ(chooser.totals().asks, chooser.totals().calls);
   EXPECT_EQ(chooser.totals().posts, chooser.totals().asks);
+  EXPECT_EQ(chooser.totals().asks_without_usage, 0);  // every answer carried usage
   EXPECT_GT(chooser.totals().input_tokens, 0);
   EXPECT_EQ(chooser.totals().fallbacks, 0);
   EXPECT_LE(chooser.totals().calls, r.planner_calls);

@@ -139,5 +139,6 @@ def test_the_cpp_transport_plans_the_pilot_and_the_validator_rejects_the_nonsens
         assert n(row, "fallbacks") == calls, row
         assert n(row, "http_retries") == 0, row
         assert n(row, "input_tokens") > 0, row
+        assert n(row, "asks_without_usage") == 0, row  # the server's usage, not an estimate
     # One dialect probe for the whole run: the client remembers what the server accepts.
     assert sum(n(r, "http_posts") for r in rows) == sum(n(r, "asks") for r in rows) + 1

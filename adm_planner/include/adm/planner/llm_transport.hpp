@@ -51,6 +51,7 @@ struct TokenUsage {
   long input = 0;
   long output = 0;
   long total = 0;
+  bool reported = false;  ///< the answer carried a usage object; zeros are then not estimates
 };
 
 /// The server answered, but with no usable plan; `kind` matches the Python client's names.

@@ -26,8 +26,10 @@ class LlmChooser : public TargetChooser {
     int posts = 0;  ///< HTTP POSTs, retries and dialect probes included
     int retries = 0;
     int fallbacks = 0;
-    long input_tokens = 0;
+    long input_tokens = 0;  ///< from the servers' usage fields, never estimated
     long output_tokens = 0;
+    int asks_without_usage =
+        0;  ///< answered asks that carried no usage: the sums are then lower bounds
     double latency = 0.0;
   };
 
