@@ -241,7 +241,8 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   using adm::planner::JsonSchema;
   const std::string dir = ADM_CONFIG_DIR;
   const JsonSchema schema = JsonSchema::load(dir + "/plan.schema.json");
-  const auto skills = adm::planner::loadSkillProfiles(dir + "/skills.yaml").at("default");
+  // The pilot's seven skills: the query shows them, and the validator checks plans with them.
+  const auto skills = adm::planner::loadSkillProfiles(dir + "/skills.yaml").at("live_pilot");
   std::ifstream prompt_file(dir + "/llm_system_prompt.txt");
   std::string prompt((std::istreambuf_iterator<char>(prompt_file)), {});
   prompt.erase(prompt.find_last_not_of(" \n\r\t") + 1);
@@ -254,10 +255,12 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   adm::planner::LlmClient client(llm, schema, prompt, key ? key : "");
   adm::planner::LlmHealth health(/*window=*/60.0, /*warn_period=*/10.0);
   const Scenario& s = config.live_pilot;
-  std::ofstream csv(o.out + "/live.csv");
+  std::ofstream csv(o.out + "/live.csv"), paths(o.out + "/live_paths.csv");
+  paths << "scenario,method,seed,t,x,y\n";
   csv << "scenario,method,seed,success,context,steps,planner_calls,llm_calls,asks,reasks,"
          "http_posts,"
-         "http_retries,fallbacks,input_tokens,output_tokens,asks_without_usage,latency\n";
+         "http_retries,fallbacks,input_tokens,output_tokens,total_tokens,asks_without_usage,"
+         "latency\n";
   std::printf(
       "\nLive-LLM pilot: %dx%d grid, %d containers, %d steps, K = %zu, beta = %.0f, %s via %s\n",
       s.grid, s.grid, s.containers, s.budget, config.live_pilot_adm.k,
@@ -278,8 +281,12 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
       csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
           << ',' << r.steps << ',' << r.planner_calls << ',' << t.calls << ',' << t.asks << ','
           << t.reasks << ',' << t.posts << ',' << t.retries << ',' << t.fallbacks << ','
-          << t.input_tokens << ',' << t.output_tokens << ',' << t.asks_without_usage << ','
-          << t.latency << '\n';
+          << t.input_tokens << ',' << t.output_tokens << ',' << t.total_tokens << ','
+          << t.asks_without_usage << ',' << t.latency << '\n';
+      for (std::size_t step = 0; step < r.path.size(); ++step) {
+        paths << s.name << ',' << toString(m) << ',' << seed << ',' << step << ',' << r.path[step].x
+              << ',' << r.path[step].y << '\n';
+      }
       tokens += static_cast<double>(t.input_tokens);
       calls += r.planner_calls;
     }

@@ -358,6 +358,7 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
 
   EpisodeResult result;
   result.steps = s.budget;
+  result.path.reserve(static_cast<std::size_t>(s.budget));
   Cell robot{0, 0};
   int held = -1;      // container index in the gripper
   int held_key = -1;  // its memory key
@@ -510,6 +511,7 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       robot = stepToward(robot, explore);
       if (robot == explore) has_plan = false;
     }
+    result.path.push_back(robot);
     if (result.delivered == s.containers) {
       result.success = true;
       result.steps = t + 1;

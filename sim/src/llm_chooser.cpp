@@ -87,6 +87,7 @@ int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& rob
     totals_.retries += answer.retries;
     totals_.input_tokens += answer.usage.input;
     totals_.output_tokens += answer.usage.output;
+    totals_.total_tokens += answer.usage.total;
     if (!answer.usage.reported && answer.failure != "transport" &&
         answer.failure != "invalid_request" && answer.failure != "no_responses_api") {
       ++totals_.asks_without_usage;

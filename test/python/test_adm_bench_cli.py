@@ -2,11 +2,14 @@
 from __future__ import annotations
 
 import csv
+import json
 import subprocess
 from pathlib import Path
 
 import pytest
 from workspace import bench_binary
+
+from adm_llm.fake_server import PILOT_SKILLS, FakeLlmServer
 
 
 
@@ -41,3 +44,40 @@ def test_the_same_seed_gives_the_same_table(tmp_path: Path) -> None:
 def test_bad_arguments_are_refused(tmp_path: Path) -> None:
     out = subprocess.run([str(bench_binary()), "--seeds", "0"], capture_output=True, text=True)
     assert out.returncode == 2 and "--seeds must be >= 1" in out.stderr
+
+
+def test_the_live_pilot_over_loopback_writes_the_papers_csv(tmp_path: Path) -> None:
+    """The paper's pilot end to end over loopback, with GPT-format answers from the loopback
+    server: three seeds per dynamic variant (six episodes), the pilot's seven skills, the
+    paper's snapshot as the default model, and the CSV the paper's figure needs."""
+    server = FakeLlmServer().start()
+    try:
+        out = subprocess.run([str(bench_binary()), "--live-url", server.base_url, "--live-seeds",
+                              "3", "--live-only", "--out", str(tmp_path)],
+                             capture_output=True, text=True, timeout=120)
+        requests = list(server.state.requests)
+    finally:
+        server.stop()
+    assert out.returncode == 0, out.stderr
+    with (tmp_path / "live.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["method"], r["seed"]) for r in rows] == [
+        (m, s) for m in ("adm", "unfiltered_dynamic") for s in ("1", "2", "3")]
+    for r in rows:
+        assert r["success"] == "1" and r["fallbacks"] == "0" and r["reasks"] == "0", r
+        assert int(r["asks"]) == int(r["llm_calls"]) == int(r["http_posts"]) > 0, r
+        assert int(r["total_tokens"]) == int(r["input_tokens"]) + int(r["output_tokens"]) > 0
+        assert r["asks_without_usage"] == "0" and float(r["latency"]) > 0
+    assert sum(int(r["http_posts"]) for r in rows) == len(requests)
+    for request in requests:
+        body = request["body"]
+        assert request["path"] == "/v1/responses"
+        assert body["model"] == "gpt-5-mini-2025-08-07"
+        query = json.loads(body["input"][1]["content"])
+        assert {s["name"] for s in query["static"]["skills"]} == PILOT_SKILLS
+    with (tmp_path / "live_paths.csv").open() as f:
+        path = [r for r in csv.DictReader(f) if r["method"] == "adm" and r["seed"] == "1"]
+    assert len(path) == int(rows[0]["steps"])
+    for before, after in zip(path, path[1:]):
+        assert max(abs(int(after["x"]) - int(before["x"])),
+                   abs(int(after["y"]) - int(before["y"]))) <= 1  # one cell per step

@@ -23,6 +23,7 @@ struct EpisodeResult {
   int failed_actions = 0;  ///< PICKs that failed (slip or nothing there)
   int stale_visits = 0;    ///< arrivals at a target whose container is not there
   int delivered = 0;
+  std::vector<Cell> path;  ///< the robot's cell after each step: the trajectory to replay
 };
 
 /// The planner of every method: choose a target among the presented records by the

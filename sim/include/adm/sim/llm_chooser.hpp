@@ -28,6 +28,7 @@ class LlmChooser : public TargetChooser {
     int fallbacks = 0;
     long input_tokens = 0;  ///< from the servers' usage fields, never estimated
     long output_tokens = 0;
+    long total_tokens = 0;
     int asks_without_usage =
         0;  ///< answered asks that carried no usage: the sums are then lower bounds
     double latency = 0.0;
