@@ -6,7 +6,6 @@ import json
 import subprocess
 from pathlib import Path
 
-import pytest
 from workspace import bench_binary
 
 from adm_llm.fake_server import PILOT_SKILLS, FakeLlmServer
