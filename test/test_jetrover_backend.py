@@ -37,6 +37,7 @@ class FakeJetrover:
         self.gripper = 0.0
         self.can_in_reach = True
         self.trajectories = 0
+        self.last_arm = []
         self.goals = []
         self.tf = tf2_ros.TransformBroadcaster()
         self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
@@ -69,9 +70,10 @@ class FakeJetrover:
         with self.lock:
             self.vx, self.vy = msg.linear.x, msg.linear.y
 
-    def on_arm(self, _msg: JointTrajectory) -> None:
+    def on_arm(self, msg: JointTrajectory) -> None:
         with self.lock:
             self.trajectories += 1
+            self.last_arm = list(msg.points[-1].positions) if msg.points else []
 
     def on_gripper(self, msg: Float64) -> None:
         with self.lock:  # a closing gripper stops on the can, or closes fully on nothing
@@ -146,6 +148,22 @@ class JetroverBackend(unittest.TestCase):
         self.assertEqual(outcome.reason, "gripper closed on nothing")
         status = {r.id: r.status for r in memory.snapshot().records}
         self.assertEqual(status[other], EntityRecord.FAILED)
+
+        # The live pilot's arm skills: the poses of ~arm_poses (config/jetrover/executor.yaml).
+        # Unverified: the arm is commanded open-loop.
+        poses = rospy.get_param("skill_executor/arm_poses")
+        for skill, entity_id, station, pose in (("extend_arm", entity, "", "pre_grasp"),
+                                                ("extend_arm", 0, "bin_red", "place"),
+                                                ("retract_arm", 0, "", "carry")):
+            client.send_goal(ExecuteSkillGoal(step=PlanStep(skill=skill, entity_id=entity_id,
+                                                            station_id=station)))
+            self.assertTrue(client.wait_for_result(rospy.Duration(30)), skill)
+            outcome = client.get_result().outcome
+            self.assertTrue(outcome.success, f"{skill}: {outcome.reason}")
+            self.assertFalse(outcome.verified)
+            self.assertEqual(outcome.reason, f"arm at {pose}")
+            with robot.lock:
+                self.assertEqual(robot.last_arm, poses[pose])
 
 
 if __name__ == "__main__":
