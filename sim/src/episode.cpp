@@ -28,16 +28,71 @@ double score(double confidence, const Cell& robot, const Cell& cell) {
   return confidence / (1.0 + manhattan(robot, cell));
 }
 
-/// What a method remembers and shows the planner. Everything else (policy, executor,
-/// onboard view, tape) is the same for all methods.
+/// The cells a memory saw last and the (class, cell) pairs it saw empty: what the dynamic
+/// memories (unfiltered, oracle) keep between steps. ADM keeps its own in adm_memory.
+class VisitMap {
+ public:
+  explicit VisitMap(int grid)
+      : grid_(grid),
+        last_seen_(static_cast<std::size_t>(grid * grid), -1),
+        empty_since_(2 * static_cast<std::size_t>(grid * grid), -1) {}
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) {
+    for (const auto& cell : cells) {
+      last_seen_[index(cell)] = t;
+      for (int cls = 0; cls < 2; ++cls) {
+        const bool there = std::any_of(seen.begin(), seen.end(), [&](const Sighting& v) {
+          return v.cls == cls && v.cell == cell;
+        });
+        if (!there)
+          empty_since_[static_cast<std::size_t>(cls) * last_seen_.size() + index(cell)] = t;
+      }
+    }
+  }
+  /// A record whose cell was seen empty of its class at or after the evidence behind it.
+  bool disproved(const Candidate& c) const {
+    return empty_since_[static_cast<std::size_t>(c.cls) * last_seen_.size() + index(c.cell)] >=
+           c.made;
+  }
+  /// The cell not seen for the longest time, the nearest of those.
+  Cell leastRecentlySeen(const Cell& robot) const {
+    Cell best{0, 0};
+    int best_seen = INT_MAX, best_d = INT_MAX;
+    for (int y = 0; y < grid_; ++y) {
+      for (int x = 0; x < grid_; ++x) {
+        const Cell c{x, y};
+        const int seen_at = last_seen_[index(c)], d = manhattan(c, robot);
+        if (seen_at < best_seen || (seen_at == best_seen && d < best_d)) {
+          best = c;
+          best_seen = seen_at;
+          best_d = d;
+        }
+      }
+    }
+    return best;
+  }
+
+ private:
+  std::size_t index(const Cell& c) const { return static_cast<std::size_t>(c.y * grid_ + c.x); }
+  int grid_;
+  std::vector<int> last_seen_;
+  std::vector<int> empty_since_;
+};
+
+/// What a method remembers between steps, what it shows the planner, when it asks for a new
+/// plan and where it explores. The policy, the executor, the onboard view and the tape are
+/// the same for all methods (docs/benchmark.md, "Methods").
 class MethodMemory {
  public:
   virtual ~MethodMemory() = default;
+  /// Where to look when nothing is presented.
+  virtual Cell exploreTarget(const Cell& robot, int t) = 0;
   virtual void report(const Report& r, int t) = 0;
   virtual void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) = 0;
   virtual void picked(int /*key*/, int /*t*/) {}
   virtual void pickFailed(int /*key*/, int /*t*/) {}
   virtual void delivered(int /*key*/, int /*cls*/, int /*t*/) {}
+  /// The robot reached the record's cell and the container was not there.
+  virtual void missing(int /*key*/) {}
   /// The records the planner sees: n_t is their number.
   virtual std::vector<Candidate> present(const Cell& robot, int t) = 0;
   /// Whether memory changed since the last call in a way that calls for a new plan.
@@ -47,15 +102,21 @@ class MethodMemory {
 /// ADM: the real adm_memory with the real retrieval (Eq. 3-7) and Affects (rule 11).
 class AdmMemory : public MethodMemory {
  public:
-  AdmMemory(const AdmParameters& p, const Tape& tape)
-      : params_(p), memory_(config(p), statics(tape)) {}
+  AdmMemory(const Scenario& s, const AdmParameters& p, const Tape& tape)
+      : params_(p),
+        onboard_confidence_(s.onboard_confidence),
+        visits_(s.grid),
+        memory_(config(p), statics(tape)) {}
+
+  Cell exploreTarget(const Cell& robot, int) override { return visits_.leastRecentlySeen(robot); }
 
   void report(const Report& r, int t) override {
     observe(r.cls, r.cell, r.confidence, "aerial", r.made, false, t);
   }
 
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
-    for (const auto& s : seen) observe(s.cls, s.cell, 0.95, "onboard", t, false, t);
+    visits_.view(seen, cells, t);
+    for (const auto& s : seen) observe(s.cls, s.cell, onboard_confidence_, "onboard", t, false, t);
     // Verified absence: a record in view whose class is not seen at its cell.
     std::vector<std::pair<int, Cell>> absent;
     for (const auto& r : memory_.records()) {
@@ -68,7 +129,9 @@ class AdmMemory : public MethodMemory {
       });
       if (!there) absent.emplace_back(cls, cell);
     }
-    for (const auto& [cls, cell] : absent) observe(cls, cell, 0.95, "onboard", t, true, t);
+    for (const auto& [cls, cell] : absent) {
+      observe(cls, cell, onboard_confidence_, "onboard", t, true, t);
+    }
   }
 
   void picked(int key, int t) override { outcome("grasp", key, true, "", t); }
@@ -197,66 +260,89 @@ class AdmMemory : public MethodMemory {
   }
 
   AdmParameters params_;
+  double onboard_confidence_;
+  VisitMap visits_;  ///< for exploration only; absence lives in memory_
   Cell stations_[2];
   memory::DynamicMemory memory_;
   std::vector<planner::FieldChange> pending_;
 };
 
 /// Unfiltered dynamic memory: every accepted report is its own record, never decayed,
-/// filtered or bounded; onboard sightings are appended when a container comes into view.
+/// filtered or bounded; onboard sightings are appended when a container comes into view, and
+/// the view's empty cells supersede the records behind them. It replans at decision points
+/// (no plan; exploring and a new record arrived) and when its target is superseded, not on
+/// every report.
 class UnfilteredMemory : public MethodMemory {
  public:
-  explicit UnfilteredMemory(double threshold) : threshold_(threshold) {}
+  UnfilteredMemory(const Scenario& s, double threshold)
+      : threshold_(threshold), onboard_confidence_(s.onboard_confidence), visits_(s.grid) {}
+  Cell exploreTarget(const Cell& robot, int) override { return visits_.leastRecentlySeen(robot); }
   void report(const Report& r, int) override {
     if (r.confidence < threshold_) return;
     records_.push_back(
         {static_cast<int>(records_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
-    changed_ = true;
+    added_ = true;
   }
-  void view(const std::vector<Sighting>& seen, const std::vector<Cell>&, int t) override {
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
+    visits_.view(seen, cells, t);
     std::set<int> now;
     for (const auto& s : seen) {
       now.insert(s.container);
       if (in_view_.count(s.container)) continue;
-      records_.push_back({static_cast<int>(records_.size()), s.cls, s.cell, 0.95, 0.0, t});
-      changed_ = true;
+      records_.push_back(
+          {static_cast<int>(records_.size()), s.cls, s.cell, onboard_confidence_, 0.0, t});
+      added_ = true;
     }
     in_view_ = now;
   }
   std::vector<Candidate> present(const Cell& robot, int) override {
-    std::vector<Candidate> out = records_;
-    for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
+    std::vector<Candidate> out;
+    for (const auto& r : records_) {
+      if (visits_.disproved(r)) continue;
+      out.push_back(r);
+      out.back().score = score(r.confidence, robot, r.cell);
+    }
     return out;
   }
-  bool wantsReplan(int, int) override { return std::exchange(changed_, false); }
+  bool wantsReplan(int target_key, int held_key) override {
+    const bool added = std::exchange(added_, false);
+    if (target_key < 0) return held_key < 0 && added;
+    return visits_.disproved(records_[static_cast<std::size_t>(target_key)]);
+  }
 
  private:
   double threshold_;
+  double onboard_confidence_;
+  VisitMap visits_;
   std::vector<Candidate> records_;
   std::set<int> in_view_;
-  bool changed_ = false;
+  bool added_ = false;
 };
 
-/// Static memory (the initial scan) and no memory: both also see the current local view.
+/// No memory: only what is in view now, no report at all. Static memory: the same, plus the
+/// initial scan, never revised; a scan entry the robot delivered or found missing is done
+/// (the plan's progress, not a revision), one whose pick slipped is tried again. What is in
+/// view is acted on and never stored. Neither remembers where it has been: both explore by
+/// the step-indexed coverage sweep, and both replan at decision points only (no plan, or
+/// exploring with something in view).
 class ViewMemory : public MethodMemory {
  public:
-  explicit ViewMemory(bool keep_initial_scan) : keep_scan_(keep_initial_scan) {}
+  ViewMemory(const Scenario& s, bool keep_initial_scan)
+      : scenario_(s), keep_scan_(keep_initial_scan), onboard_confidence_(s.onboard_confidence) {}
+  Cell exploreTarget(const Cell&, int t) override { return coverageWaypoint(scenario_, t); }
   void report(const Report& r, int t) override {
     if (!keep_scan_ || t != 0) return;
     scan_.push_back({static_cast<int>(scan_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
   }
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>&, int t) override {
-    std::vector<Candidate> now;
-    for (const auto& s : seen) now.push_back({1000000 + s.container, s.cls, s.cell, 0.95, 0.0, t});
-    auto same = [](const Candidate& a, const Candidate& b) {
-      return a.key == b.key && a.cell == b.cell;
-    };
-    changed_ = changed_ || now.size() != view_.size() ||
-               !std::equal(now.begin(), now.end(), view_.begin(), same);
-    view_ = now;
+    view_.clear();  // what is in view now is acted on, never stored
+    for (const auto& s : seen) {
+      view_.push_back({1000000 + s.container, s.cls, s.cell, onboard_confidence_, 0.0, t});
+    }
   }
   void delivered(int key, int, int) override { done_.insert(key); }
   void picked(int key, int) override { done_.insert(key); }
+  void missing(int key) override { done_.insert(key); }
   std::vector<Candidate> present(const Cell& robot, int) override {
     std::vector<Candidate> out;
     for (const auto& c : scan_) {
@@ -266,22 +352,30 @@ class ViewMemory : public MethodMemory {
     for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
     return out;
   }
-  bool wantsReplan(int, int) override { return std::exchange(changed_, false); }
+  /// Exploring, plan as soon as something is in view (perception, not memory).
+  bool wantsReplan(int target_key, int held_key) override {
+    return target_key < 0 && held_key < 0 && !view_.empty();
+  }
 
  private:
+  const Scenario& scenario_;
   bool keep_scan_;
+  double onboard_confidence_;
   std::vector<Candidate> scan_, view_;
-  std::set<int> done_;  ///< scan records the robot itself picked up: progress is x_t
-  bool changed_ = false;
+  std::set<int> done_;  ///< scan entries attempted: delivered, or found missing
 };
 
 /// The oracle: the true positions of every container still on the floor.
 class OracleMemory : public MethodMemory {
  public:
-  OracleMemory(const Tape& tape, const std::vector<bool>& on_floor)
-      : tape_(tape), floor_(on_floor) {}
+  OracleMemory(const Scenario& s, const Tape& tape, const std::vector<bool>& on_floor)
+      : tape_(tape), floor_(on_floor), visits_(s.grid) {}
+  Cell exploreTarget(const Cell& robot, int) override { return visits_.leastRecentlySeen(robot); }
   void report(const Report&, int) override {}
-  void view(const std::vector<Sighting>&, const std::vector<Cell>&, int t) override { t_ = t; }
+  void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
+    visits_.view(seen, cells, t);
+    t_ = t;
+  }
   std::vector<Candidate> present(const Cell& robot, int t) override {
     std::vector<Candidate> out;
     for (std::size_t c = 0; c < floor_.size(); ++c) {
@@ -301,6 +395,7 @@ class OracleMemory : public MethodMemory {
  private:
   const Tape& tape_;
   const std::vector<bool>& floor_;
+  VisitMap visits_;
   int t_ = 0;
 };
 
@@ -311,6 +406,20 @@ Cell stepToward(const Cell& from, const Cell& to) {
 }
 
 }  // namespace
+
+Cell coverageWaypoint(const Scenario& s, int t) {
+  const int spacing = 2 * s.view_radius + 1;
+  std::vector<Cell> waypoints;
+  for (int y = s.view_radius, row = 0; y < s.grid + s.view_radius; y += spacing, ++row) {
+    const int wy = std::min(y, s.grid - 1);
+    std::vector<int> xs;
+    for (int x = s.view_radius; x < s.grid + s.view_radius; x += spacing)
+      xs.push_back(std::min(x, s.grid - 1));
+    if (row % 2 == 1) std::reverse(xs.begin(), xs.end());
+    for (const int x : xs) waypoints.push_back({x, wy});
+  }
+  return waypoints[static_cast<std::size_t>((t / spacing) % static_cast<int>(waypoints.size()))];
+}
 
 const char* toString(Method method) {
   switch (method) {
@@ -340,19 +449,19 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
   std::unique_ptr<MethodMemory> memory;
   switch (method) {
     case Method::kAdm:
-      memory = std::make_unique<AdmMemory>(adm, tape);
+      memory = std::make_unique<AdmMemory>(s, adm, tape);
       break;
     case Method::kUnfiltered:
-      memory = std::make_unique<UnfilteredMemory>(adm.acceptance_threshold);
+      memory = std::make_unique<UnfilteredMemory>(s, adm.acceptance_threshold);
       break;
     case Method::kStatic:
-      memory = std::make_unique<ViewMemory>(true);
+      memory = std::make_unique<ViewMemory>(s, true);
       break;
     case Method::kNoMemory:
-      memory = std::make_unique<ViewMemory>(false);
+      memory = std::make_unique<ViewMemory>(s, false);
       break;
     case Method::kOracle:
-      memory = std::make_unique<OracleMemory>(tape, on_floor);
+      memory = std::make_unique<OracleMemory>(s, tape, on_floor);
       break;
   }
 
@@ -367,15 +476,6 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
   bool has_target = false;
   Cell explore;  // valid while exploring
   bool exploring = false;
-  // The executor's own eyes, shared by every method: last step each (class, cell) was seen
-  // empty, and last step each cell was in view (for exploration).
-  std::vector<int> empty_since(2 * static_cast<std::size_t>(s.grid * s.grid), -1);
-  std::vector<int> last_seen(static_cast<std::size_t>(s.grid * s.grid), -1);
-  auto index = [&s](const Cell& c) { return static_cast<std::size_t>(c.y * s.grid + c.x); };
-  auto disproved = [&](const Candidate& c) {
-    return empty_since[static_cast<std::size_t>(c.cls) * last_seen.size() + index(c.cell)] >=
-           c.made;
-  };
 
   for (int t = 0; t < s.budget; ++t) {
     const auto& positions = tape.positions[static_cast<std::size_t>(t)];
@@ -393,7 +493,6 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       for (int y = robot.y - s.view_radius; y <= robot.y + s.view_radius; ++y) {
         if (x < 0 || y < 0 || x >= s.grid || y >= s.grid) continue;
         cells.push_back({x, y});
-        last_seen[index({x, y})] = t;
       }
     }
     for (std::size_t c = 0; c < n; ++c) {
@@ -401,22 +500,10 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
         seen.push_back({static_cast<int>(c), tape.classes[c], positions[c]});
       }
     }
-    for (const auto& cell : cells) {
-      for (int cls = 0; cls < 2; ++cls) {
-        const bool there = std::any_of(seen.begin(), seen.end(), [&](const Sighting& v) {
-          return v.cls == cls && v.cell == cell;
-        });
-        if (!there) empty_since[static_cast<std::size_t>(cls) * last_seen.size() + index(cell)] = t;
-      }
-    }
     memory->view(seen, cells, t);
 
-    // Decide: plan exactly when there is none, the target proved stale, or memory says so.
+    // Decide: plan exactly when there is none, or when the method's memory asks for it.
     bool replan = !has_plan;
-    if (has_plan && held < 0 && has_target && disproved(target)) {
-      ++result.stale_visits;
-      replan = true;
-    }
     const bool memory_wants = memory->wantsReplan(has_target ? target.key : -1, held_key);
     replan = replan || memory_wants;
     if (replan) {
@@ -427,9 +514,6 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       has_plan = true;
       exploring = false;
       if (held < 0) {
-        // The executor rechecks against what the robot itself has seen.
-        candidates.erase(std::remove_if(candidates.begin(), candidates.end(), disproved),
-                         candidates.end());
         int choice = -1;
         if (chooser != nullptr) {
           choice = chooser->choose(candidates, robot, t, -1);
@@ -446,21 +530,7 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
         if (has_target) {
           target = candidates[static_cast<std::size_t>(choice)];
         } else {
-          // Nothing to fetch: look where the robot has not looked for the longest time.
-          Cell best{0, 0};
-          int best_seen = INT_MAX, best_d = INT_MAX;
-          for (int y = 0; y < s.grid; ++y) {
-            for (int x = 0; x < s.grid; ++x) {
-              const Cell c{x, y};
-              const int seen_at = last_seen[index(c)], d = manhattan(c, robot);
-              if (seen_at < best_seen || (seen_at == best_seen && d < best_d)) {
-                best = c;
-                best_seen = seen_at;
-                best_d = d;
-              }
-            }
-          }
-          explore = best;
+          explore = memory->exploreTarget(robot, t);  // nothing to fetch: look elsewhere
           exploring = true;
         }
       }
@@ -491,8 +561,9 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
           }
         }
         if (found < 0) {
-          ++result.stale_visits;
+          ++result.stale_visits;  // a visit: the robot is at the cell and the can is not
           ++result.failed_actions;
+          memory->missing(target.key);
           has_plan = false;
         } else if (tape.pick_draws[static_cast<std::size_t>(t)] < s.pick_failure) {
           ++result.failed_actions;

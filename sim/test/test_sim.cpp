@@ -124,6 +124,90 @@ TEST(Episode, AChooserReplacesThePolicyAtEveryPlanningCall) {
   EXPECT_LE(chooser.calls, r.planner_calls);
 }
 
+TEST(Episode, CoverageWaypointsDependOnTheStepAlone) {
+  Scenario s;
+  s.grid = 5;
+  s.view_radius = 1;  // spacing 3: rows y = 1, 4; (1,1) (4,1), then back (4,4) (1,4)
+  const std::vector<std::pair<int, Cell>> expected = {{0, {1, 1}}, {2, {1, 1}}, {3, {4, 1}},
+                                                      {6, {4, 4}}, {9, {1, 4}}, {12, {1, 1}}};
+  for (const auto& [t, cell] : expected) {
+    EXPECT_EQ(coverageWaypoint(s, t), cell) << "t = " << t;
+  }
+}
+
+/// Records what each planning call was shown, and chooses like the policy (best score).
+class Spy : public TargetChooser {
+ public:
+  int choose(const std::vector<Candidate>& candidates, const Cell& robot, int t, int) override {
+    calls.push_back({robot, t, candidates});
+    int best = -1;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (best < 0 || candidates[i].score > candidates[static_cast<std::size_t>(best)].score)
+        best = static_cast<int>(i);
+    }
+    return best;
+  }
+  struct Call {
+    Cell robot;
+    int t;
+    std::vector<Candidate> shown;
+  };
+  std::vector<Call> calls;
+};
+
+TEST(Fairness, NoMemoryIsShownOnlyWhatIsInViewAndNoReport) {
+  const auto c = config();
+  for (const auto& name : {"S-6", "D-10", "DN-14"}) {
+    const Scenario& s = c.scenarios.at(name);
+    for (int seed = 1; seed <= 5; ++seed) {
+      Spy spy;
+      runEpisode(s, c.adm, Method::kNoMemory, makeTape(s, seed), &spy);
+      for (const auto& call : spy.calls) {
+        for (const auto& shown : call.shown) {
+          EXPECT_LE(chebyshev(shown.cell, call.robot), s.view_radius) << name << " t " << call.t;
+          EXPECT_EQ(shown.made, call.t);  // seen now, not remembered
+        }
+      }
+    }
+  }
+}
+
+TEST(Fairness, StaticMemoryIsTheUnrevisedInitialScanPlusWhatIsInView) {
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("DN-14");
+  for (int seed = 1; seed <= 5; ++seed) {
+    const Tape tape = makeTape(s, seed);
+    Spy spy;
+    runEpisode(s, c.adm, Method::kStatic, tape, &spy);
+    for (const auto& call : spy.calls) {
+      for (const auto& shown : call.shown) {
+        if (shown.made == call.t && chebyshev(shown.cell, call.robot) <= s.view_radius) continue;
+        // Otherwise a scan entry, exactly as scanned at step 0.
+        ASSERT_GE(shown.key, 0);
+        ASSERT_LT(shown.key, static_cast<int>(tape.initial_scan.size()));
+        const Report& scanned = tape.initial_scan[static_cast<std::size_t>(shown.key)];
+        EXPECT_EQ(shown.cell, scanned.cell);
+        EXPECT_EQ(shown.cls, scanned.cls);
+        EXPECT_DOUBLE_EQ(shown.confidence, scanned.confidence);
+      }
+    }
+  }
+}
+
+TEST(Fairness, StaleVisitsAreArrivalsAtAnEmptyCell) {
+  // ADM and unfiltered memory drop a disproved target before the robot gets there: that is
+  // memory at work, not a visit, and is not counted.
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("D-10");
+  int adm_stale = 0, static_stale = 0;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const Tape tape = makeTape(s, seed);
+    adm_stale += runEpisode(s, c.adm, Method::kAdm, tape).stale_visits;
+    static_stale += runEpisode(s, c.adm, Method::kStatic, tape).stale_visits;
+  }
+  EXPECT_LT(adm_stale, static_stale);
+}
+
 TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   planner::testing::FakeLlmProcess server(18196);
   const auto c = config();
