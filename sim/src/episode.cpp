@@ -4,19 +4,61 @@
 #include <climits>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <utility>
 
 #include "adm/memory/dynamic_memory.hpp"
 #include "adm/planner/affects.hpp"
+#include "adm/planner/policy.hpp"
 #include "adm/planner/retrieval.hpp"
 
 namespace adm::sim {
+
+const char* const kClassNames[2] = {"red", "blue"};
+namespace {
+const char* const kStationNames[2] = {"bin_red", "bin_blue"};
+}  // namespace
+
+memory::StaticMemory arenaStatics(const Tape& tape) {
+  std::vector<memory::Station> stations;
+  for (int c = 0; c < 2; ++c) {
+    stations.push_back({kStationNames[c],
+                        Eigen::Vector3d(tape.stations[c].x, tape.stations[c].y, 0),
+                        0.0,
+                        {kClassNames[c]}});
+  }
+  return memory::StaticMemory({kClassNames[0], kClassNames[1]}, stations, {},
+                              {"Carry at most one container at a time.",
+                               "Deliver each container to the station that accepts its class."});
+}
+
+int policyChoice(const std::vector<TargetChooser::Candidate>& candidates,
+                 const memory::StaticMemory& statics, const Cell& robot) {
+  std::vector<std::size_t> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const auto &x = candidates[a], &y = candidates[b];
+    return x.score > y.score || (x.score == y.score && x.key < y.key);
+  });
+  std::vector<planner::ScoredRecord> retrieved;  // ids are 1 + the candidate's index
+  for (const std::size_t i : order) {
+    const auto& c = candidates[i];
+    retrieved.push_back({static_cast<memory::EntityId>(i + 1), kClassNames[c.cls],
+                         Eigen::Vector3d(c.cell.x, c.cell.y, 0), memory::Status::kObserved,
+                         c.confidence, c.score});
+  }
+  planner::ExecutionState state;
+  state.robot_position = Eigen::Vector3d(robot.x, robot.y, 0);
+  const planner::PolicyResult policy =
+      planner::nearestConfidenceWeighted(retrieved, statics, state);
+  if (policy.plan.empty()) return -1;
+  return static_cast<int>(policy.plan.front().entity) - 1;
+}
+
 namespace {
 
 using Candidate = TargetChooser::Candidate;
-const char* const kClassNames[2] = {"red", "blue"};
-const char* const kStationNames[2] = {"bin_red", "bin_blue"};
 
 struct Sighting {
   int container;
@@ -219,15 +261,7 @@ class AdmMemory : public MethodMemory {
 
   memory::StaticMemory statics(const Tape& tape) {
     for (int i = 0; i < 2; ++i) stations_[i] = tape.stations[i];
-    return memory::StaticMemory({kClassNames[0], kClassNames[1]},
-                                {{kStationNames[0],
-                                  Eigen::Vector3d(tape.stations[0].x, tape.stations[0].y, 0),
-                                  0.0,
-                                  {kClassNames[0]}},
-                                 {kStationNames[1],
-                                  Eigen::Vector3d(tape.stations[1].x, tape.stations[1].y, 0),
-                                  0.0,
-                                  {kClassNames[1]}}});
+    return arenaStatics(tape);
   }
 
   static Cell cellOf(const Eigen::Vector3d& p) {
@@ -465,6 +499,7 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       break;
   }
 
+  const memory::StaticMemory statics = arenaStatics(tape);
   EpisodeResult result;
   result.steps = s.budget;
   result.path.reserve(static_cast<std::size_t>(s.budget));
@@ -518,13 +553,7 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
         if (chooser != nullptr) {
           choice = chooser->choose(candidates, robot, t, -1);
         } else {
-          for (std::size_t i = 0; i < candidates.size(); ++i) {
-            const auto& c = candidates[i];
-            const auto& b = candidates[static_cast<std::size_t>(std::max(choice, 0))];
-            if (choice < 0 || c.score > b.score || (c.score == b.score && c.key < b.key)) {
-              choice = static_cast<int>(i);
-            }
-          }
+          choice = policyChoice(candidates, statics, robot);
         }
         has_target = choice >= 0;
         if (has_target) {

@@ -10,7 +10,7 @@
 namespace adm::sim {
 namespace {
 using memory::EntityId;
-const char* const kClass[2] = {"red", "blue"};
+const char* const* const kClass = kClassNames;
 
 double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -23,18 +23,7 @@ LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& sc
     : client_(client),
       schema_(schema),
       skills_(skills),
-      statics_({kClass[0], kClass[1]},
-               {{"bin_red",
-                 Eigen::Vector3d(tape.stations[0].x, tape.stations[0].y, 0),
-                 0.0,
-                 {kClass[0]}},
-                {"bin_blue",
-                 Eigen::Vector3d(tape.stations[1].x, tape.stations[1].y, 0),
-                 0.0,
-                 {kClass[1]}}},
-               {},
-               {"Carry at most one container at a time.",
-                "Deliver each container to the station that accepts its class."}),
+      statics_(arenaStatics(tape)),
       max_reasks_(max_reasks),
       health_(health) {}
 

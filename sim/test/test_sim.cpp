@@ -135,6 +135,19 @@ TEST(Episode, CoverageWaypointsDependOnTheStepAlone) {
   }
 }
 
+TEST(Episode, ThePolicyIsTheProductsBestScoreFirstTiesToTheLowerKey) {
+  Tape tape;
+  tape.stations[0] = {4, 0};
+  tape.stations[1] = {4, 4};
+  const auto statics = arenaStatics(tape);
+  using C = TargetChooser::Candidate;
+  // scores 0.3 (key 5), 0.5 (key 7), 0.5 (key 2): the tie at 0.5 goes to key 2, index 2.
+  const std::vector<C> shown = {
+      {5, 0, {1, 1}, 0.9, 0.3, 0}, {7, 1, {2, 2}, 0.9, 0.5, 0}, {2, 0, {3, 3}, 0.9, 0.5, 0}};
+  EXPECT_EQ(policyChoice(shown, statics, Cell{0, 0}), 2);
+  EXPECT_EQ(policyChoice({}, statics, Cell{0, 0}), -1);
+}
+
 /// Records what each planning call was shown, and chooses like the policy (best score).
 class Spy : public TargetChooser {
  public:

@@ -4,10 +4,18 @@
 #include <string>
 #include <vector>
 
+#include "adm/memory/static_memory.hpp"
 #include "adm/sim/scenario.hpp"
 #include "adm/sim/tape.hpp"
 
 namespace adm::sim {
+
+/// The class names of the grid's two container classes (tape classes 0 and 1).
+extern const char* const kClassNames[2];
+
+/// M^s of a tape's arena: the two classes and their stations bin_red and bin_blue, with the
+/// rules the LLM is shown. One definition for ADM's memory, the policy and the live mode.
+memory::StaticMemory arenaStatics(const Tape& tape);
 
 enum class Method { kAdm, kUnfiltered, kStatic, kNoMemory, kOracle };
 const char* toString(Method method);
@@ -44,11 +52,18 @@ class TargetChooser {
     double score = 0.0;
     int made = 0;  ///< step of the evidence behind it
   };
+
   /// Index into candidates of the chosen target, or -1 for none. The query's exposed count
   /// n_t is candidates.size().
   virtual int choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
                      int held_cls) = 0;
 };
+
+/// The product's policy (planner::nearestConfidenceWeighted, as the planner node runs it)
+/// over the presented records, best score first and ties to the lower key: the index of the
+/// target, or -1 when no station accepts any of them.
+int policyChoice(const std::vector<TargetChooser::Candidate>& candidates,
+                 const memory::StaticMemory& statics, const Cell& robot);
 
 /// Run one episode of `method` on `tape`. `chooser` may be null (the deterministic policy).
 EpisodeResult runEpisode(const Scenario& scenario, const AdmParameters& adm, Method method,
