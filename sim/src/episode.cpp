@@ -226,17 +226,9 @@ class AdmMemory : public MethodMemory {
     changes.swap(pending_);
     if (changes.empty()) return false;
     if (target_key < 0 && held_key < 0) return true;  // exploring: any new evidence
-    planner::Dependencies deps;
-    if (target_key >= 0) {
-      for (const auto f : {memory::Field::kPose, memory::Field::kStatus, memory::Field::kConfidence,
-                           memory::Field::kClass}) {
-        deps.insert({static_cast<memory::EntityId>(target_key), f});
-      }
-    }
-    if (held_key >= 0) {
-      deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kStatus});
-      deps.insert({static_cast<memory::EntityId>(held_key), memory::Field::kClass});
-    }
+    const auto held = static_cast<memory::EntityId>(std::max(held_key, 0));
+    const planner::Dependencies deps =
+        planner::dependencies(remainingPlan(target_key, held), params_.skills, held);
     const auto confidence = [this](memory::EntityId id) {
       const memory::EntityRecord* r = memory_.record(id);
       return r == nullptr
@@ -248,6 +240,19 @@ class AdmMemory : public MethodMemory {
   }
 
  private:
+  /// The policy's plan for what the robot is doing: fetch the target, or deliver what it holds.
+  planner::Plan remainingPlan(int target_key, memory::EntityId held) const {
+    planner::ExecutionState state;
+    std::vector<planner::ScoredRecord> target;
+    if (held != 0) {
+      state.held = held;
+      if (const auto* r = memory_.record(held)) state.held_class = r->class_name;
+    } else if (const auto* r = memory_.record(static_cast<memory::EntityId>(target_key))) {
+      target.push_back({r->id, r->class_name, r->position, r->status, 1.0, 1.0});
+    }
+    return planner::nearestConfidenceWeighted(target, memory_.staticMemory(), state).plan;
+  }
+
   static memory::MemoryConfig config(const AdmParameters& p) {
     memory::MemoryConfig c;
     c.association_radius = p.association_radius;

@@ -81,7 +81,12 @@ BenchmarkConfig loadBenchmarkConfig(const std::string& path) {
     const auto name = entry.first.as<std::string>();
     config.scenarios[name] = readScenario(entry.second, name, shared);
   }
-  config.adm = readAdm(root["adm"], AdmParameters{});
+  // The skills sit beside the benchmark's config, as config/skills.yaml beside
+  // config/benchmark.yaml.
+  AdmParameters defaults;
+  const std::string dir = path.substr(0, path.find_last_of('/') + 1);
+  defaults.skills = planner::loadSkillProfiles(dir + "skills.yaml").at("default");
+  config.adm = readAdm(root["adm"], defaults);
   if (root["live_pilot"]) {
     config.live_pilot = readScenario(root["live_pilot"], "live-pilot", shared);
     config.live_pilot_adm = readAdm(root["live_pilot"], config.adm);

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "adm/planner/skills.hpp"
+
 namespace adm::sim {
 
 /// One scenario of the task-level benchmark and the choices shared by all of them
@@ -41,6 +43,9 @@ struct AdmParameters {
   /// the distance term is the whole round trip robot -> entity -> its station, so an entity
   /// far from the robot but near its station keeps its rank.
   bool task_relevance = false;
+  /// The robot's skills (config/skills.yaml, profile default): D(P) of the policy's plan is
+  /// read from their signatures, as the planner node reads it.
+  planner::SkillProfile skills;
 };
 
 struct BenchmarkConfig {
