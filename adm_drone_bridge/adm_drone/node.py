@@ -1,6 +1,12 @@
 """tello_bridge: Tello camera frames -> colour detections -> ground-plane projection with the
 drone camera pose from TF -> observations with source `aerial`. A watchdog reports stale
-frames or pose on /diagnostics and then publishes nothing; memory decay handles the rest."""
+frames or pose on /diagnostics and then publishes nothing; memory decay handles the rest.
+
+The common driver (anqixu/tello_driver) publishes `image_raw` as rgb8 through cv_bridge with a
+zero stamp, an empty frame_id and no camera_info. For it: `~camera_info_url` names a
+calibration file (camera_info_manager format), `~camera_frame` names the camera's TF frame,
+and frames without a stamp are stamped on receipt (logged once, counted). Lens distortion of
+the calibration is corrected before detection."""
 from __future__ import annotations
 
 import argparse
@@ -8,6 +14,7 @@ import sys
 import threading
 from typing import Dict, List, Optional
 
+import cv2
 import numpy as np
 import rospy
 import tf2_ros
@@ -15,6 +22,7 @@ from adm.msg import Observation, ObservationArray
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
 
+from adm_drone.calibration import CalibrationError, load_calibration
 from adm_drone.detection import detect_blobs, load_classes, to_ground
 
 ENCODINGS = {"bgr8": False, "rgb8": True}
@@ -37,12 +45,23 @@ class TelloBridge:
         self.pose_timeout = float(rospy.get_param("~pose_timeout", 0.5))
         self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.1))
         self.sensor_id = rospy.get_param("~sensor_id", "tello0")
+        self.camera_frame = rospy.get_param("~camera_frame", "tello_camera")
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
+        self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
+        url = rospy.get_param("~camera_info_url", "")
+        if url:
+            self.info = load_calibration(url)
+            self.calibrated = True
+            rospy.loginfo("tello_bridge: intrinsics from %s (%dx%d)", url, self.info.width,
+                          self.info.height)
+        self.restamp_logged = False
         self.last_frame = rospy.Time(0)
         self.last_pose = rospy.Time(0)
         self.last_processed = rospy.Time(0)
-        self.counters: Dict[str, int] = {"frames": 0, "published": 0}
+        self.counters: Dict[str, int] = {"frames": 0, "published": 0, "restamped": 0,
+                                         "rate_limited": 0, "dropped": 0}
+        self.last_seq: Optional[int] = None
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.pub = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
@@ -60,7 +79,8 @@ class TelloBridge:
 
     def on_info(self, msg: CameraInfo) -> None:
         with self.lock:
-            self.info = msg
+            if not self.calibrated:
+                self.info = msg
 
     def stale(self, now: rospy.Time) -> Optional[str]:
         if (now - self.last_frame).to_sec() > self.frame_timeout:
@@ -71,14 +91,28 @@ class TelloBridge:
 
     def on_image(self, msg: Image) -> None:
         now = rospy.Time.now()
+        restamped = msg.header.stamp.is_zero()  # tello_driver: cv2_to_imgmsg leaves it empty
+        stamp = now if restamped else msg.header.stamp
         with self.lock:
             self.counters["frames"] += 1
-            self.last_frame = msg.header.stamp
+            self.counters["restamped"] += int(restamped)
+            # queue_size 1 keeps only the newest frame; the publisher's header.seq (rospy and
+            # roscpp set it) tells how many were dropped before this one.
+            if self.last_seq is not None and msg.header.seq > self.last_seq + 1:
+                self.counters["dropped"] += msg.header.seq - self.last_seq - 1
+            self.last_seq = msg.header.seq
+            self.last_frame = stamp
             info = self.info
+        if restamped and not self.restamp_logged:
+            self.restamp_logged = True
+            rospy.loginfo("tello_bridge: image_raw carries no stamp (as tello_driver publishes "
+                          "it): frames are stamped on receipt")
         # Rate limit: a Tello streams 30 fps; memory needs a few reports a second.
-        if (msg.header.stamp - self.last_processed).to_sec() < 1.0 / self.max_rate:
+        if (stamp - self.last_processed).to_sec() < 1.0 / self.max_rate:
+            with self.lock:
+                self.counters["rate_limited"] += 1
             return
-        self.last_processed = msg.header.stamp
+        self.last_processed = stamp
         if info is None:
             self.reject("no_camera_info")
             return
@@ -88,9 +122,9 @@ class TelloBridge:
         if (info.width, info.height) != (msg.width, msg.height):
             self.reject("size_mismatch")
             return
-        frame = msg.header.frame_id or info.header.frame_id
+        frame = msg.header.frame_id or info.header.frame_id or self.camera_frame
         try:
-            transform = self.tf_buffer.lookup_transform(self.map_frame, frame, msg.header.stamp,
+            transform = self.tf_buffer.lookup_transform(self.map_frame, frame, stamp,
                                                         rospy.Duration(self.tf_timeout))
         except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
                 tf2_ros.ConnectivityException) as error:
@@ -106,11 +140,13 @@ class TelloBridge:
         if ENCODINGS[msg.encoding]:
             image = image[:, :, ::-1]
         K = np.array(info.K, dtype=float).reshape(3, 3)
+        if any(info.D):  # detect on the ideal pinhole image that K describes
+            image = cv2.undistort(np.ascontiguousarray(image), K, np.array(info.D, dtype=float))
         q, p = transform.transform.rotation, transform.transform.translation
         R = quaternion_matrix(q.x, q.y, q.z, q.w)
         t = np.array([p.x, p.y, p.z])
         out = ObservationArray()
-        out.header.stamp = msg.header.stamp
+        out.header.stamp = stamp
         for blob in detect_blobs(np.ascontiguousarray(image), self.classes):
             detection, reason = to_ground(blob, K, R, t, self.size_tolerance)
             if detection is None:
@@ -119,7 +155,7 @@ class TelloBridge:
             obs = Observation()
             obs.class_name = detection.cls
             obs.pose.header.frame_id = self.map_frame
-            obs.pose.header.stamp = msg.header.stamp
+            obs.pose.header.stamp = stamp
             obs.pose.pose.position.x, obs.pose.pose.position.y = detection.x, detection.y
             obs.pose.pose.orientation.w = 1.0
             obs.confidence = detection.confidence
@@ -148,6 +184,11 @@ class TelloBridge:
 def main(argv: List[str] = sys.argv) -> int:
     argparse.ArgumentParser(description=__doc__).parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("tello_bridge")
-    TelloBridge()
+    try:
+        TelloBridge()
+    except CalibrationError as error:
+        print(f"tello_bridge: refusing to start: {error}", file=sys.stderr)
+        rospy.logfatal("tello_bridge: refusing to start: %s", error)
+        return 1
     rospy.spin()
     return 0
