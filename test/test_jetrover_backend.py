@@ -38,6 +38,13 @@ class FakeJetrover:
         self.can_in_reach = True
         self.trajectories = 0
         self.last_arm = []
+        # The arm's controller and servos: joints move to the commanded positions at 3 rad/s
+        # and report them on joint_states, as the Hiwonder arm driver does.
+        self.arm_joints = ["joint1", "joint2", "joint3", "joint4", "joint5"]
+        self.arm = {j: 0.0 for j in self.arm_joints}
+        self.arm_goal = dict(self.arm)
+        self.blocked = ""    # a joint that never moves (the arm hits something)
+        self.silent = False  # no joint_states at all
         self.goals = []
         self.tf = tf2_ros.TransformBroadcaster()
         self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
@@ -74,6 +81,7 @@ class FakeJetrover:
         with self.lock:
             self.trajectories += 1
             self.last_arm = list(msg.points[-1].positions) if msg.points else []
+            self.arm_goal.update(zip(msg.joint_names, self.last_arm))
 
     def on_gripper(self, msg: Float64) -> None:
         with self.lock:  # a closing gripper stops on the can, or closes fully on nothing
@@ -94,10 +102,17 @@ class FakeJetrover:
             target = PointStamped()
             target.header.stamp, target.header.frame_id = now, "base_link"
             target.point.x, target.point.y = c * dx + s * dy, -s * dx + c * dy
-            joints = JointState(name=["r_joint"], position=[self.gripper])
+            for j in self.arm_joints:
+                if j != self.blocked:
+                    step = max(-0.06, min(0.06, self.arm_goal[j] - self.arm[j]))
+                    self.arm[j] += step
+            joints = JointState(name=self.arm_joints + ["r_joint"],
+                                position=[self.arm[j] for j in self.arm_joints] + [self.gripper])
             joints.header.stamp = now
+            silent = self.silent
         self.target.publish(target)
-        self.joints.publish(joints)
+        if not silent:
+            self.joints.publish(joints)
 
 
 class JetroverBackend(unittest.TestCase):
@@ -149,8 +164,8 @@ class JetroverBackend(unittest.TestCase):
         status = {r.id: r.status for r in memory.snapshot().records}
         self.assertEqual(status[other], EntityRecord.FAILED)
 
-        # The live pilot's arm skills: the poses of ~arm_poses (config/jetrover/executor.yaml).
-        # Unverified: the arm is commanded open-loop.
+        # The live pilot's arm skills: the poses of ~arm_poses (config/jetrover/executor.yaml),
+        # verified by the joints' feedback.
         poses = rospy.get_param("skill_executor/arm_poses")
         for skill, entity_id, station, pose in (("extend_arm", entity, "", "pre_grasp"),
                                                 ("extend_arm", 0, "bin_red", "place"),
@@ -160,10 +175,35 @@ class JetroverBackend(unittest.TestCase):
             self.assertTrue(client.wait_for_result(rospy.Duration(30)), skill)
             outcome = client.get_result().outcome
             self.assertTrue(outcome.success, f"{skill}: {outcome.reason}")
-            self.assertFalse(outcome.verified)
+            self.assertTrue(outcome.verified)
             self.assertEqual(outcome.reason, f"arm at {pose}")
             with robot.lock:
                 self.assertEqual(robot.last_arm, poses[pose])
+
+        def attempt(skill: str, station: str = ""):
+            client.send_goal(ExecuteSkillGoal(step=PlanStep(skill=skill, entity_id=0 if station else entity,
+                                                            station_id=station)))
+            self.assertTrue(client.wait_for_result(rospy.Duration(30)), skill)
+            return client.get_result().outcome
+
+        # A blocked joint never reaches its goal: a failure that names it.
+        with robot.lock:
+            robot.blocked = "joint2"
+        outcome = attempt("extend_arm", "bin_red")
+        self.assertFalse(outcome.success)
+        self.assertIn("arm did not reach place", outcome.reason)
+        self.assertIn("joint2 at", outcome.reason)
+        with robot.lock:
+            robot.blocked = ""
+        # No servo state at all is a failure, never a pass: not the arm, not the gripper.
+        with robot.lock:
+            robot.silent = True
+        outcome = attempt("extend_arm")
+        self.assertFalse(outcome.success)
+        self.assertIn("reported no position since the command", outcome.reason)
+        outcome = attempt("grasp")
+        self.assertFalse(outcome.success)
+        self.assertIn("no gripper servo state", outcome.reason)
 
 
 if __name__ == "__main__":

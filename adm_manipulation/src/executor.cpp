@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace adm::manipulation {
@@ -147,6 +148,27 @@ std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eig
     }
   }
   return std::nullopt;
+}
+
+bool jointsReached(const std::vector<std::string>& names, const std::vector<double>& goal,
+                   const JointReadings& readings, double since, double tolerance,
+                   std::string& why) {
+  for (std::size_t i = 0; i < names.size() && i < goal.size(); ++i) {
+    const auto reading = readings.find(names[i]);
+    if (reading == readings.end() || reading->second.received < since) {
+      why = names[i] + " reported no position since the command";
+      return false;
+    }
+    if (std::abs(reading->second.position - goal[i]) > tolerance) {
+      char text[128];
+      std::snprintf(text, sizeof text, "%s at %.3f, goal %.3f", names[i].c_str(),
+                    reading->second.position, goal[i]);
+      why = text;
+      return false;
+    }
+  }
+  why.clear();
+  return true;
 }
 
 }  // namespace adm::manipulation

@@ -111,6 +111,25 @@ class Recorder : public SkillBackend {
   }
 };
 
+TEST(JointsReached, NeedsAFreshReadingOfEveryJointWithinTolerance) {
+  const std::vector<std::string> names = {"joint1", "joint2"};
+  const std::vector<double> goal = {0.0, -0.6};
+  std::string why;
+  // Commanded at t = 10: joint2 at -0.58 is within 0.05 of -0.6; both read at 10.5.
+  JointReadings readings = {{"joint1", {0.01, 10.5}}, {"joint2", {-0.58, 10.5}}};
+  EXPECT_TRUE(jointsReached(names, goal, readings, 10.0, 0.05, why)) << why;
+  // Blocked: joint2 stays at -0.31.
+  readings["joint2"] = {-0.31, 11.0};
+  EXPECT_FALSE(jointsReached(names, goal, readings, 10.0, 0.05, why));
+  EXPECT_EQ(why, "joint2 at -0.310, goal -0.600");
+  // A reading from before the command proves nothing; a silent joint neither.
+  readings["joint2"] = {-0.6, 9.9};
+  EXPECT_FALSE(jointsReached(names, goal, readings, 10.0, 0.05, why));
+  EXPECT_EQ(why, "joint2 reported no position since the command");
+  readings.erase("joint2");
+  EXPECT_FALSE(jointsReached(names, goal, readings, 10.0, 0.05, why));
+}
+
 TEST(ExecuteSkill, DispatchesByNameAndReportsPreemption) {
   Recorder backend;
   SkillRequest request;

@@ -209,6 +209,8 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("capture_min", capture_min_, capture_min_);
   pnh.param("capture_max", capture_max_, capture_max_);
   pnh.param("arm_move_time", arm_move_time_, arm_move_time_);
+  pnh.param("arm_settle_time", arm_settle_time_, arm_settle_time_);
+  pnh.param("joint_tolerance", joint_tolerance_, joint_tolerance_);
   XmlRpc::XmlRpcValue poses;
   if (pnh.getParam("arm_poses", poses) && poses.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& [name, values] : poses) {
@@ -223,10 +225,12 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   gripper_pub_ = nh_.advertise<std_msgs::Float64>(gripper_topic, 1);
   joint_sub_ = nh_.subscribe<sensor_msgs::JointState>(
       "joint_states", 10, [this](const sensor_msgs::JointState::ConstPtr& msg) {
+        // The reading's own stamp, so that one measured before a command, however late it
+        // arrives, never confirms that command; the receipt time for an unstamped message.
+        const double received = msg->header.stamp.isZero() ? now() : msg->header.stamp.toSec();
+        std::lock_guard<std::mutex> lock(mutex_);
         for (std::size_t i = 0; i < msg->name.size() && i < msg->position.size(); ++i) {
-          if (msg->name[i] != gripper_joint_) continue;
-          std::lock_guard<std::mutex> lock(mutex_);
-          gripper_position_ = msg->position[i];
+          joints_[msg->name[i]] = {msg->position[i], received};
         }
       });
 }
@@ -266,11 +270,10 @@ SkillResult JetroverBackend::approach(const SkillRequest& request, const Preempt
   return centreOnTarget(request, preempted);
 }
 
-bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted) {
+bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted, std::string& why) {
   const auto joints = arm_poses_.find(pose);
   if (joints == arm_poses_.end() || joints->second.size() != arm_joints_.size()) {
-    ROS_ERROR_STREAM_NAMED("executor",
-                           "arm pose `" << pose << "` is missing or has the wrong size");
+    why = "arm pose `" + pose + "` is missing or has the wrong size";
     return false;
   }
   trajectory_msgs::JointTrajectory trajectory;
@@ -279,37 +282,62 @@ bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted)
   point.positions = joints->second;
   point.time_from_start = ros::Duration(arm_move_time_);
   trajectory.points.push_back(point);
+  const double since = now();
   arm_pub_.publish(trajectory);
-  const ros::Time done = ros::Time::now() + ros::Duration(arm_move_time_ + 0.2);
-  while (ros::ok() && ros::Time::now() < done) {
-    if (preempted()) return false;
+  const double deadline = since + arm_move_time_ + arm_settle_time_;
+  while (ros::ok()) {
+    if (preempted()) {
+      why = "preempted";
+      return false;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (jointsReached(arm_joints_, joints->second, joints_, since, joint_tolerance_, why)) {
+        return true;
+      }
+    }
+    if (now() > deadline) break;
     ros::Duration(0.05).sleep();
   }
-  return true;
+  why = "arm did not reach " + pose + " within " +
+        std::to_string(arm_move_time_ + arm_settle_time_) + " s: " + why;
+  return false;
 }
 
 double JetroverBackend::gripperPosition() {
   std::lock_guard<std::mutex> lock(mutex_);
-  return gripper_position_;
+  return joints_[gripper_joint_].position;
 }
 
-bool JetroverBackend::gripper(bool close, const Preempted& preempted) {
+bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::string& why) {
   std_msgs::Float64 command;
   command.data = close ? gripper_closed_ : gripper_open_;
+  const double since = now();
   gripper_pub_.publish(command);
-  const ros::Time done = ros::Time::now() + ros::Duration(1.0);
-  while (ros::ok() && ros::Time::now() < done) {
-    if (preempted()) return false;
+  const double done = since + 1.0;  // the servo's travel time
+  while (ros::ok() && now() < done) {
+    if (preempted()) {
+      why = "preempted";
+      return false;
+    }
     ros::Duration(0.05).sleep();
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto reading = joints_.find(gripper_joint_);
+  if (reading == joints_.end() || reading->second.received < since) {
+    why = "no gripper servo state (" + gripper_joint_ + " in joint_states) since the command";
+    return false;
   }
   return true;
 }
 
 SkillResult JetroverBackend::grasp(const SkillRequest&, const Preempted& preempted) {
   // The approach skill leaves the can at a fixed spot ahead, so fixed joint poses reach it.
-  if (!gripper(false, preempted) || !armTo("pre_grasp", preempted) || !armTo("grasp", preempted) ||
-      !gripper(true, preempted) || !armTo("carry", preempted)) {
-    return {false, false, preempted() ? "preempted" : "arm pose missing"};
+  std::string why;
+  if (!gripper(false, preempted, why) || !armTo("pre_grasp", preempted, why) ||
+      !armTo("grasp", preempted, why) || !gripper(true, preempted, why) ||
+      !armTo("carry", preempted, why)) {
+    return {false, false, why};
   }
   const double servo = gripperPosition();
   const bool captured = servo > capture_min_ && servo < capture_max_;
@@ -319,22 +347,24 @@ SkillResult JetroverBackend::grasp(const SkillRequest&, const Preempted& preempt
 
 SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {
   const std::string pose = request.station.empty() ? "pre_grasp" : "place";
-  if (!armTo(pose, preempted))
-    return {false, false, preempted() ? "preempted" : "arm did not reach " + pose};
-  return {true, false, "arm at " + pose};
+  std::string why;
+  if (!armTo(pose, preempted, why)) return {false, true, why};
+  return {true, true, "arm at " + pose};
 }
 
 SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& preempted) {
-  if (!armTo("carry", preempted))
-    return {false, false, preempted() ? "preempted" : "arm did not reach carry"};
-  return {true, false, "arm at carry"};
+  std::string why;
+  if (!armTo("carry", preempted, why)) return {false, true, why};
+  return {true, true, "arm at carry"};
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
-  if (!armTo("place", preempted) || !gripper(false, preempted) || !armTo("carry", preempted)) {
-    return {false, false, preempted() ? "preempted" : "arm pose missing"};
+  std::string why;
+  if (!armTo("place", preempted, why) || !gripper(false, preempted, why) ||
+      !armTo("carry", preempted, why)) {
+    return {false, false, why};
   }
   const bool released = std::abs(gripperPosition() - gripper_open_) < 0.2;
   return {released, true, released ? "gripper opened over the bin" : "gripper did not open"};

@@ -90,10 +90,15 @@ class JetroverBackend : public RosBackendBase {
 
  private:
   SkillResult moveBase(const planner::Pose2D& goal, const Preempted& preempted);
-  /// Send one named arm pose from ~arm_poses and wait for it.
-  bool armTo(const std::string& pose, const Preempted& preempted);
-  bool gripper(bool close, const Preempted& preempted);
+  /// Send one named arm pose from ~arm_poses and wait until joint_states report every arm
+  /// joint within ~joint_tolerance of it (~arm_move_time + ~arm_settle_time at most). False
+  /// with `why` when a joint does not get there or reports nothing.
+  bool armTo(const std::string& pose, const Preempted& preempted, std::string& why);
+  /// Command the gripper and give the servo time to move; false with `why` when the servo
+  /// has reported no position since the command.
+  bool gripper(bool close, const Preempted& preempted, std::string& why);
   double gripperPosition();
+  double now() const { return ros::Time::now().toSec(); }
 
   std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
   ros::Publisher arm_pub_;
@@ -105,7 +110,9 @@ class JetroverBackend : public RosBackendBase {
   double gripper_open_ = 0.0, gripper_closed_ = 1.5;
   double capture_min_ = 0.3, capture_max_ = 1.3;  ///< servo range that means "closed on a can"
   double arm_move_time_ = 1.5;
-  double gripper_position_ = 0.0;
+  double arm_settle_time_ = 2.0;   ///< after arm_move_time, for the joints to get there
+  double joint_tolerance_ = 0.05;  ///< rad
+  JointReadings joints_;           ///< from joint_states, guarded by mutex_
 };
 
 }  // namespace adm::manipulation

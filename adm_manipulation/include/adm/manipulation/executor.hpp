@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -108,5 +109,19 @@ bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
 std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
                                             const Eigen::Vector3d& target, double standoff,
                                             double footprint_radius);
+
+/// Servo feedback: the latest position of each joint and when it arrived (joint_states).
+struct JointReading {
+  double position = 0.0;
+  double received = 0.0;  ///< when it was measured (its stamp), on the clock of `since`
+};
+using JointReadings = std::map<std::string, JointReading>;
+
+/// Whether every joint of `names` reports a position within `tolerance` of its goal, from a
+/// reading received at or after `since` (a reading from before the command proves nothing).
+/// Otherwise `why` names the first joint that does not: its position and goal, or that it
+/// reported nothing.
+bool jointsReached(const std::vector<std::string>& names, const std::vector<double>& goal,
+                   const JointReadings& readings, double since, double tolerance, std::string& why);
 
 }  // namespace adm::manipulation
