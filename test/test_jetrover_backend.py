@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The jetrover backend end to end on stand-ins: move_base (an action server that moves the
 robot to the goal), the RGB-D target (the can's position in base_link as the robot moves
-under cmd_vel), the arm's trajectory topic and the gripper servo (joint_states)."""
+under cmd_vel, with a closer can of the wrong class), the arm's trajectory topic and the
+gripper servo (joint_states)."""
 from __future__ import annotations
 
 import math
@@ -14,9 +15,10 @@ import actionlib
 import rospy
 import rostest
 import tf2_ros
-from adm.msg import EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, PlanStep
+from adm.msg import (EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, Observation,
+                     ObservationArray, PlanStep)
 from adm.srv import GetSnapshot
-from geometry_msgs.msg import PointStamped, TransformStamped, Twist
+from geometry_msgs.msg import TransformStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import JointState
@@ -27,6 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
 
 CAN = (1.5, 0.4)
+DECOY_IN_BASE = (0.25, 0.05)  # a blue can right in front: nearer than the red one, never it
 
 
 class FakeJetrover:
@@ -47,7 +50,9 @@ class FakeJetrover:
         self.silent = False  # no joint_states at all
         self.goals = []
         self.tf = tf2_ros.TransformBroadcaster()
-        self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
+        # perception/targets as onboard_detector publishes it: every detection with its class
+        # in the base frame. A blue can always sits closer than the red one the robot fetches.
+        self.target = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
         self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
         grid = OccupancyGrid()
         grid.header.frame_id = "map"
@@ -99,9 +104,15 @@ class FakeJetrover:
             t.transform.rotation.z, t.transform.rotation.w = math.sin(self.yaw / 2), math.cos(self.yaw / 2)
             self.tf.sendTransform(t)
             dx, dy = CAN[0] - self.x, CAN[1] - self.y
-            target = PointStamped()
-            target.header.stamp, target.header.frame_id = now, "base_link"
-            target.point.x, target.point.y = c * dx + s * dy, -s * dx + c * dy
+            target = ObservationArray()
+            target.header.stamp = now
+            for cls, (bx, by) in (("red_can", (c * dx + s * dy, -s * dx + c * dy)),
+                                  ("blue_can", DECOY_IN_BASE)):
+                o = Observation(class_name=cls, confidence=0.9, source="onboard")
+                o.pose.header.stamp, o.pose.header.frame_id = now, "base_link"
+                o.pose.pose.position.x, o.pose.pose.position.y = bx, by
+                o.pose.pose.orientation.w = 1.0
+                target.observations.append(o)
             for j in self.arm_joints:
                 if j != self.blocked:
                     step = max(-0.06, min(0.06, self.arm_goal[j] - self.arm[j]))

@@ -13,7 +13,6 @@ import rospy
 import rostest
 from adm.msg import EntityRecord, MemorySnapshot, ObservationArray
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PointStamped
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "scripts"))
@@ -40,7 +39,7 @@ class OnboardDetector(unittest.TestCase):
         memory.publish(MemorySnapshot(records=[record(7, MISSING), record(8, HIDDEN)]))
         observations, targets, diagnostics = [], [], []
         rospy.Subscriber("observations/onboard", ObservationArray, lambda m: observations.extend(m.observations))
-        rospy.Subscriber("perception/target", PointStamped, targets.append)
+        rospy.Subscriber("perception/targets", ObservationArray, targets.append)
         rospy.Subscriber("/diagnostics", DiagnosticArray,
                          lambda m: diagnostics.extend(s for s in m.status if s.name == "onboard_detector"))
         self.assertTrue(wait_for(lambda: rospy.get_time() != 0, timeout=30.0))
@@ -69,10 +68,14 @@ class OnboardDetector(unittest.TestCase):
             self.assertLess(math.dist((p.x, p.y, p.z), MISSING), 1e-6)  # never the hidden one
             self.assertEqual(o.source, "onboard")
 
+        # Every detection, with its class, in base_link: the approach picks its own class.
         self.assertTrue(targets)
-        self.assertEqual(targets[-1].header.frame_id, "base_link")
-        self.assertLess(math.dist((targets[-1].point.x, targets[-1].point.y, targets[-1].point.z),
-                                  bags.onboard_truth()["red_can"]), TOLERANCE)  # nearest can
+        last = {o.class_name: o for o in targets[-1].observations}
+        self.assertEqual(set(last), {"red_can", "blue_can"})
+        for cls, o in last.items():
+            self.assertEqual(o.pose.header.frame_id, "base_link")
+            p = o.pose.pose.position
+            self.assertLess(math.dist((p.x, p.y, p.z), bags.onboard_truth()[cls]), TOLERANCE, cls)
 
         counters = {kv.key: int(kv.value) for kv in diagnostics[-1].values}
         for reason in ("no_camera_info", "empty_depth", "size_mismatch", "stale_tf", "wrong_size"):

@@ -94,6 +94,16 @@ SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
   return result;
 }
 
+std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& detections,
+                                             const std::string& class_name) {
+  std::optional<Eigen::Vector2d> best;
+  for (const auto& d : detections) {
+    if (!class_name.empty() && d.class_name != class_name) continue;
+    if (!best || d.position.norm() < best->norm()) best = d.position;
+  }
+  return best;
+}
+
 planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
                              double standoff) {
   const Eigen::Vector2d delta = (target - robot).head<2>();

@@ -111,6 +111,15 @@ class Recorder : public SkillBackend {
   }
 };
 
+TEST(TargetOfClass, TakesTheNearestOfTheRequestedClassOnly) {
+  // A blue can 0.4 m ahead, red cans 0.6 m and (0.5, 0.5) = 0.707 m away.
+  const std::vector<BaseDetection> seen = {
+      {"blue_can", {0.4, 0.0}}, {"red_can", {0.5, 0.5}}, {"red_can", {0.6, 0.0}}};
+  EXPECT_EQ(*targetOfClass(seen, "red_can"), Eigen::Vector2d(0.6, 0.0));
+  EXPECT_EQ(*targetOfClass(seen, ""), Eigen::Vector2d(0.4, 0.0));
+  EXPECT_FALSE(targetOfClass(seen, "green_can"));
+}
+
 TEST(JointsReached, NeedsAFreshReadingOfEveryJointWithinTolerance) {
   const std::vector<std::string> names = {"joint1", "joint2"};
   const std::vector<double> goal = {0.0, -0.6};

@@ -5,7 +5,7 @@ backend: jetrover
 map_frame: map
 base_frame: base_footprint
 move_base_action: move_base
-target_topic: perception/target
+target_topic: perception/targets  # every detection with its class, in the base frame
 arm_command_topic: arm_controller/command
 gripper_command_topic: gripper_controller/command
 arm_joints: [joint1, joint2, joint3, joint4, joint5]

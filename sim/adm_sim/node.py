@@ -1,6 +1,6 @@
 """sim_world: the simulated JetRover world on ROS. It publishes TF map -> odom -> base_link,
 aerial and onboard observations (with noise, latency, false reports, relocations and
-verified absences), the approach target in the base frame and an occupancy map, and it
+verified absences), the approach targets (every can in view, with its class) in the base frame and an occupancy map, and it
 carries out what the executor's sim backend commands."""
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import rospy
 import tf2_ros
 import yaml
 from adm.msg import EntityRecord, MemorySnapshot, Observation, ObservationArray
-from geometry_msgs.msg import PointStamped, Pose2D, TransformStamped, Twist
+from geometry_msgs.msg import Pose2D, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Duration, Empty
 from std_srvs.srv import Trigger, TriggerResponse
@@ -55,7 +55,7 @@ class SimWorldNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
         self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=10)
-        self.target = rospy.Publisher("perception/target", PointStamped, queue_size=10)
+        self.target = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         rospy.Subscriber("sim_world/goal", Pose2D, self.on_goal)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
@@ -198,13 +198,14 @@ class SimWorldNode:
                 msg.header.stamp = now
                 msg.observations = observations
                 self.onboard.publish(msg)
-            if seen:
-                nearest = min(seen, key=lambda c: math.hypot(c.x - w.x, c.y - w.y))
-                target = PointStamped()
-                target.header.stamp = now
-                target.header.frame_id = "base_link"
-                target.point.x, target.point.y = w.to_base(nearest.x, nearest.y)
-                self.target.publish(target)
+            if seen:  # every can in view, with its class: the approach picks the requested one
+                targets = ObservationArray()
+                targets.header.stamp = now
+                for c in seen:
+                    bx, by = w.to_base(c.x, c.y)
+                    targets.observations.append(self.observation(c.cls, bx, by, 0.95, "onboard",
+                                                                 "base_link", now))
+                self.target.publish(targets)
 
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)

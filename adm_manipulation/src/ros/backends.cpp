@@ -25,7 +25,7 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("approach_timeout", approach_timeout_, approach_timeout_);
   pnh.param("target_max_age", target_max_age_, target_max_age_);
   pnh.param("navigation_timeout", navigation_timeout_, navigation_timeout_);
-  std::string target_topic = "perception/target";
+  std::string target_topic = "perception/targets";
   pnh.param("target_topic", target_topic, target_topic);
   map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
       "map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) {
@@ -39,10 +39,17 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
         std::lock_guard<std::mutex> lock(mutex_);
         map_ = std::move(grid);
       });
-  target_sub_ = nh_.subscribe<geometry_msgs::PointStamped>(
-      target_topic, 10, [this](const geometry_msgs::PointStamped::ConstPtr& msg) {
+  target_sub_ = nh_.subscribe<adm::ObservationArray>(
+      target_topic, 10, [this](const adm::ObservationArray::ConstPtr& msg) {
+        std::vector<BaseDetection> detections;
+        for (const auto& o : msg->observations) {
+          if (o.absent || o.pose.header.frame_id != base_frame_) continue;
+          detections.push_back(
+              {o.class_name, Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y)});
+        }
         std::lock_guard<std::mutex> lock(mutex_);
-        target_ = *msg;
+        detections_ = std::move(detections);
+        detections_stamp_ = msg->header.stamp;
       });
   cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
 }
@@ -79,23 +86,27 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   return goal;
 }
 
-SkillResult RosBackendBase::centreOnTarget(const SkillRequest&, const Preempted& preempted) {
+SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
+                                           const Preempted& preempted) {
   const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
   ros::Rate rate(20.0);
   geometry_msgs::Twist stop;
+  bool seen_class = false;
   while (ros::ok() && !preempted() && ros::Time::now() < deadline) {
-    geometry_msgs::PointStamped target;
+    std::optional<Eigen::Vector2d> target;
+    bool fresh = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      target = target_;
+      fresh = !detections_stamp_.isZero() &&
+              (ros::Time::now() - detections_stamp_).toSec() <= target_max_age_;
+      if (fresh) target = targetOfClass(detections_, request.entity_class);
     }
-    if (target.header.stamp.isZero() ||
-        (ros::Time::now() - target.header.stamp).toSec() > target_max_age_) {
-      cmd_vel_pub_.publish(stop);  // lost sight: wait in place
+    if (!target) {
+      cmd_vel_pub_.publish(stop);  // lost sight of the requested class: wait in place
     } else {
+      seen_class = true;
       const ApproachCommand c =
-          approachCommand(Eigen::Vector2d(target.point.x, target.point.y), grasp_distance_,
-                          approach_gain_, approach_speed_, 0.02);
+          approachCommand(*target, grasp_distance_, approach_gain_, approach_speed_, 0.02);
       if (c.done) {
         cmd_vel_pub_.publish(stop);
         return {true, true, "target centred " + std::to_string(grasp_distance_) + " m ahead"};
@@ -108,7 +119,10 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest&, const Preempted&
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
-  return {false, false, preempted() ? "preempted" : "target not centred in time"};
+  if (preempted()) return {false, false, "preempted"};
+  return {false, false,
+          seen_class ? "target not centred in time"
+                     : "no " + request.entity_class + " in view to approach"};
 }
 
 // ---------------------------------------------------------------------------------------

@@ -5,7 +5,7 @@
 #include <string>
 
 #include <actionlib/client/simple_action_client.h>
-#include <geometry_msgs/PointStamped.h>
+#include <adm/ObservationArray.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -27,7 +27,8 @@ class RosBackendBase : public SkillBackend {
   bool robotPose(Eigen::Vector3d& position, double& yaw);
   /// A collision-free standoff goal for the request's target (entity, station or pose).
   std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why);
-  /// Centre the target `grasp_distance_` ahead with yaw held (approach skill).
+  /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
+  /// with yaw held (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
 
   ros::NodeHandle nh_;
@@ -45,9 +46,10 @@ class RosBackendBase : public SkillBackend {
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  std::mutex mutex_;  // guards the latest map and target
+  std::mutex mutex_;  // guards the latest map and detections
   std::unique_ptr<OccupancyGrid> map_;
-  geometry_msgs::PointStamped target_;
+  std::vector<BaseDetection> detections_;  ///< the latest perception/targets
+  ros::Time detections_stamp_;
   ros::Subscriber map_sub_;
   ros::Subscriber target_sub_;
   ros::Publisher cmd_vel_pub_;

@@ -1,13 +1,12 @@
 // onboard_detector: RealSense colour + aligned depth -> HSV segmentation -> depth
 // back-projection -> PCL outlier removal and centroid -> tf2 to map at the image stamp ->
 // observations with source onboard, verified absences of memory candidates in view, and the
-// approach target in the base frame.
+// approach targets (every detection, with its class) in the base frame.
 #include <adm/EntityRecord.h>
 #include <adm/MemorySnapshot.h>
 #include <adm/ObservationArray.h>
 #include <cv_bridge/cv_bridge.h>
 #include <diagnostic_msgs/DiagnosticArray.h>
-#include <geometry_msgs/PointStamped.h>
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
 #include <message_filters/synchronizer.h>
@@ -66,7 +65,7 @@ class OnboardDetector {
                       &OnboardDetector::onInfo, this);
     records_sub_ = nh_.subscribe("memory/records", 1, &OnboardDetector::onRecords, this);
     observations_pub_ = nh_.advertise<adm::ObservationArray>("observations/onboard", 10);
-    target_pub_ = nh_.advertise<geometry_msgs::PointStamped>("perception/target", 10);
+    target_pub_ = nh_.advertise<adm::ObservationArray>("perception/targets", 10);
     diagnostics_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
     timer_ = nh_.createTimer(ros::Duration(1.0), &OnboardDetector::publishDiagnostics, this);
   }
@@ -145,10 +144,10 @@ class OnboardDetector {
     adm::ObservationArray out;
     out.header.stamp = color->header.stamp;
     auto observation = [&](const std::string& cls, const Eigen::Vector3d& p, double confidence,
-                           bool absent) {
+                           bool absent, const std::string& frame) {
       adm::Observation o;
       o.class_name = cls;
-      o.pose.header.frame_id = map_frame_;
+      o.pose.header.frame_id = frame;
       o.pose.header.stamp = color->header.stamp;
       o.pose.pose.position.x = p.x();
       o.pose.pose.position.y = p.y();
@@ -164,7 +163,8 @@ class OnboardDetector {
     for (const auto& d : detections) {
       const Eigen::Vector3d in_map = map_from_camera * d.position;
       seen.emplace_back(d.class_name, in_map);
-      out.observations.push_back(observation(d.class_name, in_map, d.confidence, false));
+      out.observations.push_back(
+          observation(d.class_name, in_map, d.confidence, false, map_frame_));
     }
     // Verified absence: a candidate memory holds, in view, not occluded, and not detected.
     if (records) {
@@ -182,7 +182,9 @@ class OnboardDetector {
             seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
               return s.first == r.class_name && (s.second - p_map).head<2>().norm() < 0.15;
             });
-        if (!detected) out.observations.push_back(observation(r.class_name, p_map, 0.9, true));
+        if (!detected) {
+          out.observations.push_back(observation(r.class_name, p_map, 0.9, true, map_frame_));
+        }
       }
     }
     if (!out.observations.empty()) {
@@ -192,17 +194,14 @@ class OnboardDetector {
       count("published");
     }
     if (!detections.empty()) {
-      const auto nearest = std::min_element(
-          detections.begin(), detections.end(),
-          [](const auto& a, const auto& b) { return a.position.z() < b.position.z(); });
-      const Eigen::Vector3d in_base = base_from_camera * nearest->position;
-      geometry_msgs::PointStamped target;
-      target.header.stamp = color->header.stamp;
-      target.header.frame_id = base_frame_;
-      target.point.x = in_base.x();
-      target.point.y = in_base.y();
-      target.point.z = in_base.z();
-      target_pub_.publish(target);
+      // Every detection of every class in the base frame: the approach picks its own class.
+      adm::ObservationArray targets;
+      targets.header.stamp = color->header.stamp;
+      for (const auto& d : detections) {
+        targets.observations.push_back(observation(d.class_name, base_from_camera * d.position,
+                                                   d.confidence, false, base_frame_));
+      }
+      target_pub_.publish(targets);
     }
   }
 

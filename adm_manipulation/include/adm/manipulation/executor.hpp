@@ -79,6 +79,17 @@ SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
 planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
                              double standoff);
 
+/// A detection in the base frame, as perception/targets carries it.
+struct BaseDetection {
+  std::string class_name;
+  Eigen::Vector2d position;
+};
+/// The approach target: the nearest detection of the requested class (of any class when
+/// none is requested). nullopt when nothing of that class is in view: a closer can of
+/// another class is never taken for it.
+std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& detections,
+                                             const std::string& class_name);
+
 /// One cycle of RGB-D centering: hold yaw and translate so the target sits `distance` ahead
 /// of the base on its x axis. The command is clipped to `max_speed` (m/s).
 struct ApproachCommand {
