@@ -1,7 +1,7 @@
 """sim_world: the simulated JetRover world on ROS. It publishes TF map -> odom -> base_link,
 aerial and onboard observations (with noise, latency, false reports, relocations and
-verified absences), the approach targets (every can in view, with its class) in the base frame and an occupancy map, and it
-carries out what the executor's sim backend commands."""
+verified absences), the approach targets (every can in view, with its class, in the base
+frame) and an occupancy map, and it carries out what the executor's sim backend commands."""
 from __future__ import annotations
 
 import argparse
