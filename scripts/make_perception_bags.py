@@ -28,21 +28,34 @@ CAMERA = np.array([1.0, 0.5, 1.5])   # optical centre in map
 # optical frame: z down to the floor, x along map x, y along map -y (180 degrees about x)
 R = np.diag([1.0, -1.0, -1.0])
 CANS = [("red", (0.8, 0.3), 0.066), ("blue", (1.3, 0.7), 0.066), ("red", (1.4, 0.1), 0.30)]
+CAN_HEIGHT = 0.12  # upright cylinders: the top disc and, off nadir, the side
 BGR = {"red": (30, 30, 220), "blue": (220, 80, 30)}
 START = 1000.0
 
 
-def render(width: int = WIDTH, height: int = HEIGHT) -> np.ndarray:
+def render_view(K: np.ndarray, R_map_opt: np.ndarray, camera: np.ndarray, width: int,
+                height: int, cans=CANS, can_height: float = CAN_HEIGHT) -> np.ndarray:
+    """The cans as upright cylinders seen by a pinhole camera at `camera` (map) with optical
+    axes R_map_opt: the convex hull of their top and bottom circles, nearest drawn last."""
     image = np.full((height, width, 3), 110, np.uint8)
-    scale = width / WIDTH
-    for colour, (x, y), diameter in CANS:
-        p = R.T @ (np.array([x, y, 0.0]) - CAMERA)
-        u, v = F * p[0] / p[2] + WIDTH / 2, F * p[1] / p[2] + HEIGHT / 2
-        radius = F * diameter / 2 / p[2]
-        # Draw at 8x sub-pixel precision so centroids are exact.
-        cv2.circle(image, (int(round(u * scale * 8)), int(round(v * scale * 8))),
-                   int(round(radius * scale * 8)), BGR[colour], -1, cv2.LINE_AA, shift=3)
+    angles = np.linspace(0.0, 2.0 * np.pi, 180, endpoint=False)
+    order = sorted(cans, key=lambda c: -np.linalg.norm(np.array([*c[1], 0.0]) - camera))
+    for colour, (x, y), diameter in order:
+        rim = np.stack([np.cos(angles), np.sin(angles)], 1) * diameter / 2 + [x, y]
+        points = np.concatenate([np.column_stack([rim, np.zeros(len(rim))]),
+                                 np.column_stack([rim, np.full(len(rim), can_height)])])
+        p = (points - camera) @ R_map_opt  # into the optical frame
+        uv = (p[:, :2] / p[:, 2:3]) * [K[0, 0], K[1, 1]] + [K[0, 2], K[1, 2]]
+        hull = cv2.convexHull(np.round(uv * 8).astype(np.int32))
+        # 8x sub-pixel precision so centroids are exact.
+        cv2.fillConvexPoly(image, hull, BGR[colour], cv2.LINE_AA, shift=3)
     return image
+
+
+def render(width: int = WIDTH, height: int = HEIGHT) -> np.ndarray:
+    scale = width / WIDTH
+    K = np.array([[F * scale, 0, WIDTH / 2 * scale], [0, F * scale, HEIGHT / 2 * scale], [0, 0, 1]])
+    return render_view(K, R, CAMERA, width, height)
 
 
 def image_msg(image: np.ndarray, stamp: rospy.Time) -> Image:

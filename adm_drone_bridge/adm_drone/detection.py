@@ -14,6 +14,7 @@ class ColourClass:
     name: str
     ranges: List[Tuple[Tuple[int, int, int], Tuple[int, int, int]]]
     diameter: float
+    height: float = 0.0  # of an upright cylinder; 0: a flat object
 
 
 @dataclass
@@ -30,7 +31,7 @@ class GroundDetection:
     cls: str
     x: float
     y: float
-    diameter: float   # metres, measured
+    diameter: float   # metres: the object's diameter that the silhouette implies
     confidence: float
 
 
@@ -42,7 +43,8 @@ def load_classes(path: str) -> Tuple[List[ColourClass], float]:
         ranges = [tuple(map(tuple, c["hsv"]))]
         if "hsv_wrap" in c:
             ranges.append(tuple(map(tuple, c["hsv_wrap"])))
-        classes.append(ColourClass(c["name"], ranges, float(c["diameter"])))
+        classes.append(ColourClass(c["name"], ranges, float(c["diameter"]),
+                                   float(c.get("height", 0.0))))
     return classes, float(table.get("size_tolerance", 0.5))
 
 
@@ -83,18 +85,32 @@ def ground_point(u: float, v: float, K: np.ndarray, R: np.ndarray, t: np.ndarray
     return t + s * direction if s > 0 else None
 
 
+def expected_silhouette_diameter(diameter: float, height: float, tilt: float) -> float:
+    """The diameter of the disc with the area of an upright cylinder seen `tilt` radians from
+    straight down: its top, an ellipse of area pi/4 d^2 cos(tilt), and its side, d h sin(tilt).
+    Straight down it is d; at 45 degrees a can of 0.066 x 0.12 m looks 1.53 times as wide."""
+    area = np.pi / 4.0 * diameter ** 2 * np.cos(tilt) + diameter * height * np.sin(tilt)
+    return float(2.0 * np.sqrt(area / np.pi))
+
+
 def to_ground(blob: Blob, K: np.ndarray, R: np.ndarray, t: np.ndarray,
               size_tolerance: float) -> Tuple[Optional[GroundDetection], str]:
-    """Project a blob onto the ground; reject it with a reason when its size is wrong."""
-    centre = ground_point(blob.u, blob.v, K, R, t)
+    """Project a blob onto the ground; reject it with a reason when its size is wrong. The
+    centroid's ray meets the plane at half the object's height (the middle of what is seen,
+    from straight down to a side view), and the size check expects the silhouette an upright
+    cylinder has at the ray's tilt."""
+    direction = R @ pixel_ray(blob.u, blob.v, K)
+    centre = ground_point(blob.u, blob.v, K, R, t, ground_z=blob.cls.height / 2.0)
     if centre is None:
         return None, "above_horizon"
-    # Metric diameter from the pixel area at the blob's range.
+    tilt = float(np.arccos(np.clip(-direction[2], -1.0, 1.0)))
+    # Metric size from the pixel area at the blob's range.
     distance = float(np.linalg.norm(centre - t))
     pixels = 2.0 * np.sqrt(blob.area / np.pi)
-    diameter = pixels * distance / K[0, 0]
-    ratio = diameter / blob.cls.diameter
+    seen = pixels * distance / K[0, 0]
+    ratio = seen / expected_silhouette_diameter(blob.cls.diameter, blob.cls.height, tilt)
     if abs(ratio - 1.0) > size_tolerance:
         return None, "wrong_size"
     confidence = float(np.clip(0.55 + 0.4 * blob.fill * (1.0 - abs(ratio - 1.0)), 0.0, 0.95))
-    return GroundDetection(blob.cls.name, float(centre[0]), float(centre[1]), diameter, confidence), ""
+    return GroundDetection(blob.cls.name, float(centre[0]), float(centre[1]),
+                           blob.cls.diameter * ratio, confidence), ""

@@ -49,3 +49,53 @@ def test_detection_localizes_a_can_and_rejects_a_wrong_size():
     assert math.hypot(results["blue_can"].x - 1.3, results["blue_can"].y - 0.7) < 0.01
     assert abs(results["red_can"].diameter - 0.066) < 0.015
     assert results["blue_can"].confidence >= 0.55
+
+
+def forward_camera(pitch_deg: float) -> np.ndarray:
+    """The Tello's forward camera looking along map +x, pitched down: columns are the optical
+    x (right), y (down) and z (forward) axes in map."""
+    p = math.radians(pitch_deg)
+    x = np.array([0.0, -1.0, 0.0])
+    z = np.array([math.cos(p), 0.0, -math.sin(p)])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def test_expected_silhouette_by_hand():
+    from adm_drone.detection import expected_silhouette_diameter
+    assert math.isclose(expected_silhouette_diameter(0.066, 0.12, 0.0), 0.066)
+    # 45 degrees: pi/4 * 0.066^2 * 0.7071 + 0.066 * 0.12 * 0.7071 = 0.0080192 m^2
+    assert math.isclose(expected_silhouette_diameter(0.066, 0.12, math.pi / 4),
+                        2 * math.sqrt(0.0080192 / math.pi), rel_tol=1e-4)
+
+
+def test_tilted_forward_views_localize_upright_cans():
+    """A forward camera pitched 30-90 degrees down from 2 m, 960 x 720 (the Tello's size):
+    the silhouette of an upright can is checked at the view's tilt and its centroid meets
+    the plane at half the can's height."""
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import make_perception_bags as bags
+    classes, tolerance = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
+    K = np.array([[550.0, 0, 480], [0, 550.0, 360], [0, 0, 1]])
+    for pitch in (30, 45, 60, 90):
+        R_map_opt = forward_camera(pitch) if pitch < 90 else np.diag([1.0, -1.0, -1.0])
+        camera = np.array([0.0, 0.5, 2.0])
+        ahead = 2.0 / math.tan(math.radians(pitch)) if pitch < 90 else 0.0
+        truth = {"red_can": (ahead - 0.15, 0.40), "blue_can": (ahead + 0.2, 0.75)}
+        cans = [(cls.split("_")[0], xy, 0.066) for cls, xy in truth.items()]
+        image = bags.render_view(K, R_map_opt, camera, 960, 720, cans)
+        found = {}
+        for blob in detect_blobs(image, classes):
+            detection, reason = to_ground(blob, K, R_map_opt, camera, tolerance)
+            assert detection is not None, (pitch, blob.cls.name, reason)
+            found[detection.cls] = detection
+        for cls, (x, y) in truth.items():
+            error = math.hypot(found[cls].x - x, found[cls].y - y)
+            print(f"pitch {pitch}: {cls} error {error * 100:.2f} cm", file=sys.stderr)
+            assert error < 0.02, (pitch, cls, error)
+            assert abs(found[cls].diameter - 0.066) < 0.02, (pitch, cls, found[cls].diameter)
+        # The flat-object check that was here before rejects a tilted can as the wrong size.
+        if pitch <= 45:
+            flat = [type(c)(c.name, c.ranges, c.diameter, 0.0) for c in classes]
+            reasons = {to_ground(b, K, R_map_opt, camera, tolerance)[1]
+                       for b in detect_blobs(image, flat)}
+            assert reasons == {"wrong_size"}, (pitch, reasons)
