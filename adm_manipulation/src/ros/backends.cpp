@@ -1,6 +1,7 @@
 #include "backends.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/Twist.h>
@@ -313,8 +314,9 @@ bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted,
     if (now() > deadline) break;
     ros::Duration(0.05).sleep();
   }
-  why = "arm did not reach " + pose + " within " +
-        std::to_string(arm_move_time_ + arm_settle_time_) + " s: " + why;
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%.1f", arm_move_time_ + arm_settle_time_);
+  why = "arm did not reach " + pose + " within " + limit + " s: " + why;
   return false;
 }
 
