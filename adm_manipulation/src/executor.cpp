@@ -66,30 +66,15 @@ SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
                          const Preempted& preempted) {
   const auto primitive = primitiveOf(request.skill, !request.station.empty());
   if (!primitive) return {false, false, "unknown skill '" + request.skill + "'"};
-  SkillResult result;
-  switch (*primitive) {
-    case Primitive::kNavigate:
-      result = backend.navigate(request, preempted);
-      break;
-    case Primitive::kApproach:
-      result = backend.approach(request, preempted);
-      break;
-    case Primitive::kGrasp:
-      result = backend.grasp(request, preempted);
-      break;
-    case Primitive::kDeliver:
-      result = backend.deliver(request, preempted);
-      break;
-    case Primitive::kVerify:
-      result = backend.verify(request, preempted);
-      break;
-    case Primitive::kExtendArm:
-      result = backend.extendArm(request, preempted);
-      break;
-    case Primitive::kRetractArm:
-      result = backend.retractArm(request, preempted);
-      break;
-  }
+  using Run = SkillResult (SkillBackend::*)(const SkillRequest&, const Preempted&);
+  static const std::map<Primitive, Run> kRun{{Primitive::kNavigate, &SkillBackend::navigate},
+                                             {Primitive::kApproach, &SkillBackend::approach},
+                                             {Primitive::kGrasp, &SkillBackend::grasp},
+                                             {Primitive::kDeliver, &SkillBackend::deliver},
+                                             {Primitive::kVerify, &SkillBackend::verify},
+                                             {Primitive::kExtendArm, &SkillBackend::extendArm},
+                                             {Primitive::kRetractArm, &SkillBackend::retractArm}};
+  const SkillResult result = (backend.*kRun.at(*primitive))(request, preempted);
   if (preempted()) return {false, false, "preempted"};
   return result;
 }

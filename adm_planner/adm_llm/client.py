@@ -167,15 +167,14 @@ class PlanClient:
             try:
                 answer_json = self._post_with_retries(api, body, result)
             except Rejected as error:
-                if self._switch_after(error, api, dialect):
-                    result.errors.append(str(error))
-                    continue
                 result.errors.append(str(error))
+                if self._switch_after(error, api, dialect):
+                    continue
                 result.failure = ("invalid_request" if error.kind == "format_rejected"
                                   else error.kind)
                 return
             self._confirm(api, dialect)
-            result.usage.add(wire.usage_of(api, answer_json))
+            result.usage = wire.usage_of(api, answer_json)
             try:
                 result.plan_json = self._plan_text(api, answer_json)
                 result.success = True

@@ -426,8 +426,9 @@ LlmAnswer LlmClient::requestPlan(const std::string& query,
     } catch (const Rejected& rejected) {
       answer.errors.push_back(rejected.message);
       if (switchAfter(rejected)) continue;
-      answer.failure = rejected.kind == Rejection::kTransient ? "transport" : "invalid_request";
-      if (rejected.kind == Rejection::kNoResponsesApi) answer.failure = "no_responses_api";
+      answer.failure = rejected.kind == Rejection::kTransient        ? "transport"
+                       : rejected.kind == Rejection::kNoResponsesApi ? "no_responses_api"
+                                                                     : "invalid_request";
       answer.latency =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return answer;
@@ -440,11 +441,7 @@ LlmAnswer LlmClient::requestPlan(const std::string& query,
            dialectName(dialect()) + "; using it from now on");
     }
   }
-  const TokenUsage usage = usageOf(api_, reply);
-  answer.usage.input += usage.input;
-  answer.usage.output += usage.output;
-  answer.usage.total += usage.total;
-  answer.usage.reported = usage.reported;
+  answer.usage = usageOf(api_, reply);
   try {
     answer.plan_json = checkedPlan(reply);
     answer.success = true;

@@ -367,8 +367,8 @@ class UnfilteredMemory : public MethodMemory {
 class ViewMemory : public MethodMemory {
  public:
   ViewMemory(const Scenario& s, bool keep_initial_scan)
-      : scenario_(s), keep_scan_(keep_initial_scan), onboard_confidence_(s.onboard_confidence) {}
-  Cell exploreTarget(const Cell&, int t) override { return coverageWaypoint(scenario_, t); }
+      : sweep_(s), keep_scan_(keep_initial_scan), onboard_confidence_(s.onboard_confidence) {}
+  Cell exploreTarget(const Cell&, int t) override { return sweep_.at(t); }
   void report(const Report& r, int t) override {
     if (!keep_scan_ || t != 0) return;
     scan_.push_back({static_cast<int>(scan_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
@@ -397,7 +397,7 @@ class ViewMemory : public MethodMemory {
   }
 
  private:
-  const Scenario& scenario_;
+  CoverageSweep sweep_;
   bool keep_scan_;
   double onboard_confidence_;
   std::vector<Candidate> scan_, view_;
@@ -446,18 +446,19 @@ Cell stepToward(const Cell& from, const Cell& to) {
 
 }  // namespace
 
-Cell coverageWaypoint(const Scenario& s, int t) {
-  const int spacing = 2 * s.view_radius + 1;
-  std::vector<Cell> waypoints;
-  for (int y = s.view_radius, row = 0; y < s.grid + s.view_radius; y += spacing, ++row) {
+CoverageSweep::CoverageSweep(const Scenario& s) : spacing_(2 * s.view_radius + 1) {
+  for (int y = s.view_radius, row = 0; y < s.grid + s.view_radius; y += spacing_, ++row) {
     const int wy = std::min(y, s.grid - 1);
     std::vector<int> xs;
-    for (int x = s.view_radius; x < s.grid + s.view_radius; x += spacing)
+    for (int x = s.view_radius; x < s.grid + s.view_radius; x += spacing_)
       xs.push_back(std::min(x, s.grid - 1));
     if (row % 2 == 1) std::reverse(xs.begin(), xs.end());
-    for (const int x : xs) waypoints.push_back({x, wy});
+    for (const int x : xs) waypoints_.push_back({x, wy});
   }
-  return waypoints[static_cast<std::size_t>((t / spacing) % static_cast<int>(waypoints.size()))];
+}
+
+Cell CoverageSweep::at(int t) const {
+  return waypoints_[static_cast<std::size_t>((t / spacing_) % static_cast<int>(waypoints_.size()))];
 }
 
 const char* toString(Method method) {

@@ -130,8 +130,9 @@ TEST(Episode, CoverageWaypointsDependOnTheStepAlone) {
   s.view_radius = 1;  // spacing 3: rows y = 1, 4; (1,1) (4,1), then back (4,4) (1,4)
   const std::vector<std::pair<int, Cell>> expected = {{0, {1, 1}}, {2, {1, 1}}, {3, {4, 1}},
                                                       {6, {4, 4}}, {9, {1, 4}}, {12, {1, 1}}};
+  const CoverageSweep sweep(s);
   for (const auto& [t, cell] : expected) {
-    EXPECT_EQ(coverageWaypoint(s, t), cell) << "t = " << t;
+    EXPECT_EQ(sweep.at(t), cell) << "t = " << t;
   }
 }
 

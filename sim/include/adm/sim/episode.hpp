@@ -34,10 +34,18 @@ struct EpisodeResult {
   std::vector<Cell> path;  ///< the robot's cell after each step: the trajectory to replay
 };
 
-/// Where a method without memory explores at step t: a serpentine sweep of waypoints spaced
-/// 2 x view_radius + 1 apart, advancing one waypoint per that many steps. It depends on t
-/// alone, so it needs no record of where the robot has been.
-Cell coverageWaypoint(const Scenario& s, int t);
+/// Where a method without memory explores: a serpentine sweep of waypoints spaced
+/// 2 x view_radius + 1 apart, advancing one waypoint per that many steps. The waypoint at
+/// step t depends on t alone, so it needs no record of where the robot has been.
+class CoverageSweep {
+ public:
+  explicit CoverageSweep(const Scenario& s);
+  Cell at(int t) const;
+
+ private:
+  int spacing_;
+  std::vector<Cell> waypoints_;
+};
 
 /// The planner of every method: choose a target among the presented records by the
 /// attention score, then move, pick, move and place. A hook lets a live LLM choose instead.
