@@ -117,17 +117,23 @@ catkin_install_python(PROGRAMS
   scripts/make_perception_bags.py
   scripts/mission_report.py
   scripts/scripted_observations.py
+  sim/scripts/bullet_world
   sim/scripts/sim_world
+  sim/scripts/twin_move_base
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(DIRECTORY config launch
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
+install(DIRECTORY sim/urdf
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/sim
+)
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  foreach(launch_file bench_memory_flood bench_memory_latency memory memory_demo planner replay sim)
+  foreach(launch_file bench_memory_flood bench_memory_latency memory memory_demo planner replay sim
+      stack twin)
     roslaunch_add_file_check(launch/${launch_file}.launch)
     expect_test_result(roslaunch-check_launch_${launch_file}.launch.xml)
   endforeach()

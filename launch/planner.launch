@@ -3,6 +3,7 @@
   <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
   <arg name="expected_entities" default="0"/>
   <arg name="skill_profile" default="default"/>
+  <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
   <arg name="dialect" default="auto"
@@ -17,7 +18,7 @@
     <param name="backend" value="$(arg backend)"/>
     <param name="expected_entities" value="$(arg expected_entities)"/>
     <param name="skill_profile" value="$(arg skill_profile)"/>
-    <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
     <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
   </node>

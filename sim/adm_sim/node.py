@@ -46,6 +46,82 @@ def load_world(mission_path: str, static_path: str, seed: int, speed: float) -> 
     return world
 
 
+class SyntheticSensors:
+    """Noisy detections straight from the truth of a World: aerial reports (detection rate,
+    noise, latency and false reports of its WorldConfig), onboard detections and verified
+    absences of the RealSense's view, and the approach targets. sim_world and bullet_world's
+    `sensors:=synthetic` mode publish through this one class."""
+
+    def __init__(self, world: World, base_frame: str = "base_link") -> None:
+        self.world = world
+        self.base_frame = base_frame
+        self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
+        self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=10)
+        self.target = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
+        self.last_onboard = rospy.Time(0)
+
+    @staticmethod
+    def observation(cls: str, x: float, y: float, confidence: float, source: str,
+                    frame: str, stamp: rospy.Time, absent: bool = False) -> Observation:
+        obs = Observation()
+        obs.class_name = cls
+        obs.pose.header.frame_id = frame
+        obs.pose.header.stamp = stamp
+        obs.pose.pose.position.x = x
+        obs.pose.pose.position.y = y
+        obs.pose.pose.orientation.w = 1.0
+        obs.confidence = confidence
+        obs.source = source
+        obs.sensor_id = "tello_sim" if source == "aerial" else "d435i_sim"
+        obs.absent = absent
+        return obs
+
+    def publish(self, now: rospy.Time, records: List[EntityRecord]) -> None:
+        w = self.world
+        reports = w.aerial_reports()
+        if reports:
+            msg = ObservationArray()
+            msg.header.stamp = now
+            # Each report carries the time the drone saw it: memory discounts the delay.
+            msg.observations = [self.observation(d.cls, d.x, d.y, d.confidence, "aerial", "map",
+                                                 now - rospy.Duration(w.time - d.made))
+                                for d in reports]
+            self.aerial.publish(msg)
+        if (now - self.last_onboard).to_sec() < 0.2:
+            return
+        self.last_onboard = now
+        seen = w.onboard_detections()
+        observations = []
+        for c in seen:
+            bx, by = w.to_base(c.x + w.rng.gauss(0, 0.01), c.y + w.rng.gauss(0, 0.01))
+            observations.append(self.observation(c.cls, bx, by, 0.9, "onboard", self.base_frame, now))
+        # Verified absence: a memory candidate in view with no container of its class there.
+        for r in records:
+            if r.status in (EntityRecord.GRASPED, EntityRecord.DELIVERED) or r.num_candidates == 0:
+                continue
+            px, py = r.pose.position.x, r.pose.position.y
+            if not w.in_camera(px, py) or math.hypot(px - w.x, py - w.y) > w.config.camera_range - 0.2:
+                continue
+            if any(c.cls == r.class_name and math.hypot(c.x - px, c.y - py) < 0.3 for c in seen):
+                continue
+            bx, by = w.to_base(px, py)
+            observations.append(self.observation(r.class_name, bx, by, 0.9, "onboard", self.base_frame,
+                                                 now, absent=True))
+        if observations:
+            msg = ObservationArray()
+            msg.header.stamp = now
+            msg.observations = observations
+            self.onboard.publish(msg)
+        if seen:  # every can in view, with its class: the approach picks the requested one
+            targets = ObservationArray()
+            targets.header.stamp = now
+            for c in seen:
+                bx, by = w.to_base(c.x, c.y)
+                targets.observations.append(self.observation(c.cls, bx, by, 0.95, "onboard",
+                                                             self.base_frame, now))
+            self.target.publish(targets)
+
+
 class SimWorldNode:
     def __init__(self, world: World, rate: float) -> None:
         self.world = world
@@ -53,9 +129,7 @@ class SimWorldNode:
         self.rate = rate
         self.records: List[EntityRecord] = []
         self.tf = tf2_ros.TransformBroadcaster()
-        self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
-        self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=10)
-        self.target = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
+        self.sensors = SyntheticSensors(world)
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         rospy.Subscriber("sim_world/goal", Pose2D, self.on_goal)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
@@ -68,7 +142,6 @@ class SimWorldNode:
         rospy.Subscriber("sim_world/tf_blackout", Duration, self.on_tf_blackout)
         self.tf_blackout_until = rospy.Time(0)
         self.publish_map()
-        self.last_onboard = rospy.Time(0)
 
     # --- commands -----------------------------------------------------------------------
     def on_goal(self, msg: Pose2D) -> None:
@@ -128,21 +201,6 @@ class SimWorldNode:
         grid.data = data
         self.map_pub.publish(grid)
 
-    def observation(self, cls: str, x: float, y: float, confidence: float, source: str,
-                    frame: str, stamp: rospy.Time, absent: bool = False) -> Observation:
-        obs = Observation()
-        obs.class_name = cls
-        obs.pose.header.frame_id = frame
-        obs.pose.header.stamp = stamp
-        obs.pose.pose.position.x = x
-        obs.pose.pose.position.y = y
-        obs.pose.pose.orientation.w = 1.0
-        obs.confidence = confidence
-        obs.source = source
-        obs.sensor_id = "tello_sim" if source == "aerial" else "d435i_sim"
-        obs.absent = absent
-        return obs
-
     def publish_tf(self, now: rospy.Time) -> None:
         w = self.world
         odom = TransformStamped()
@@ -160,52 +218,10 @@ class SimWorldNode:
 
     def tick(self, now: rospy.Time) -> None:
         with self.lock:
-            w = self.world
-            w.step(1.0 / self.rate)
+            self.world.step(1.0 / self.rate)
             if now >= self.tf_blackout_until:
                 self.publish_tf(now)
-            reports = w.aerial_reports()
-            if reports:
-                msg = ObservationArray()
-                msg.header.stamp = now
-                # Each report carries the time the drone saw it: memory discounts the delay.
-                msg.observations = [self.observation(d.cls, d.x, d.y, d.confidence, "aerial", "map",
-                                                     now - rospy.Duration(w.time - d.made))
-                                    for d in reports]
-                self.aerial.publish(msg)
-            if (now - self.last_onboard).to_sec() < 0.2:
-                return
-            self.last_onboard = now
-            seen = w.onboard_detections()
-            observations = []
-            for c in seen:
-                bx, by = w.to_base(c.x + w.rng.gauss(0, 0.01), c.y + w.rng.gauss(0, 0.01))
-                observations.append(self.observation(c.cls, bx, by, 0.9, "onboard", "base_link", now))
-            # Verified absence: a memory candidate in view with no container of its class there.
-            for r in self.records:
-                if r.status in (EntityRecord.GRASPED, EntityRecord.DELIVERED) or r.num_candidates == 0:
-                    continue
-                px, py = r.pose.position.x, r.pose.position.y
-                if not w.in_camera(px, py) or math.hypot(px - w.x, py - w.y) > w.config.camera_range - 0.2:
-                    continue
-                if any(c.cls == r.class_name and math.hypot(c.x - px, c.y - py) < 0.3 for c in seen):
-                    continue
-                bx, by = w.to_base(px, py)
-                observations.append(self.observation(r.class_name, bx, by, 0.9, "onboard", "base_link",
-                                                     now, absent=True))
-            if observations:
-                msg = ObservationArray()
-                msg.header.stamp = now
-                msg.observations = observations
-                self.onboard.publish(msg)
-            if seen:  # every can in view, with its class: the approach picks the requested one
-                targets = ObservationArray()
-                targets.header.stamp = now
-                for c in seen:
-                    bx, by = w.to_base(c.x, c.y)
-                    targets.observations.append(self.observation(c.cls, bx, by, 0.95, "onboard",
-                                                                 "base_link", now))
-                self.target.publish(targets)
+            self.sensors.publish(now, self.records)
 
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)

@@ -1,0 +1,17 @@
+# skill_executor in the twin: loaded over config/jetrover/executor.yaml (same backend, same
+# topics). The twin's arm (sim/urdf/jetrover_twin.urdf) is not the Hiwonder arm, so its poses
+# and gripper travel differ. Each pose is the analytic IK of the URDF's arm for a grasp point
+# in base_footprint: pre_grasp (0.33, 0, 0.14), grasp (0.35, 0, 0.06) at the can's centre
+# when the approach leaves it grasp_distance ahead, lift (0.35, 0, 0.16), carry (0.30, 0,
+# 0.22) pitched 45 degrees down (below the camera's view), place (0.35, 0, 0.19) over a bin.
+arm_poses:
+  pre_grasp: [0.0, 0.7538, 1.8992, -1.0821, 0.0]
+  grasp:     [0.0, 1.3929, 1.4193, -1.2414, 0.0]
+  carry:     [0.0, 0.1083, 1.5601, 0.6878, 0.0]
+  place:     [0.0, 0.5514, 1.6894, -0.6700, 0.0]
+gripper_open: 0.0              # each finger's inward travel, metres
+gripper_closed: 0.045          # closed on nothing: the fingers meet
+capture_min: 0.004             # a 66 mm can stops each finger after 12 mm
+capture_max: 0.030
+arm_move_time: 1.5
+joint_tolerance: 0.05

@@ -1,0 +1,59 @@
+<launch>
+  <!-- The graph common to the JetRover (jetrover.launch) and its twin (twin.launch): memory,
+       planner and llm_client, the skill executor with its jetrover backend, and, with
+       perception:=true, the onboard detector on the RealSense D435i and the Tello bridge.
+       Include it; it starts no driver, no SLAM and no navigation. -->
+  <arg name="resume" default="false"/>
+  <arg name="journal_path" default=""/>
+  <arg name="respawn_memory" default="false"/>
+  <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
+  <arg name="base_url" default="https://api.openai.com"/>
+  <arg name="model" default="gpt-5-mini"/>
+  <arg name="dialect" default="auto"/>
+  <arg name="expected_entities" default="5"/>
+  <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
+  <arg name="executor_overrides" default="" doc="a yaml loaded over config/jetrover/executor.yaml"/>
+  <arg name="perception" default="true" doc="run onboard_detector and tello_bridge"/>
+  <arg name="tello_camera_info_url" default=""
+       doc="calibration file of the Tello camera (camera_info_manager format); empty: tello/camera_info"/>
+  <arg name="tello_machine" default="" doc="machine tag that runs the Tello bridge"/>
+  <arg name="output" default="log"/>
+
+  <include file="$(find adm)/launch/memory.launch">
+    <arg name="journal_path" value="$(arg journal_path)"/>
+    <arg name="respawn" value="$(arg respawn_memory)"/>
+    <arg name="resume" value="$(arg resume)"/>
+    <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include file="$(find adm)/launch/planner.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="base_url" value="$(arg base_url)"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="dialect" value="$(arg dialect)"/>
+    <arg name="expected_entities" value="$(arg expected_entities)"/>
+    <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <node if="$(arg perception)" pkg="adm" type="onboard_detector" name="onboard_detector"
+        output="$(arg output)">
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
+    <param name="base_frame" value="base_footprint"/>
+  </node>
+  <!-- The Tello link, on the machine that runs the Tello driver: tello_driver publishes
+       image_raw without a stamp, a frame or camera_info, so the intrinsics come from the
+       calibration file and the camera pose from TF (motion capture or fiducials). -->
+  <node if="$(arg perception)" machine="$(arg tello_machine)" pkg="adm" type="tello_bridge"
+        name="tello_bridge" output="$(arg output)">
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
+    <param name="image_topic" value="tello/image_raw"/>
+    <param name="camera_info_url" value="$(arg tello_camera_info_url)"/>
+    <param name="camera_frame" value="tello_camera"/>
+  </node>
+  <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
+    <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>
+    <rosparam unless="$(eval executor_overrides == '')" command="load"
+              file="$(arg executor_overrides)"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
+  </node>
+</launch>

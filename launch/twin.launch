@@ -1,0 +1,56 @@
+<launch>
+  <!-- The twin: the graph of stack.launch on a PyBullet world (bullet_world) that stands in
+       for the JetRover's drivers, the Tello and its motion capture, with a move_base stand-in
+       (move_base and TEB are not packaged for Debian; jetrover.launch runs the real ones).
+       Everything runs on simulated time, as fast as max_real_time_factor allows.
+       sensors:=rendered runs onboard_detector and tello_bridge on rendered images;
+       sensors:=synthetic publishes noisy detections straight from the physics' truth. -->
+  <arg name="sensors" default="rendered" doc="rendered or synthetic"/>
+  <arg name="mission" default="$(find adm)/config/twin/mission.yaml"/>
+  <arg name="static_memory" default="$(find adm)/config/twin/static_memory.yaml"/>
+  <arg name="seed" default="1"/>
+  <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
+  <arg name="base_url" default="https://api.openai.com"/>
+  <arg name="model" default="gpt-5-mini"/>
+  <arg name="max_real_time_factor" default="10.0" doc="0: as fast as the CPU allows"/>
+  <arg name="d435_width" default="424"/>
+  <arg name="d435_height" default="240"/>
+  <arg name="report" default="true" doc="print the mission summary and end the launch"/>
+  <arg name="timeout" default="600" doc="simulated seconds"/>
+  <arg name="rviz" default="false"/>
+  <arg name="output" default="log"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find adm)/sim/urdf/jetrover_twin.urdf"/>
+
+  <node pkg="adm" type="bullet_world" name="bullet_world" output="$(arg output)" required="true">
+    <param name="mission" value="$(arg mission)"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
+    <param name="urdf" value="$(find adm)/sim/urdf/jetrover_twin.urdf"/>
+    <param name="sensors" value="$(arg sensors)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="max_real_time_factor" value="$(arg max_real_time_factor)"/>
+    <param name="d435_width" value="$(arg d435_width)"/>
+    <param name="d435_height" value="$(arg d435_height)"/>
+  </node>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="adm" type="twin_move_base" name="move_base" output="$(arg output)">
+    <param name="footprint_radius" value="0.22"/>
+    <param name="max_vel_x" value="0.4"/>
+  </node>
+
+  <include file="$(find adm)/launch/stack.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="base_url" value="$(arg base_url)"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="executor_overrides" value="$(find adm)/config/twin/executor.yaml"/>
+    <arg name="perception" value="$(eval sensors == 'rendered')"/>
+    <arg name="tello_camera_info_url" value="file://$(find adm)/config/twin/tello_camera.yaml"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+
+  <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
+        output="screen" required="true" args="--timeout $(arg timeout) --truth twin/truth"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz"/>
+</launch>

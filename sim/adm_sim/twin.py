@@ -1,0 +1,377 @@
+"""The twin's physics: PyBullet 3.2.7 in headless DIRECT mode at 120 Hz. The arena, its bins,
+containers (standing or lying) and obstacles; the JetRover-like robot of
+sim/urdf/jetrover_twin.urdf driven holonomically from a body-frame velocity; its arm and
+gripper under position control; contact-gated grasps; a scripted Tello; and the cameras and
+LiDAR rendered or ray-cast from the bodies' poses. ROS-free: bullet_world (adm_sim.twin_node)
+puts it on ROS, and the tests drive it directly."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+import pybullet as pb
+import pybullet_data
+
+STEP_HZ = 120.0
+CAN_RADIUS, CAN_HEIGHT = 0.033, 0.12
+COLOURS = {"red_can": (0.85, 0.08, 0.06, 1.0), "blue_can": (0.05, 0.2, 0.85, 1.0),
+           "brown_cup": (0.45, 0.27, 0.12, 1.0)}
+ARM_JOINTS = ["joint1", "joint2", "joint3", "joint4", "joint5"]
+GRIPPER_JOINT, GRIPPER_MIMIC = "r_joint", "l_joint"
+
+
+@dataclass
+class CanSpec:
+    name: str
+    cls: str
+    x: float
+    y: float
+    lying: bool = False
+    yaw: float = 0.0
+
+
+@dataclass
+class Camera:
+    """A pinhole camera as PyBullet renders it. fx = fy from the vertical field of view."""
+    width: int
+    height: int
+    vfov_deg: float
+    near: float = 0.05
+    far: float = 6.0
+
+    @property
+    def fy(self) -> float:
+        return self.height / 2.0 / math.tan(math.radians(self.vfov_deg) / 2.0)
+
+    @property
+    def principal_point(self) -> Tuple[float, float]:
+        # Where TinyRenderer puts the optical axis with computeProjectionMatrixFOV, in OpenCV's
+        # pixel-centre convention: measured with a flat target on the axis at 960x720, 640x480
+        # and 424x240 (test_twin checks it).
+        return self.width / 2.0, self.height / 2.0 - 1.0
+
+    def projection(self) -> List[float]:
+        return pb.computeProjectionMatrixFOV(self.vfov_deg, self.width / self.height, self.near,
+                                             self.far)
+
+
+@dataclass
+class TwinConfig:
+    arena: Tuple[float, float, float, float] = (-0.5, -1.75, 3.0, 1.75)  # x0, y0, x1, y1
+    obstacles: List[Tuple[float, float, float]] = field(default_factory=list)  # x, y, half size
+    bins: List[Tuple[str, float, float, str]] = field(default_factory=list)    # id, x, y, class
+    cans: List[CanSpec] = field(default_factory=list)
+    robot_start: Tuple[float, float, float] = (0.0, 0.0, 0.0)
+    light: float = 1.0                 # ambient scale of the rendered cameras (0.2 = dim)
+    light_direction: Tuple[float, float, float] = (0.3, 0.2, 1.0)
+    light_colour: Tuple[float, float, float] = (1.0, 1.0, 1.0)
+    max_speed: float = 0.5             # m/s, the base's limit
+    max_turn: float = 1.5              # rad/s
+
+
+def _quat_yaw(yaw: float) -> List[float]:
+    return [0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)]
+
+
+class Twin:
+    """One physics world. Time advances only through step()."""
+
+    def __init__(self, config: TwinConfig, urdf_path: str) -> None:
+        self.config = config
+        self.client = pb.connect(pb.DIRECT)
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
+        pb.setGravity(0, 0, -9.81, physicsClientId=self.client)
+        pb.setTimeStep(1.0 / STEP_HZ, physicsClientId=self.client)
+        self.time = 0.0
+        self.floor = pb.loadURDF("plane.urdf", physicsClientId=self.client)
+        self._build_arena()
+        x, y, yaw = config.robot_start
+        self.robot = pb.loadURDF(urdf_path, [x, y, 0.001], _quat_yaw(yaw),
+                                 physicsClientId=self.client)
+        self.joints: Dict[str, int] = {}
+        self.links: Dict[str, int] = {}
+        for j in range(pb.getNumJoints(self.robot, physicsClientId=self.client)):
+            info = pb.getJointInfo(self.robot, j, physicsClientId=self.client)
+            self.joints[info[1].decode()] = j
+            self.links[info[12].decode()] = j
+        self.limits = {name: pb.getJointInfo(self.robot, j, physicsClientId=self.client)[8:10]
+                       for name, j in self.joints.items()}
+        for link in [-1] + list(self.links.values()):  # the base slides where it is driven
+            pb.changeDynamics(self.robot, link, lateralFriction=0.0, physicsClientId=self.client)
+        for finger in ("r_finger", "l_finger"):
+            pb.changeDynamics(self.robot, self.links[finger], lateralFriction=1.0,
+                              physicsClientId=self.client)
+        self.velocity = (0.0, 0.0, 0.0)           # body frame vx, vy, wz
+        self.arm_goal = [0.0] * len(ARM_JOINTS)
+        self.arm_speed = [1.0] * len(ARM_JOINTS)  # rad/s per joint of the current move
+        self.arm_blocked: Optional[str] = None    # a joint held where it is (fault)
+        self.gripper_goal = 0.0
+        self.cans: Dict[str, int] = {}
+        self.can_class: Dict[str, str] = {}
+        for spec in config.cans:
+            self.add_can(spec)
+        self.held: Optional[str] = None
+        self.grasp_constraint: Optional[int] = None
+        self.delivered: Dict[str, str] = {}
+        self.drone = self._make_drone()
+        self.drone_pose = (np.zeros(3), 0.0)
+        self.set_arm(self.arm_goal, 0.5)
+
+    # --- the arena ---------------------------------------------------------------------
+    def _box(self, half: Sequence[float], position: Sequence[float], rgba: Sequence[float],
+             mass: float = 0.0, yaw: float = 0.0) -> int:
+        collision = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=rgba,
+                                      physicsClientId=self.client)
+        return pb.createMultiBody(mass, collision, visual, position, _quat_yaw(yaw),
+                                  physicsClientId=self.client)
+
+    def _build_arena(self) -> None:
+        x0, y0, x1, y1 = self.config.arena
+        grey = (0.75, 0.75, 0.72, 1.0)
+        h = 0.15
+        self._box([(x1 - x0) / 2 + 0.02, 0.02, h], [(x0 + x1) / 2, y0 - 0.02, h], grey)
+        self._box([(x1 - x0) / 2 + 0.02, 0.02, h], [(x0 + x1) / 2, y1 + 0.02, h], grey)
+        self._box([0.02, (y1 - y0) / 2, h], [x0 - 0.02, (y0 + y1) / 2, h], grey)
+        self._box([0.02, (y1 - y0) / 2, h], [x1 + 0.02, (y0 + y1) / 2, h], grey)
+        for ox, oy, half in self.config.obstacles:
+            self._box([half, half, 0.25], [ox, oy, 0.25], (0.55, 0.55, 0.55, 1.0))
+        self.bins: Dict[str, Tuple[float, float, str]] = {}
+        for name, bx, by, cls in self.config.bins:
+            # A low open box: four walls 0.08 m high around a 0.24 m square.
+            rgba = COLOURS.get(cls, (0.3, 0.3, 0.3, 1.0))
+            rgba = (rgba[0] * 0.5 + 0.2, rgba[1] * 0.5 + 0.2, rgba[2] * 0.5 + 0.2, 1.0)
+            for dx, dy, hx, hy in ((0.12, 0, 0.01, 0.12), (-0.12, 0, 0.01, 0.12),
+                                   (0, 0.12, 0.12, 0.01), (0, -0.12, 0.12, 0.01)):
+                self._box([hx, hy, 0.04], [bx + dx, by + dy, 0.04], rgba)
+            self.bins[name] = (bx, by, cls)
+
+    def add_can(self, spec: CanSpec) -> None:
+        rgba = COLOURS[spec.cls]
+        collision = pb.createCollisionShape(pb.GEOM_CYLINDER, radius=CAN_RADIUS, height=CAN_HEIGHT,
+                                            physicsClientId=self.client)
+        visual = pb.createVisualShape(pb.GEOM_CYLINDER, radius=CAN_RADIUS, length=CAN_HEIGHT,
+                                      rgbaColor=rgba, physicsClientId=self.client)
+        if spec.lying:
+            position = [spec.x, spec.y, CAN_RADIUS]
+            orientation = pb.getQuaternionFromEuler([math.pi / 2, 0.0, spec.yaw])
+        else:
+            position = [spec.x, spec.y, CAN_HEIGHT / 2]
+            orientation = _quat_yaw(spec.yaw)
+        body = pb.createMultiBody(0.05, collision, visual, position, orientation,
+                                  physicsClientId=self.client)
+        pb.changeDynamics(body, -1, lateralFriction=0.8, rollingFriction=0.001,
+                          physicsClientId=self.client)
+        self.cans[spec.name] = body
+        self.can_class[spec.name] = spec.cls
+
+    def _make_drone(self) -> int:
+        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[0.09, 0.09, 0.02],
+                                      rgbaColor=(0.9, 0.9, 0.9, 1.0), physicsClientId=self.client)
+        return pb.createMultiBody(0.0, -1, visual, [0, 0, 3.0], physicsClientId=self.client)
+
+    # --- state -------------------------------------------------------------------------
+    def robot_pose(self) -> Tuple[float, float, float]:
+        position, orientation = pb.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
+        yaw = pb.getEulerFromQuaternion(orientation)[2]
+        return position[0], position[1], yaw
+
+    def can_pose(self, name: str) -> Tuple[np.ndarray, np.ndarray]:
+        position, orientation = pb.getBasePositionAndOrientation(self.cans[name],
+                                                                 physicsClientId=self.client)
+        return np.array(position), np.array(orientation)
+
+    def can_lying(self, name: str) -> bool:
+        _, q = self.can_pose(name)
+        axis = np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2]
+        return abs(axis[2]) < 0.5
+
+    def joint_positions(self) -> Dict[str, float]:
+        states = pb.getJointStates(self.robot, [self.joints[n] for n in ARM_JOINTS + [GRIPPER_JOINT,
+                                                                                     GRIPPER_MIMIC]],
+                                   physicsClientId=self.client)
+        return {n: s[0] for n, s in zip(ARM_JOINTS + [GRIPPER_JOINT, GRIPPER_MIMIC], states)}
+
+    def link_pose(self, link: str) -> Tuple[np.ndarray, np.ndarray]:
+        state = pb.getLinkState(self.robot, self.links[link], computeForwardKinematics=True,
+                                physicsClientId=self.client)
+        return np.array(state[4]), np.array(state[5])
+
+    # --- commands ----------------------------------------------------------------------
+    def drive(self, vx: float, vy: float, wz: float) -> None:
+        """Body-frame velocity, as cmd_vel gives it, clamped to the base's limits."""
+        speed = math.hypot(vx, vy)
+        if speed > self.config.max_speed:
+            vx, vy = vx * self.config.max_speed / speed, vy * self.config.max_speed / speed
+        wz = max(-self.config.max_turn, min(self.config.max_turn, wz))
+        self.velocity = (vx, vy, wz)
+
+    def set_arm(self, goal: Sequence[float], duration: float) -> None:
+        """Move every arm joint to `goal` (radians, clamped to the URDF limits) so that all
+        arrive together after `duration` seconds."""
+        state = self.joint_positions()
+        self.arm_goal = [max(self.limits[n][0], min(self.limits[n][1], g))
+                         for n, g in zip(ARM_JOINTS, goal)]
+        self.arm_speed = [max(0.05, abs(g - state[n]) / max(duration, 0.05))
+                          for n, g in zip(ARM_JOINTS, self.arm_goal)]
+
+    def set_gripper(self, closing: float) -> None:
+        """Each finger's inward travel, metres (0 open, 0.045 closed on nothing)."""
+        low, high = self.limits[GRIPPER_JOINT]
+        self.gripper_goal = max(low, min(high, closing))
+
+    def push_can(self, name: str, x: float, y: float) -> None:
+        """A relocation: the can is moved by someone, standing, to (x, y)."""
+        if name == self.held or name in self.delivered:
+            return
+        pb.resetBasePositionAndOrientation(self.cans[name], [x, y, CAN_HEIGHT / 2], _quat_yaw(0.0),
+                                           physicsClientId=self.client)
+
+    def knock_over(self, name: str, yaw: float = 0.0) -> None:
+        position, _ = self.can_pose(name)
+        pb.resetBasePositionAndOrientation(self.cans[name], [position[0], position[1], CAN_RADIUS],
+                                           pb.getQuaternionFromEuler([math.pi / 2, 0.0, yaw]),
+                                           physicsClientId=self.client)
+
+    def slip(self) -> Optional[str]:
+        """The held can slides out of the fingers (fault): it falls and is no longer held."""
+        name = self.held
+        if name is None:
+            return None
+        self._release()
+        position, _ = self.can_pose(name)
+        pb.resetBasePositionAndOrientation(self.cans[name], [position[0], position[1] + 0.12,
+                                                             position[2]], _quat_yaw(0.0),
+                                           physicsClientId=self.client)
+        return name
+
+    def set_drone(self, position: Sequence[float], yaw: float) -> None:
+        self.drone_pose = (np.array(position, dtype=float), yaw)
+        pb.resetBasePositionAndOrientation(self.drone, list(position), _quat_yaw(yaw),
+                                           physicsClientId=self.client)
+
+    # --- the step ----------------------------------------------------------------------
+    def step(self) -> None:
+        x, y, yaw = self.robot_pose()
+        vx, vy, wz = self.velocity
+        c, s = math.cos(yaw), math.sin(yaw)
+        linear, _ = pb.getBaseVelocity(self.robot, physicsClientId=self.client)
+        # Holonomic drive: the commanded body velocity in the world, gravity kept on z.
+        pb.resetBaseVelocity(self.robot, [c * vx - s * vy, s * vx + c * vy, min(linear[2], 0.0)],
+                             [0.0, 0.0, wz], physicsClientId=self.client)
+        state = self.joint_positions()
+        for name, goal, speed in zip(ARM_JOINTS, self.arm_goal, self.arm_speed):
+            target = state[name] if name == self.arm_blocked else goal
+            pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
+                                     targetPosition=target, maxVelocity=speed, force=3.0,
+                                     physicsClientId=self.client)
+        for name in (GRIPPER_JOINT, GRIPPER_MIMIC):
+            pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
+                                     targetPosition=self.gripper_goal, maxVelocity=0.06, force=8.0,
+                                     physicsClientId=self.client)
+        pb.stepSimulation(physicsClientId=self.client)
+        self.time += 1.0 / STEP_HZ
+        self._update_grasp()
+        self._update_bins()
+
+    def _touching(self, can: int, link: str) -> bool:
+        return bool(pb.getContactPoints(self.robot, can, self.links[link], -1,
+                                        physicsClientId=self.client))
+
+    def _update_grasp(self) -> None:
+        """Contact-gated: a can is held only while both fingers touch it."""
+        if self.held is not None:
+            body = self.cans[self.held]
+            # The fixed constraint keeps the fingers from touching the can exactly; within
+            # 6 mm of each inner face counts as a touch.
+            if not (self._near_finger(body, "r_finger") and self._near_finger(body, "l_finger")):
+                self._release()
+            return
+        if self.gripper_goal <= 0.0:
+            return
+        for name, body in self.cans.items():
+            if name in self.delivered:
+                continue
+            if self._touching(body, "r_finger") and self._touching(body, "l_finger"):
+                self._attach(name)
+                return
+
+    def _near_finger(self, body: int, link: str) -> bool:
+        return bool(pb.getClosestPoints(self.robot, body, 0.006, self.links[link], -1,
+                                        physicsClientId=self.client))
+
+    def _attach(self, name: str) -> None:
+        body = self.cans[name]
+        gripper_position, gripper_orientation = self.link_pose("gripper_base")
+        can_position, can_orientation = self.can_pose(name)
+        inverse = pb.invertTransform(gripper_position, gripper_orientation)
+        local_position, local_orientation = pb.multiplyTransforms(inverse[0], inverse[1],
+                                                                  can_position, can_orientation)
+        self.grasp_constraint = pb.createConstraint(
+            self.robot, self.links["gripper_base"], body, -1, pb.JOINT_FIXED, [0, 0, 0],
+            local_position, [0, 0, 0], local_orientation, physicsClientId=self.client)
+        pb.changeConstraint(self.grasp_constraint, maxForce=20.0, physicsClientId=self.client)
+        self.held = name
+
+    def _release(self) -> None:
+        if self.grasp_constraint is not None:
+            pb.removeConstraint(self.grasp_constraint, physicsClientId=self.client)
+        self.grasp_constraint = None
+        self.held = None
+
+    def _update_bins(self) -> None:
+        """A can resting inside a bin's walls is delivered there (right class or not)."""
+        for name, body in self.cans.items():
+            if name == self.held or name in self.delivered:
+                continue
+            position, _ = self.can_pose(name)
+            for bin_name, (bx, by, _cls) in self.bins.items():
+                if abs(position[0] - bx) < 0.11 and abs(position[1] - by) < 0.11 and position[2] < 0.1:
+                    self.delivered[name] = bin_name
+
+    def correct_deliveries(self) -> int:
+        return sum(1 for name, b in self.delivered.items() if self.bins[b][2] == self.can_class[name])
+
+    # --- sensors -----------------------------------------------------------------------
+    def render(self, camera: Camera, position: np.ndarray, forward: np.ndarray, up: np.ndarray,
+               depth: bool) -> Tuple[np.ndarray, Optional[np.ndarray]]:
+        """RGB (H x W x 3 uint8) and, if asked, metric depth (H x W float32, metres along the
+        optical axis) from a camera at `position` looking along `forward`."""
+        view = pb.computeViewMatrix(list(position), list(position + forward), list(up))
+        light = self.config
+        _, _, rgba, z_buffer, _ = pb.getCameraImage(
+            camera.width, camera.height, view, camera.projection(),
+            lightDirection=list(light.light_direction), lightColor=list(light.light_colour),
+            lightAmbientCoeff=0.6 * light.light, lightDiffuseCoeff=0.5 * light.light,
+            lightSpecularCoeff=0.05 * light.light, shadow=0, renderer=pb.ER_TINY_RENDERER,
+            flags=pb.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
+        rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3]
+        if not depth:
+            return np.ascontiguousarray(rgb), None
+        z = np.asarray(z_buffer, dtype=np.float32).reshape(camera.height, camera.width)
+        near, far = camera.near, camera.far
+        metric = far * near / (far - (far - near) * z)
+        metric[z >= 1.0] = 0.0  # nothing hit: the D435i reports 0 (no depth)
+        return np.ascontiguousarray(rgb), metric.astype(np.float32)
+
+    def optical_pose(self, link: str) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, forward (optical z) and up (-optical y) of an optical frame link."""
+        position, orientation = self.link_pose(link)
+        R = np.array(pb.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        return position, R[:, 2], -R[:, 1]
+
+    def scan(self, angles: np.ndarray, max_range: float) -> np.ndarray:
+        """2-D LiDAR ranges from the `laser` link, in its plane (inf where nothing is hit)."""
+        position, orientation = self.link_pose("laser")
+        yaw = pb.getEulerFromQuaternion(orientation)[2]
+        directions = np.stack([np.cos(angles + yaw), np.sin(angles + yaw), np.zeros_like(angles)], 1)
+        starts = np.repeat(position[None, :], len(angles), 0) + directions * 0.05
+        ends = starts + directions * max_range
+        hits = pb.rayTestBatch(starts.tolist(), ends.tolist(), physicsClientId=self.client)
+        ranges = np.array([0.05 + h[2] * max_range if h[0] >= 0 else math.inf for h in hits])
+        return ranges
+
+    def close(self) -> None:
+        pb.disconnect(physicsClientId=self.client)

@@ -1,0 +1,499 @@
+"""bullet_world: the twin on ROS. It steps the PyBullet world (adm_sim.twin) at 120 Hz and
+publishes /clock, so that the graph runs on simulated time (twin.launch sets use_sim_time
+before any node starts), and it stands in for the robot's drivers with their interfaces:
+
+- the base: `cmd_vel` in, odometry as TF odom -> base_footprint, and map -> odom (hector's
+  transform: the twin localizes perfectly);
+- `joint_states` of the arm and the gripper servo; `arm_controller/command`
+  (trajectory_msgs/JointTrajectory, its last point) and `gripper_controller/command`
+  (std_msgs/Float64, each finger's inward travel in metres);
+- `/scan` (sensor_msgs/LaserScan) ray-cast in the LiDAR's plane; `map`, the arena's
+  occupancy grid (what hector would have built);
+- with `~sensors rendered`: the D435i as realsense2_camera publishes it with
+  align_depth:=true (`camera/color/image_raw` rgb8, `camera/aligned_depth_to_color/image_raw`
+  16UC1 in millimetres, `camera/color/camera_info`), and the Tello as tello_driver publishes
+  it (`tello/image_raw`, rgb8, zero stamp, empty frame_id, no camera_info); the drone's pose
+  as a motion-capture system gives it (vrpn_client_ros with broadcast_tf: TF map -> tello and
+  `vrpn_client_node/tello/pose`), and the camera mount as the static transform
+  tello -> tello_camera;
+- with `~sensors synthetic`: noisy detections straight from the physics' truth, through
+  sim_world's SyntheticSensors.
+
+Each camera is rendered only at the rate its node consumes it. Faults for tests arrive on
+`twin/fault` (std_msgs/String): `slip`, `block_arm JOINT`, `unblock_arm`, `knock_over CAN`,
+`tello_silent SECONDS`, `light LEVEL`."""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import threading
+import time
+from typing import Dict, List, Optional, Tuple
+
+import numpy as np
+import rospy
+import tf2_ros
+import yaml
+from adm.msg import EntityRecord, MemorySnapshot
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
+from nav_msgs.msg import OccupancyGrid
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import CameraInfo, Image, JointState, LaserScan
+from std_msgs.msg import Float64, String
+from trajectory_msgs.msg import JointTrajectory
+
+from adm_sim.node import SyntheticSensors
+from adm_sim.twin import (ARM_JOINTS, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
+                          CanSpec, Twin, TwinConfig)
+from adm_sim.world import Container, Station, World, WorldConfig
+
+D435_VFOV_DEG = 42.0   # colour sensor, 16:9 modes
+TELLO_VFOV_DEG = 55.0  # 960 x 720 stream (82.6 degrees diagonal)
+
+
+class Rate:
+    """Something done every `period` seconds of simulated time."""
+
+    def __init__(self, hz: float) -> None:
+        self.period = 1.0 / hz if hz > 0 else math.inf
+        self.next = 0.0
+
+    def due(self, t: float) -> bool:
+        if t + 1e-9 < self.next:
+            return False
+        self.next = max(self.next + self.period, t)
+        return True
+
+
+def quaternion_from_matrix(R: np.ndarray) -> Tuple[float, float, float, float]:
+    w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
+    x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
+    y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
+    z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
+    return x, y, z, w
+
+
+class DroneFlight:
+    """The scripted Tello: hover at each waypoint, then fly straight to the next."""
+
+    def __init__(self, waypoints: List[List[float]], speed: float) -> None:
+        self.legs: List[Tuple[float, np.ndarray, float, float]] = []  # start time, pose, yaw, hover
+        self.period = 0.0
+        for i, w in enumerate(waypoints):
+            nxt = waypoints[(i + 1) % len(waypoints)]
+            self.legs.append((self.period, np.array(w[:3], dtype=float), float(w[3]), float(w[4])))
+            self.period += float(w[4]) + math.dist(w[:3], nxt[:3]) / speed
+
+    def pose(self, t: float) -> Tuple[np.ndarray, float]:
+        t = t % self.period
+        for i, (start, position, yaw, hover) in enumerate(self.legs):
+            end = self.legs[i + 1][0] if i + 1 < len(self.legs) else self.period
+            if t >= end:
+                continue
+            if t < start + hover:
+                return position, yaw
+            _, target, target_yaw, _ = self.legs[(i + 1) % len(self.legs)]
+            share = (t - start - hover) / max(end - start - hover, 1e-9)
+            turn = math.atan2(math.sin(target_yaw - yaw), math.cos(target_yaw - yaw))
+            return position + (target - position) * share, yaw + turn * share
+        return self.legs[0][1], self.legs[0][2]
+
+
+def load_twin_config(mission: dict, statics: dict) -> TwinConfig:
+    x0, y0, x1, y1 = (float(v) for v in mission["arena"])
+    bins = [(s["id"], float(s["position"][0]), float(s["position"][1]), s["accepts"][0])
+            for s in statics["stations"]]
+    cans = [CanSpec(c["name"], c["class"], float(c["position"][0]), float(c["position"][1]),
+                    bool(c.get("lying", False)), float(c.get("yaw", 0.0))) for c in mission["cans"]]
+    return TwinConfig(arena=(x0, y0, x1, y1),
+                      obstacles=[tuple(float(v) for v in o) for o in mission.get("obstacles", [])],
+                      bins=bins, cans=cans,
+                      robot_start=tuple(float(v) for v in mission.get("robot_start", [0, 0, 0])),
+                      light=float(mission.get("light", 1.0)))
+
+
+class BulletWorldNode:
+    def __init__(self, mission: dict, statics: dict, urdf: str) -> None:
+        self.mission = mission
+        self.lock = threading.Lock()
+        self.twin = Twin(load_twin_config(mission, statics), urdf)
+        self.sensors_mode = rospy.get_param("~sensors", "synthetic")
+        if self.sensors_mode not in ("synthetic", "rendered"):
+            raise ValueError(f"~sensors must be synthetic or rendered, not {self.sensors_mode!r}")
+        self.max_rtf = float(rospy.get_param("~max_real_time_factor", 10.0))
+        self.base_frame = rospy.get_param("~base_frame", "base_footprint")
+        self.relocations = sorted((float(r["at"]), r["name"], float(r["to"][0]), float(r["to"][1]))
+                                  for r in mission.get("relocations", []))
+        drone = mission["drone"]
+        self.flight = DroneFlight(drone["waypoints"], float(drone["speed"]))
+        self.camera_pitch = float(drone["camera_pitch"])
+        self.d435 = Camera(int(rospy.get_param("~d435_width", 424)),
+                           int(rospy.get_param("~d435_height", 240)), D435_VFOV_DEG, near=0.1,
+                           far=6.0)
+        self.tello = Camera(960, 720, TELLO_VFOV_DEG, near=0.1, far=8.0)
+        self.rates = {"clock": Rate(STEP_HZ), "tf": Rate(50.0), "joints": Rate(30.0),
+                      "scan": Rate(float(rospy.get_param("~scan_rate", 10.0))),
+                      "d435": Rate(float(rospy.get_param("~d435_rate", 6.0))),
+                      "tello": Rate(float(rospy.get_param("~tello_rate", 5.0))),
+                      "sensors": Rate(50.0), "diagnostics": Rate(1.0)}
+        self.tello_silent_until = 0.0
+        self.records: List[EntityRecord] = []
+        self.counters: Dict[str, int] = {"steps": 0, "d435_frames": 0, "tello_frames": 0,
+                                         "rejected/fault": 0, "rejected/arm_command": 0}
+        self.render_seconds = 0.0
+        self.reported_deliveries: Dict[str, str] = {}
+        self.synthetic: Optional[SyntheticSensors] = None
+        self.world: Optional[World] = None
+        if self.sensors_mode == "synthetic":
+            self.world = self._synthetic_world(statics)
+            self.synthetic = SyntheticSensors(self.world, self.base_frame)
+        self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=10)
+        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
+        self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        self.color_pub = rospy.Publisher("camera/color/image_raw", Image, queue_size=2)
+        self.depth_pub = rospy.Publisher("camera/aligned_depth_to_color/image_raw", Image, queue_size=2)
+        self.info_pub = rospy.Publisher("camera/color/camera_info", CameraInfo, queue_size=2)
+        self.tello_pub = rospy.Publisher("tello/image_raw", Image, queue_size=2)
+        self.mocap_pub = rospy.Publisher("vrpn_client_node/tello/pose", PoseStamped, queue_size=10)
+        self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
+        self.truth_pub = rospy.Publisher("twin/truth", String, queue_size=1, latch=True)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
+        rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm, queue_size=1)
+        rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper, queue_size=1)
+        rospy.Subscriber("twin/fault", String, self.on_fault, queue_size=10)
+        rospy.Subscriber("memory/records", MemorySnapshot, self.on_records, queue_size=1)
+        self.publish_map()
+        self.publish_static()
+        self.publish_truth()
+
+    # --- set-up ------------------------------------------------------------------------
+    def _synthetic_world(self, statics: dict) -> World:
+        synthetic = self.mission.get("synthetic", {})
+        reveal = synthetic.get("reveal_at", {})
+        containers = [Container(c.name, c.cls, c.x, c.y, float(reveal.get(c.name, 0.0)))
+                      for c in self.twin.config.cans if c.cls in statics["classes"]]
+        stations = [Station(s["id"], float(s["position"][0]), float(s["position"][1]),
+                            list(s["accepts"])) for s in statics["stations"]]
+        config = WorldConfig()
+        for key, value in synthetic.get("sensors", {}).items():
+            if not hasattr(config, key):
+                raise ValueError(f"unknown synthetic sensors key {key!r}")
+            setattr(config, key, tuple(value) if isinstance(value, list) else value)
+        return World(containers, stations, [], config, int(rospy.get_param("~seed", 1)))
+
+    def publish_map(self) -> None:
+        """The arena as hector would map it: walls, pillars and bins, 5 cm cells."""
+        x0, y0, x1, y1 = self.twin.config.arena
+        grid = OccupancyGrid()
+        grid.header.frame_id = "map"
+        grid.header.stamp = rospy.Time.now()
+        grid.info.resolution = 0.05
+        grid.info.origin.position.x, grid.info.origin.position.y = x0 - 0.25, y0 - 0.25
+        grid.info.origin.orientation.w = 1.0
+        grid.info.width = int(round((x1 - x0 + 0.5) / 0.05))
+        grid.info.height = int(round((y1 - y0 + 0.5) / 0.05))
+        xs = x0 - 0.25 + (np.arange(grid.info.width) + 0.5) * 0.05
+        ys = y0 - 0.25 + (np.arange(grid.info.height) + 0.5) * 0.05
+        X, Y = np.meshgrid(xs, ys)
+        occupied = (X < x0) | (X > x1) | (Y < y0) | (Y > y1)
+        for ox, oy, half in self.twin.config.obstacles:
+            occupied |= (abs(X - ox) <= half) & (abs(Y - oy) <= half)
+        for _name, bx, by, _cls in self.twin.config.bins:
+            occupied |= (abs(X - bx) <= 0.13) & (abs(Y - by) <= 0.13)
+        grid.data = np.where(occupied, 100, 0).astype(np.int8).ravel().tolist()
+        self.map_pub.publish(grid)
+
+    def publish_static(self) -> None:
+        # The Tello's camera mount (the lab's calibration, published as a static transform).
+        mount = TransformStamped()
+        mount.header.frame_id = "tello"
+        mount.child_frame_id = "tello_camera"
+        mount.transform.translation.x = 0.05
+        R = self.tello_mount_rotation()
+        (mount.transform.rotation.x, mount.transform.rotation.y, mount.transform.rotation.z,
+         mount.transform.rotation.w) = quaternion_from_matrix(R)
+        odom = TransformStamped()
+        odom.header.frame_id = "map"
+        odom.child_frame_id = "odom"
+        odom.transform.rotation.w = 1.0
+        self.tf_static.sendTransform([mount, odom])
+
+    def tello_mount_rotation(self) -> np.ndarray:
+        """Optical axes of the Tello camera in the drone's body frame: z forward and pitched
+        down by camera_pitch, x to the drone's right."""
+        p = self.camera_pitch
+        forward = np.array([math.cos(p), 0.0, -math.sin(p)])
+        right = np.array([0.0, -1.0, 0.0])
+        down = np.cross(forward, right)
+        return np.stack([right, down, forward], axis=1)
+
+    # --- inputs ------------------------------------------------------------------------
+    def on_cmd_vel(self, msg: Twist) -> None:
+        with self.lock:
+            self.twin.drive(msg.linear.x, msg.linear.y, msg.angular.z)
+
+    def on_arm(self, msg: JointTrajectory) -> None:
+        if not msg.points or len(msg.points[-1].positions) != len(msg.joint_names) or \
+                sorted(msg.joint_names) != sorted(ARM_JOINTS):
+            with self.lock:
+                self.counters["rejected/arm_command"] += 1
+            rospy.logwarn_throttle(5.0, "bullet_world: arm command ignored: it must name %s with "
+                                        "one position each" % ", ".join(ARM_JOINTS))
+            return
+        goal = dict(zip(msg.joint_names, msg.points[-1].positions))
+        with self.lock:
+            self.twin.set_arm([goal[n] for n in ARM_JOINTS], msg.points[-1].time_from_start.to_sec())
+
+    def on_gripper(self, msg: Float64) -> None:
+        with self.lock:
+            self.twin.set_gripper(msg.data)
+
+    def on_records(self, msg: MemorySnapshot) -> None:
+        with self.lock:
+            self.records = list(msg.records)
+
+    def on_fault(self, msg: String) -> None:
+        words = msg.data.split()
+        with self.lock:
+            try:
+                self.apply_fault(words)
+            except (IndexError, ValueError, KeyError) as error:
+                self.counters["rejected/fault"] += 1
+                rospy.logwarn("bullet_world: fault %r not understood (%s); one of: slip, "
+                              "block_arm JOINT, unblock_arm, knock_over CAN, tello_silent "
+                              "SECONDS, light LEVEL", msg.data, error)
+                return
+        rospy.logwarn("bullet_world: fault injected: %s", msg.data)
+
+    def apply_fault(self, words: List[str]) -> None:
+        kind = words[0]
+        if kind == "slip":
+            self.twin.slip()
+        elif kind == "block_arm":
+            if words[1] not in ARM_JOINTS:
+                raise KeyError(words[1])
+            self.twin.arm_blocked = words[1]
+        elif kind == "unblock_arm":
+            self.twin.arm_blocked = None
+        elif kind == "knock_over":
+            if words[1] not in self.twin.cans:
+                raise KeyError(words[1])
+            self.twin.knock_over(words[1])
+        elif kind == "tello_silent":
+            self.tello_silent_until = self.twin.time + float(words[1])
+        elif kind == "light":
+            self.twin.config.light = float(words[1])
+        else:
+            raise KeyError(kind)
+
+    # --- outputs -----------------------------------------------------------------------
+    def stamp(self) -> rospy.Time:
+        return rospy.Time.from_sec(self.twin.time)
+
+    def publish_tf(self, stamp: rospy.Time) -> None:
+        x, y, yaw = self.twin.robot_pose()
+        base = TransformStamped()
+        base.header.stamp = stamp
+        base.header.frame_id = "odom"
+        base.child_frame_id = self.base_frame
+        base.transform.translation.x, base.transform.translation.y = x, y
+        base.transform.rotation.z, base.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        transforms = [base]
+        if self.sensors_mode == "rendered" and self.twin.time >= self.tello_silent_until:
+            position, drone_yaw = self.twin.drone_pose
+            drone = TransformStamped()
+            drone.header.stamp = stamp
+            drone.header.frame_id = "map"
+            drone.child_frame_id = "tello"
+            (drone.transform.translation.x, drone.transform.translation.y,
+             drone.transform.translation.z) = position
+            drone.transform.rotation.z = math.sin(drone_yaw / 2)
+            drone.transform.rotation.w = math.cos(drone_yaw / 2)
+            transforms.append(drone)
+            pose = PoseStamped()
+            pose.header = drone.header
+            pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position
+            pose.pose.orientation = drone.transform.rotation
+            self.mocap_pub.publish(pose)
+        self.tf.sendTransform(transforms)
+
+    def publish_joints(self, stamp: rospy.Time) -> None:
+        positions = self.twin.joint_positions()
+        msg = JointState()
+        msg.header.stamp = stamp
+        msg.name = ARM_JOINTS + [GRIPPER_JOINT, GRIPPER_MIMIC]
+        msg.position = [positions[n] for n in msg.name]
+        self.joint_pub.publish(msg)
+
+    def publish_scan(self, stamp: rospy.Time) -> None:
+        angles = np.linspace(-math.pi, math.pi, 360, endpoint=False)
+        msg = LaserScan()
+        msg.header.stamp = stamp
+        msg.header.frame_id = "laser"
+        msg.angle_min, msg.angle_increment = -math.pi, 2 * math.pi / 360
+        msg.angle_max = msg.angle_min + msg.angle_increment * 359
+        msg.scan_time, msg.range_min, msg.range_max = 0.1, 0.05, 8.0
+        msg.ranges = self.twin.scan(angles, 8.0).tolist()
+        self.scan_pub.publish(msg)
+
+    def image(self, rgb: np.ndarray, stamp: rospy.Time, frame: str) -> Image:
+        msg = Image()
+        msg.header.stamp = stamp
+        msg.header.frame_id = frame
+        msg.height, msg.width = rgb.shape[:2]
+        msg.encoding = "rgb8"
+        msg.step = msg.width * 3
+        msg.data = rgb.tobytes()
+        return msg
+
+    def camera_info(self, camera: Camera, stamp: rospy.Time, frame: str) -> CameraInfo:
+        info = CameraInfo()
+        info.header.stamp = stamp
+        info.header.frame_id = frame
+        info.width, info.height = camera.width, camera.height
+        cx, cy = camera.principal_point
+        f = camera.fy
+        info.distortion_model = "plumb_bob"
+        info.D = [0.0] * 5
+        info.K = [f, 0.0, cx, 0.0, f, cy, 0.0, 0.0, 1.0]
+        info.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+        info.P = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
+        return info
+
+    def publish_d435(self, stamp: rospy.Time) -> None:
+        position, forward, up = self.twin.optical_pose("camera_color_optical_frame")
+        started = time.perf_counter()
+        rgb, depth = self.twin.render(self.d435, position, forward, up, depth=True)
+        self.render_seconds += time.perf_counter() - started
+        frame = "camera_color_optical_frame"
+        depth_msg = Image()
+        depth_msg.header.stamp = stamp
+        depth_msg.header.frame_id = frame
+        depth_msg.height, depth_msg.width = depth.shape
+        depth_msg.encoding = "16UC1"
+        depth_msg.step = depth_msg.width * 2
+        depth_msg.data = np.clip(depth * 1000.0, 0, 65535).astype(np.uint16).tobytes()
+        self.info_pub.publish(self.camera_info(self.d435, stamp, frame))
+        self.color_pub.publish(self.image(rgb, stamp, frame))
+        self.depth_pub.publish(depth_msg)
+        self.counters["d435_frames"] += 1
+
+    def publish_tello(self) -> None:
+        position, yaw = self.twin.drone_pose
+        body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
+                         [0.0, 0.0, 1.0]])
+        R = body @ self.tello_mount_rotation()
+        eye = position + body @ np.array([0.05, 0.0, 0.0])
+        started = time.perf_counter()
+        rgb, _ = self.twin.render(self.tello, eye, R[:, 2], -R[:, 1], depth=False)
+        self.render_seconds += time.perf_counter() - started
+        # As tello_driver publishes it: cv_bridge's cv2_to_imgmsg without a header.
+        self.tello_pub.publish(self.image(rgb, rospy.Time(0), ""))
+        self.counters["tello_frames"] += 1
+
+    def sync_synthetic_world(self) -> None:
+        """Hand the physics' truth to sim_world's sensor model."""
+        w = self.world
+        w.time = self.twin.time
+        w.x, w.y, w.yaw = self.twin.robot_pose()
+        for c in w.containers:
+            if c.name == self.twin.held:
+                c.state = "held"
+            elif c.name in self.twin.delivered:
+                c.state = "delivered"
+            else:
+                c.state = "floor"
+            position, _ = self.twin.can_pose(c.name)
+            c.x, c.y = float(position[0]), float(position[1])
+
+    def publish_truth(self) -> None:
+        truth = {"time": round(self.twin.time, 2), "held": self.twin.held,
+                 "delivered": dict(self.twin.delivered),
+                 "correct": self.twin.correct_deliveries(),
+                 "cans": {n: [round(float(v), 3) for v in self.twin.can_pose(n)[0]]
+                          + ([1] if self.twin.can_lying(n) else [0]) for n in self.twin.cans}}
+        self.truth_pub.publish(String(data=yaml.safe_dump(truth, default_flow_style=True,
+                                                          width=1000).strip()))
+
+    def publish_diagnostics(self, stamp: rospy.Time, wall_elapsed: float) -> None:
+        status = DiagnosticStatus(name="bullet_world: twin", hardware_id="pybullet",
+                                  level=DiagnosticStatus.OK,
+                                  message=f"{self.sensors_mode} sensors, "
+                                          f"{self.twin.correct_deliveries()} delivered")
+        rtf = self.twin.time / wall_elapsed if wall_elapsed > 0 else 0.0
+        status.values = [KeyValue("real_time_factor", f"{rtf:.2f}"),
+                         KeyValue("render_seconds", f"{self.render_seconds:.1f}")] + \
+            [KeyValue(k, str(v)) for k, v in sorted(self.counters.items())]
+        array = DiagnosticArray()
+        array.header.stamp = stamp
+        array.status = [status]
+        self.diagnostics.publish(array)
+
+    # --- the loop ----------------------------------------------------------------------
+    def tick(self, wall_elapsed: float) -> None:
+        with self.lock:
+            twin = self.twin
+            while self.relocations and self.relocations[0][0] <= twin.time:
+                _, name, x, y = self.relocations.pop(0)
+                twin.push_can(name, x, y)
+                rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
+            twin.set_drone(*self.flight.pose(twin.time))
+            twin.step()
+            self.counters["steps"] += 1
+            stamp = self.stamp()
+            t = twin.time
+            self.clock.publish(Clock(clock=stamp))
+            if self.rates["tf"].due(t):
+                self.publish_tf(stamp)
+            if self.rates["joints"].due(t):
+                self.publish_joints(stamp)
+            if self.rates["scan"].due(t):
+                self.publish_scan(stamp)
+            if self.synthetic is not None:
+                if self.rates["sensors"].due(t):
+                    self.sync_synthetic_world()
+                    self.synthetic.publish(stamp, self.records)
+            else:
+                if self.rates["d435"].due(t):
+                    self.publish_d435(stamp)
+                if self.rates["tello"].due(t) and t >= self.tello_silent_until:
+                    self.publish_tello()
+            if twin.delivered != self.reported_deliveries:
+                for name, bin_name in twin.delivered.items():
+                    if name not in self.reported_deliveries:
+                        rospy.loginfo("bullet_world: %s (%s) came to rest in %s", name,
+                                      twin.can_class[name], bin_name)
+                self.reported_deliveries = dict(twin.delivered)
+                self.publish_truth()
+            if self.rates["diagnostics"].due(t):
+                self.publish_truth()
+                self.publish_diagnostics(stamp, wall_elapsed)
+
+    def spin(self) -> None:
+        started = time.perf_counter()
+        while not rospy.is_shutdown():
+            self.tick(time.perf_counter() - started)
+            if self.max_rtf > 0:  # never run ahead of max_rtf x real time
+                ahead = self.twin.time / self.max_rtf - (time.perf_counter() - started)
+                if ahead > 0:
+                    time.sleep(ahead)
+        self.twin.close()
+
+
+def main(argv: List[str] = sys.argv) -> int:
+    argparse.ArgumentParser(description=__doc__).parse_args(rospy.myargv(argv)[1:])
+    rospy.init_node("bullet_world")
+    with open(rospy.get_param("~mission"), encoding="utf-8") as f:
+        mission = yaml.safe_load(f)
+    with open(rospy.get_param("~static_memory"), encoding="utf-8") as f:
+        statics = yaml.safe_load(f)
+    node = BulletWorldNode(mission, statics, rospy.get_param("~urdf"))
+    rospy.loginfo("bullet_world: PyBullet DIRECT at %.0f Hz, %d cans, %s sensors, at most %.0fx "
+                  "real time", STEP_HZ, len(node.twin.cans), node.sensors_mode, node.max_rtf)
+    node.spin()
+    return 0
