@@ -99,6 +99,13 @@ void RecedingHorizon::dispatchAborted(const std::string& why) {
   if (!pending_replan_) requestReplan(ReplanReason::kMemoryChange, why);
 }
 
+bool isOwnPickEffect(const Step& in_flight, const SkillProfile& skills, const FieldChange& change) {
+  const SkillSignature* skill = skills.find(in_flight.skill);
+  return skill != nullptr && skill->effect == Effect::kPick && in_flight.entity != 0 &&
+         change.entity == in_flight.entity &&
+         (change.field == Field::kPose || change.field == Field::kConfidence);
+}
+
 bool RecedingHorizon::affectsPlan(const std::vector<FieldChange>& changes,
                                   const MemoryView& view) const {
   const auto confidence = [&view](EntityId id) {
@@ -121,6 +128,7 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const M
   const auto& statuses = view.status;
   std::vector<FieldChange> surprising;
   for (const auto& change : changes) {
+    if (in_flight_ && !plan_.empty() && isOwnPickEffect(plan_.front(), skills_, change)) continue;
     if (change.field == Field::kStatus) {
       const auto expected = expected_.find(change.entity);
       const auto status = statuses.find(change.entity);

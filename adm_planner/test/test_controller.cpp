@@ -63,6 +63,34 @@ TEST_F(ControllerTest, AChangeUnderTheSkillInFlightPreemptsAndReplans) {
   EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
 }
 
+TEST_F(ControllerTest, ThePickInFlightMovingItsOwnEntityDoesNotPreemptIt) {
+  givePlan();
+  for (int i = 0; i < 3; ++i) {  // navigate, approach, then grasp is in flight
+    ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+    if (i < 2) loop_.onOutcome(true, "");
+  }
+  ASSERT_EQ(loop_.next().skill, "grasp");
+  // The can leaves the floor: its pose moves and the camera no longer sees it there.
+  loop_.onChanges({{1, Field::kPose}, {1, Field::kConfidence}},
+                  view({{1, Status::kAssigned}}, 0.05));
+  EXPECT_EQ(loop_.decide().action, Action::kWait);
+  // Another entity's change under the plan, or the grasped one's class, still does.
+  loop_.onChanges({{1, Field::kClass}}, view({{1, Status::kAssigned}}));
+  EXPECT_EQ(loop_.decide().action, Action::kPreempt);
+}
+
+TEST(IsOwnPickEffect, OnlyPoseAndConfidenceOfThePickedEntityDuringAPick) {
+  const auto profiles = testing::profiles();
+  const SkillProfile& skills = profiles.at("default");
+  const Step grasp = testing::step("grasp", 4);
+  EXPECT_TRUE(isOwnPickEffect(grasp, skills, {4, Field::kPose}));
+  EXPECT_TRUE(isOwnPickEffect(grasp, skills, {4, Field::kConfidence}));
+  EXPECT_FALSE(isOwnPickEffect(grasp, skills, {4, Field::kStatus}));
+  EXPECT_FALSE(isOwnPickEffect(grasp, skills, {4, Field::kClass}));
+  EXPECT_FALSE(isOwnPickEffect(grasp, skills, {5, Field::kPose}));
+  EXPECT_FALSE(isOwnPickEffect(testing::step("approach", 4), skills, {4, Field::kPose}));
+}
+
 TEST_F(ControllerTest, UnrelatedAndExpectedChangesDoNotReplan) {
   givePlan();
   loop_.expectStatus(1, Status::kAssigned);

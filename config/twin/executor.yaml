@@ -2,16 +2,19 @@
 # topics). The twin's arm (sim/urdf/jetrover_twin.urdf) is not the Hiwonder arm, so its poses
 # and gripper travel differ. Each pose is the analytic IK of the URDF's arm for a grasp point
 # in base_footprint: pre_grasp (0.33, 0, 0.14), grasp (0.35, 0, 0.06) at the can's centre
-# when the approach leaves it grasp_distance ahead, lift (0.35, 0, 0.16), carry (0.30, 0,
-# 0.22) pitched 45 degrees down (below the camera's view), place (0.35, 0, 0.19) over a bin.
+# when the approach leaves it grasp_distance ahead, carry (the lift; 0.30, 0,
+# 0.22) pitched 45 degrees down (below the camera's view), place (0.40, 0, 0.19) over the
+# bin that station_standoff leaves 0.40 m ahead.
 arm_poses:
   pre_grasp: [0.0, 0.7538, 1.8992, -1.0821, 0.0]
   grasp:     [0.0, 1.3929, 1.4193, -1.2414, 0.0]
   carry:     [0.0, 0.1083, 1.5601, 0.6878, 0.0]
-  place:     [0.0, 0.5514, 1.6894, -0.6700, 0.0]
+  place:     [0.0, 0.8881, 1.0944, -0.4117, 0.0]
+station_standoff: 0.40         # m: a bin's walls end 0.11 m from its centre; the base's radius is 0.22
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm
 capture_max: 0.030
 arm_move_time: 1.5
 joint_tolerance: 0.05
+release_tolerance: 0.004        # m from open that counts as released

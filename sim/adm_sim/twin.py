@@ -140,11 +140,11 @@ class Twin:
             self._box([half, half, 0.25], [ox, oy, 0.25], (0.55, 0.55, 0.55, 1.0))
         self.bins: Dict[str, Tuple[float, float, str]] = {}
         for name, bx, by, cls in self.config.bins:
-            # A low open box: four walls 0.08 m high around a 0.24 m square.
+            # A low open box: four walls 0.08 m high around a 0.20 m square.
             rgba = COLOURS.get(cls, (0.3, 0.3, 0.3, 1.0))
             rgba = (rgba[0] * 0.5 + 0.2, rgba[1] * 0.5 + 0.2, rgba[2] * 0.5 + 0.2, 1.0)
-            for dx, dy, hx, hy in ((0.12, 0, 0.01, 0.12), (-0.12, 0, 0.01, 0.12),
-                                   (0, 0.12, 0.12, 0.01), (0, -0.12, 0.12, 0.01)):
+            for dx, dy, hx, hy in ((0.10, 0, 0.01, 0.10), (-0.10, 0, 0.01, 0.10),
+                                   (0, 0.10, 0.10, 0.01), (0, -0.10, 0.10, 0.01)):
                 self._box([hx, hy, 0.04], [bx + dx, by + dy, 0.04], rgba)
             self.bins[name] = (bx, by, cls)
 
@@ -214,7 +214,8 @@ class Twin:
         state = self.joint_positions()
         self.arm_goal = [max(self.limits[n][0], min(self.limits[n][1], g))
                          for n, g in zip(ARM_JOINTS, goal)]
-        self.arm_speed = [max(0.05, abs(g - state[n]) / max(duration, 0.05))
+        # A joint that need not move still gets back quickly when something pushes it.
+        self.arm_speed = [max(0.3, abs(g - state[n]) / max(duration, 0.05))
                           for n, g in zip(ARM_JOINTS, self.arm_goal)]
 
     def set_gripper(self, closing: float) -> None:
@@ -265,11 +266,16 @@ class Twin:
         for name, goal, speed in zip(ARM_JOINTS, self.arm_goal, self.arm_speed):
             target = state[name] if name == self.arm_blocked else goal
             pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
-                                     targetPosition=target, maxVelocity=speed, force=3.0,
+                                     targetPosition=target, maxVelocity=speed, force=6.0,
                                      physicsClientId=self.client)
         for name in (GRIPPER_JOINT, GRIPPER_MIMIC):
+            # Closed on a held can, a finger stays where the can stopped it: the grasp
+            # constraint carries the can, and a finger still squeezing would fight it.
+            target = self.gripper_goal
+            if self.held is not None and target > state[name]:
+                target = state[name]
             pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
-                                     targetPosition=self.gripper_goal, maxVelocity=0.06, force=8.0,
+                                     targetPosition=target, maxVelocity=0.06, force=8.0,
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
         self.time += 1.0 / STEP_HZ
@@ -313,11 +319,20 @@ class Twin:
             self.robot, self.links["gripper_base"], body, -1, pb.JOINT_FIXED, [0, 0, 0],
             local_position, [0, 0, 0], local_orientation, physicsClientId=self.client)
         pb.changeConstraint(self.grasp_constraint, maxForce=20.0, physicsClientId=self.client)
+        self._collide_with_robot(body, False)  # a held can rides in the hand, not in the arm
         self.held = name
+
+    def _collide_with_robot(self, body: int, enable: bool) -> None:
+        for link in [-1] + list(self.links.values()):
+            if link in (self.links["r_finger"], self.links["l_finger"]):
+                continue  # the fingers keep touching it: that contact gates the grasp
+            pb.setCollisionFilterPair(self.robot, body, link, -1, int(enable),
+                                      physicsClientId=self.client)
 
     def _release(self) -> None:
         if self.grasp_constraint is not None:
             pb.removeConstraint(self.grasp_constraint, physicsClientId=self.client)
+            self._collide_with_robot(self.cans[self.held], True)
         self.grasp_constraint = None
         self.held = None
 
@@ -328,7 +343,7 @@ class Twin:
                 continue
             position, _ = self.can_pose(name)
             for bin_name, (bx, by, _cls) in self.bins.items():
-                if abs(position[0] - bx) < 0.11 and abs(position[1] - by) < 0.11 and position[2] < 0.1:
+                if abs(position[0] - bx) < 0.09 and abs(position[1] - by) < 0.09 and position[2] < 0.1:
                     self.delivered[name] = bin_name
 
     def correct_deliveries(self) -> int:

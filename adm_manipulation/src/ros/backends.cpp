@@ -226,6 +226,7 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("arm_move_time", arm_move_time_, arm_move_time_);
   pnh.param("arm_settle_time", arm_settle_time_, arm_settle_time_);
   pnh.param("joint_tolerance", joint_tolerance_, joint_tolerance_);
+  pnh.param("release_tolerance", release_tolerance_, release_tolerance_);
   XmlRpc::XmlRpcValue poses;
   if (pnh.getParam("arm_poses", poses) && poses.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& [name, values] : poses) {
@@ -278,6 +279,9 @@ SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempt
   std::string why;
   const auto goal = goalFor(request, why);
   if (!goal) return {false, false, why};
+  // Drive with the arm stowed: a grasp that failed or was preempted may have left it
+  // reaching out in front of the base, where it would sweep the floor.
+  if (arm_pose_ != "carry" && !armTo("carry", preempted, why)) return {false, true, why};
   return moveBase(*goal, preempted);
 }
 
@@ -298,6 +302,7 @@ bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted,
   point.time_from_start = ros::Duration(arm_move_time_);
   trajectory.points.push_back(point);
   const double since = now();
+  arm_pose_.clear();  // unknown until the joints report the new pose
   arm_pub_.publish(trajectory);
   const double deadline = since + arm_move_time_ + arm_settle_time_;
   while (ros::ok()) {
@@ -308,6 +313,7 @@ bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted,
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (jointsReached(arm_joints_, joints->second, joints_, since, joint_tolerance_, why)) {
+        arm_pose_ = pose;
         return true;
       }
     }
@@ -378,11 +384,17 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std::string why;
-  if (!armTo("place", preempted, why) || !gripper(false, preempted, why) ||
-      !armTo("carry", preempted, why)) {
+  if (!armTo("place", preempted, why)) return {false, false, why};
+  // The servo stops short of closed only while a can is between the fingers.
+  const double servo = gripperPosition();
+  if (!(servo > capture_min_ && servo < capture_max_)) {
+    return {false, true, "the can was lost in transit (gripper servo at " + std::to_string(servo) +
+                             ", closed on nothing)"};
+  }
+  if (!gripper(false, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
   }
-  const bool released = std::abs(gripperPosition() - gripper_open_) < 0.2;
+  const bool released = std::abs(gripperPosition() - gripper_open_) < release_tolerance_;
   return {released, true, released ? "gripper opened over the bin" : "gripper did not open"};
 }
 

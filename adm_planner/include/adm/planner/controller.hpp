@@ -31,6 +31,11 @@ struct Decision {
 };
 const char* toString(Decision::Action action);
 
+/// Whether `change` is the visible effect of the pick skill in flight: while `in_flight`
+/// lifts its entity off the floor, that entity's pose and confidence change (it leaves the
+/// spot the cameras knew it at) because of the skill itself, so they must not preempt it.
+bool isOwnPickEffect(const Step& in_flight, const SkillProfile& skills, const FieldChange& change);
+
 /// The receding-horizon loop of Algorithm 1 without ROS: it holds the remaining plan,
 /// commits one skill at a time, and replans exactly when there is no plan, a skill failed,
 /// or a memory change touches D(P).
