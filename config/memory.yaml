@@ -19,6 +19,9 @@ confidence_tolerance: 0.05
 # single 0.9 aerial report).
 prune_threshold: 0.05
 max_candidates: 8
+# A container seen within this distance of a station (bin) is one already delivered there,
+# not a candidate to pick up: the bins of both arenas are 0.20 m squares.
+station_radius: 0.15
 # Stamp window, seconds relative to the node's clock.
 max_stamp_future: 1.0
 max_stamp_age: 60.0

@@ -17,6 +17,7 @@
   <arg name="tello_camera_info_url" default=""
        doc="calibration file of the Tello camera (camera_info_manager format); empty: tello/camera_info"/>
   <arg name="tello_machine" default="" doc="machine tag that runs the Tello bridge"/>
+  <arg name="tello_max_rate" default="5.0" doc="Hz of Tello frames the bridge processes"/>
   <arg name="output" default="log"/>
 
   <include file="$(find adm)/launch/memory.launch">
@@ -49,6 +50,7 @@
     <param name="image_topic" value="tello/image_raw"/>
     <param name="camera_info_url" value="$(arg tello_camera_info_url)"/>
     <param name="camera_frame" value="tello_camera"/>
+    <param name="max_rate" value="$(arg tello_max_rate)"/>
   </node>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
     <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>

@@ -15,6 +15,10 @@
   <arg name="max_real_time_factor" default="10.0" doc="0: as fast as the CPU allows"/>
   <arg name="d435_width" default="424"/>
   <arg name="d435_height" default="240"/>
+  <!-- Each camera is rendered at the rate its node consumes it (render cost on one core:
+       424x240 RGB-D 29 ms, 640x480 86 ms, the Tello's 960x720 202 ms). -->
+  <arg name="d435_rate" default="5.0"/>
+  <arg name="tello_rate" default="2.0"/>
   <arg name="report" default="true" doc="print the mission summary and end the launch"/>
   <arg name="timeout" default="600" doc="simulated seconds"/>
   <arg name="rviz" default="false"/>
@@ -32,6 +36,8 @@
     <param name="max_real_time_factor" value="$(arg max_real_time_factor)"/>
     <param name="d435_width" value="$(arg d435_width)"/>
     <param name="d435_height" value="$(arg d435_height)"/>
+    <param name="d435_rate" value="$(arg d435_rate)"/>
+    <param name="tello_rate" value="$(arg tello_rate)"/>
   </node>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   <node pkg="adm" type="twin_move_base" name="move_base" output="$(arg output)">

@@ -27,6 +27,8 @@ std::vector<std::string> MemoryConfig::problems() const {
   require(confidence_tolerance >= 0.0 && confidence_tolerance < 1.0,
           "confidence_tolerance must be in [0, 1)");
   require(prune_threshold >= 0.0 && prune_threshold < 1.0, "prune_threshold must be in [0, 1)");
+  require(station_radius >= 0.0 && station_radius < association_radius,
+          "station_radius must be in [0, association_radius)");
   require(max_candidates >= 1, "max_candidates must be >= 1");
   require(max_entities >= 1, "max_entities must be >= 1");
   require(max_stamp_future >= 0.0, "max_stamp_future must be >= 0");

@@ -18,6 +18,9 @@ std::optional<Rejection> screenObservation(const Observation& obs, const MemoryC
   if (!obs.position.allFinite() || !std::isfinite(obs.stamp)) return Rejection::kNonFinitePose;
   if (!statics.knowsClass(obs.class_name)) return Rejection::kUnknownClass;
   if (!statics.insideArena(obs.position)) return Rejection::kOutsideArena;
+  if (config.station_radius > 0.0 && statics.insideStation(obs.position, config.station_radius)) {
+    return Rejection::kInsideStation;
+  }
   const auto source = config.sources.find(obs.source);
   if (source == config.sources.end()) return Rejection::kUnknownSource;
   if (!(obs.confidence >= 0.0 && obs.confidence <= 1.0)) return Rejection::kConfidenceOutOfRange;

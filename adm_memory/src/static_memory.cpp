@@ -104,6 +104,12 @@ const Region* StaticMemory::arena() const {
   return nullptr;
 }
 
+bool StaticMemory::insideStation(const Position& p, double radius) const {
+  return std::any_of(stations_.begin(), stations_.end(), [&](const Station& s) {
+    return (s.position - p).head<2>().norm() <= radius;
+  });
+}
+
 bool StaticMemory::insideArena(const Position& p) const {
   const Region* region = arena();
   if (region == nullptr) return true;

@@ -300,6 +300,24 @@ TEST_F(MemoryTest, APoseOutsideTheArenaIsRefused) {
   EXPECT_EQ(bounded.counters().rejected_by_reason.at("outside_arena"), 2u);
 }
 
+TEST_F(MemoryTest, AContainerSeenInAStationIsDeliveredNotACandidate) {
+  MemoryConfig config;
+  config.station_radius = 0.15;
+  Station bin;
+  bin.id = "bin";
+  bin.position = Position(3.0, 1.0, 0.0);
+  bin.accepts = {"can"};
+  DynamicMemory memory(config, StaticMemory({"can"}, {bin}, {}));
+  // 0.1 m from the bin's centre (inside its 0.20 m square), then 0.2 m away (outside).
+  EXPECT_EQ(memory.observe(seen("can", 3.1, 1.0, 0.9, 0.0), 0.0).rejection,
+            Rejection::kInsideStation);
+  EXPECT_TRUE(memory.observe(seen("can", 3.0, 1.2, 0.9, 0.0), 0.0).accepted);
+  EXPECT_EQ(memory.counters().rejected_by_reason.at("inside_station"), 1u);
+  // Off (the default 0): the same sighting becomes a candidate.
+  DynamicMemory unchecked(MemoryConfig{}, StaticMemory({"can"}, {bin}, {}));
+  EXPECT_TRUE(unchecked.observe(seen("can", 3.1, 1.0, 0.9, 0.0), 0.0).accepted);
+}
+
 TEST_F(MemoryTest, TheEntityLimitRefusesNewRecordsButNotNewEvidence) {
   MemoryConfig config;
   config.max_entities = 2;

@@ -142,7 +142,8 @@ class Twin:
         for name, bx, by, cls in self.config.bins:
             # A low open box: four walls 0.08 m high around a 0.20 m square.
             rgba = COLOURS.get(cls, (0.3, 0.3, 0.3, 1.0))
-            rgba = (rgba[0] * 0.5 + 0.2, rgba[1] * 0.5 + 0.2, rgba[2] * 0.5 + 0.2, 1.0)
+            # Pastel: too pale (HSV saturation under 100) to pass for a can of its colour.
+            rgba = (rgba[0] * 0.3 + 0.45, rgba[1] * 0.3 + 0.45, rgba[2] * 0.3 + 0.45, 1.0)
             for dx, dy, hx, hy in ((0.10, 0, 0.01, 0.10), (-0.10, 0, 0.01, 0.10),
                                    (0, 0.10, 0.10, 0.01), (0, -0.10, 0.10, 0.01)):
                 self._box([hx, hy, 0.04], [bx + dx, by + dy, 0.04], rgba)
@@ -337,13 +338,17 @@ class Twin:
         self.held = None
 
     def _update_bins(self) -> None:
-        """A can resting inside a bin's walls is delivered there (right class or not)."""
+        """A can at rest within a bin's walls, on its floor or on the cans already in it, is
+        delivered there (right class or not)."""
         for name, body in self.cans.items():
             if name == self.held or name in self.delivered:
                 continue
             position, _ = self.can_pose(name)
+            velocity, _ = pb.getBaseVelocity(body, physicsClientId=self.client)
+            if np.linalg.norm(velocity) > 0.05 or position[2] > 0.25:
+                continue
             for bin_name, (bx, by, _cls) in self.bins.items():
-                if abs(position[0] - bx) < 0.09 and abs(position[1] - by) < 0.09 and position[2] < 0.1:
+                if abs(position[0] - bx) < 0.10 and abs(position[1] - by) < 0.10:
                     self.delivered[name] = bin_name
 
     def correct_deliveries(self) -> int:

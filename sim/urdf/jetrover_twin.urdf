@@ -3,7 +3,7 @@
      holonomically by bullet_world from cmd_vel; the rollers are not modelled), the RealSense
      D435i on its mount, the 2-D LiDAR, and a 5-DOF arm with a two-finger gripper.
      The gripper servo is r_joint (each finger slides inward by r_joint metres; l_joint
-     mimics it). The arm's geometry is config/twin/executor.yaml's arm_geometry: the
+     mimics it). The arm poses of config/twin/executor.yaml are the IK of this geometry: the
      shoulder (joint2) 0.10 m ahead of and 0.16 m above base_footprint, upper arm 0.13 m,
      forearm 0.13 m, wrist (joint4) to the grasp point between the fingers 0.08 m.
      The same file drives bullet_world and robot_state_publisher. -->
@@ -41,11 +41,13 @@
   <joint name="laser_joint" type="fixed"><parent link="base_footprint"/><child link="laser"/>
     <origin xyz="-0.08 0 0.155"/></joint>
 
-  <!-- RealSense D435i on a mast, pitched 0.35 rad down to see the floor 0.3-1.5 m ahead. -->
+  <!-- RealSense D435i on the front of the deck, ahead of the arm's base and pitched 0.44 rad
+       down: it sees a can whole from 0.21 m to 1.1 m ahead of the lens, and the arm stowed
+       at carry (folded back over the deck) is behind it. -->
   <link name="camera_link"><visual><geometry><box size="0.025 0.09 0.025"/></geometry>
     <material name="metal"/></visual><inertial><mass value="0.01"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="camera_joint" type="fixed"><parent link="base_footprint"/><child link="camera_link"/>
-    <origin xyz="0.02 0 0.42" rpy="0 0.35 0"/></joint>
+    <origin xyz="0.14 0 0.20" rpy="0 0.44 0"/></joint>
   <link name="camera_color_optical_frame"><inertial><mass value="0.01"/><inertia ixx="1e-6" iyy="1e-6" izz="1e-6" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <joint name="camera_optical_joint" type="fixed"><parent link="camera_link"/>
     <child link="camera_color_optical_frame"/><origin rpy="-1.5708 0 -1.5708"/></joint>

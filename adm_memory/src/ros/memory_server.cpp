@@ -81,6 +81,7 @@ bool MemoryServer::readParameters() {
   pnh_.param("pose_tolerance", config_.pose_tolerance, config_.pose_tolerance);
   pnh_.param("confidence_tolerance", config_.confidence_tolerance, config_.confidence_tolerance);
   pnh_.param("prune_threshold", config_.prune_threshold, config_.prune_threshold);
+  pnh_.param("station_radius", config_.station_radius, config_.station_radius);
   int max_candidates = static_cast<int>(config_.max_candidates);
   pnh_.param("max_candidates", max_candidates, max_candidates);
   config_.max_candidates = static_cast<std::size_t>(std::max(0, max_candidates));

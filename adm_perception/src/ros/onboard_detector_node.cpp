@@ -54,6 +54,8 @@ class OnboardDetector {
     pnh.param("depth_scale", depth_scale_, depth_scale_);
     pnh.param("sensor_id", sensor_id_, sensor_id_);
     pnh.param("absence_range", config_.absence_range, config_.absence_range);
+    pnh.param("see_through_margin", config_.see_through_margin, config_.see_through_margin);
+    pnh.param("max_floor_height", config_.max_floor_height, config_.max_floor_height);
     color_sub_.subscribe(nh_, pnh.param<std::string>("color_topic", "camera/color/image_raw"), 5);
     depth_sub_.subscribe(
         nh_, pnh.param<std::string>("depth_topic", "camera/aligned_depth_to_color/image_raw"), 5);
@@ -160,30 +162,50 @@ class OnboardDetector {
       return o;
     };
     std::vector<std::pair<std::string, Eigen::Vector3d>> seen;
+    std::vector<const Detection*> on_floor;
     for (const auto& d : detections) {
+      if (!onFloor(base_from_camera * d.position, config_.max_floor_height)) {
+        count("rejected/off_floor");  // the can in the gripper, or on a shelf
+        continue;
+      }
+      on_floor.push_back(&d);
       const Eigen::Vector3d in_map = map_from_camera * d.position;
       seen.emplace_back(d.class_name, in_map);
       out.observations.push_back(
           observation(d.class_name, in_map, d.confidence, false, map_frame_));
     }
-    // Verified absence: a candidate memory holds, in view, not occluded, and not detected.
+    // Verified absence, per candidate of every record: only where a can would be clearly
+    // visible (its whole silhouette in view and in range) and the camera sees through it.
     if (records) {
       const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
+      const Eigen::Vector3d eye = map_from_camera.translation();
       for (const auto& r : records->records) {
         if (r.num_candidates == 0 || r.status == adm::EntityRecord::GRASPED ||
             r.status == adm::EntityRecord::DELIVERED) {
           continue;
         }
-        const Eigen::Vector3d p_map(r.pose.position.x, r.pose.position.y, r.pose.position.z);
-        const Eigen::Vector3d p_cam = camera_from_map * p_map;
-        if (!inFrustum(p_cam, camera, config_.min_depth, config_.absence_range)) continue;
-        if (occluded(p_cam, depth_m, camera, config_.occlusion_margin)) continue;
-        const bool detected = std::any_of(
-            seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
-              return s.first == r.class_name && (s.second - p_map).head<2>().norm() < 0.15;
-            });
-        if (!detected) {
-          out.observations.push_back(observation(r.class_name, p_map, 0.9, true, map_frame_));
+        std::vector<Eigen::Vector3d> spots;
+        for (const auto& c : r.candidates) spots.emplace_back(c.position.x, c.position.y, 0.0);
+        if (spots.empty()) spots.emplace_back(r.pose.position.x, r.pose.position.y, 0.0);
+        for (const auto& spot : spots) {
+          const bool detected = std::any_of(
+              seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
+                return s.first == r.class_name && (s.second - spot).head<2>().norm() < 0.15;
+              });
+          if (detected) continue;
+          const auto cls = std::find_if(
+              config_.classes.begin(), config_.classes.end(),
+              [&r](const ColourClass& c) { return c.name == r.class_name; });
+          if (cls == config_.classes.end()) continue;  // no colour to look for: never absent
+          std::vector<Eigen::Vector3d> silhouette;
+          for (const auto& p : silhouettePoints(spot, eye, cls->diameter / 2, cls->height)) {
+            silhouette.push_back(camera_from_map * p);
+          }
+          if (!clearlyEmpty(silhouette, depth_m, camera, config_.min_depth, config_.absence_range,
+                            config_.see_through_margin)) {
+            continue;
+          }
+          out.observations.push_back(observation(r.class_name, spot, 0.9, true, map_frame_));
         }
       }
     }
@@ -193,13 +215,13 @@ class OnboardDetector {
       observations_pub_.publish(out);
       count("published");
     }
-    if (!detections.empty()) {
+    if (!on_floor.empty()) {
       // Every detection of every class in the base frame: the approach picks its own class.
       adm::ObservationArray targets;
       targets.header.stamp = color->header.stamp;
-      for (const auto& d : detections) {
-        targets.observations.push_back(observation(d.class_name, base_from_camera * d.position,
-                                                   d.confidence, false, base_frame_));
+      for (const Detection* d : on_floor) {
+        targets.observations.push_back(observation(d->class_name, base_from_camera * d->position,
+                                                   d->confidence, false, base_frame_));
       }
       target_pub_.publish(targets);
     }

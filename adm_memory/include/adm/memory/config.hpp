@@ -26,6 +26,8 @@ struct MemoryConfig {
   double pose_tolerance = 0.10;        ///< metres: same candidate, and pose-change filter
   double confidence_tolerance = 0.05;  ///< confidence-change filter of C_t
   double prune_threshold = 0.05;       ///< candidates with less support are pruned
+  double station_radius = 0.0;         ///< metres: a container seen this close to a station is
+                                       ///< in it, delivered, not a candidate (0: no check)
   std::size_t max_candidates = 8;      ///< bound on candidates per entity
   std::size_t max_entities = 5000;     ///< bound on records (about 3 KB each in a snapshot)
   double max_stamp_future = 1.0;       ///< evidence stamped later than now + this is rejected

@@ -36,6 +36,8 @@ class StaticMemory {
   const Region* arena() const;
   /// Whether p (x, y) lies in the arena; true when there is none.
   bool insideArena(const Position& p) const;
+  /// Whether p lies within `radius` (in the plane) of a station's position.
+  bool insideStation(const Position& p, double radius) const;
   /// The station with this id, or nullptr.
   const Station* station(const std::string& id) const;
 

@@ -14,6 +14,7 @@ struct ColourClass {
   std::string name;
   std::vector<std::pair<cv::Scalar, cv::Scalar>> hsv_ranges;  ///< OpenCV HSV, inclusive
   double diameter = 0.066;                                    ///< metres
+  double height = 0.12;                                       ///< metres, standing
 };
 
 struct DetectorConfig {
@@ -25,7 +26,10 @@ struct DetectorConfig {
   int outlier_neighbours = 20;  ///< PCL statistical outlier removal
   double outlier_stddev = 1.0;
   double absence_range = 2.0;  ///< candidates farther away are not judged absent
-  double occlusion_margin = 0.05;
+  /// How much farther than a silhouette point the depth must read for the camera to see
+  /// through it; well below a can's radius, so a can that HSV missed is never "seen through".
+  double see_through_margin = 0.02;
+  double max_floor_height = 0.15;  ///< metres: a can's axis point higher is not on the floor
 };
 
 /// Pinhole intrinsics of the aligned colour/depth pair.
@@ -52,9 +56,23 @@ Eigen::Vector3d backProject(double u, double v, double z, const CameraModel& cam
 bool inFrustum(const Eigen::Vector3d& p, const CameraModel& camera, double min_depth,
                double max_depth);
 
-/// Whether something nearer than p (by margin) covers its pixel in the depth image.
-bool occluded(const Eigen::Vector3d& p, const cv::Mat& depth_m, const CameraModel& camera,
-              double margin);
+/// Points of the silhouette a standing can would show the camera at `eye` if its axis met
+/// the floor at `base` (both in one frame, z up): on its axis and on both flanks (0.8 of the
+/// radius, across the line of sight) at 0.3, 0.6 and 0.9 of its height.
+std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base, const Eigen::Vector3d& eye,
+                                              double radius, double height);
+
+/// Whether a can at these silhouette points (optical frame) would be clearly visible and the
+/// camera sees that it is not there: every point projects into the image within
+/// [min_depth, max_range], and the depth there reads farther than the point by more than
+/// `margin` (the camera sees through it to what lies behind). A can that segmentation
+/// missed, anything in front, or a pixel without depth makes it false.
+bool clearlyEmpty(const std::vector<Eigen::Vector3d>& points, const cv::Mat& depth_m,
+                  const CameraModel& camera, double min_depth, double max_range, double margin);
+
+/// Whether a detection's axis point (base frame, z up from the floor) is low enough to be a
+/// container standing or lying on the floor, not one held in the gripper.
+bool onFloor(const Eigen::Vector3d& in_base, double max_height);
 
 /// Confidence from blob quality (how disc- or box-like the blob is) and depth validity.
 double detectionConfidence(double fill, double valid_depth_ratio);
