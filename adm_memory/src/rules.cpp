@@ -84,6 +84,8 @@ const char* toString(Evidence evidence) {
       return "skill_unverified";
     case Evidence::kSkillFailed:
       return "skill_failed";
+    case Evidence::kGraspLost:
+      return "grasp_lost";
   }
   return "unknown";
 }
@@ -112,6 +114,9 @@ StatusDecision arbitrateStatus(Status current, Evidence evidence) {
     case Evidence::kSkillFailed:
       // Reconsider the target, but keep a verified grasp or delivery.
       return {(done || held) ? current : Status::kFailed, std::nullopt};
+    case Evidence::kGraspLost:
+      // The gripper was seen empty: a held entity is somewhere on the floor again.
+      return {done ? current : Status::kFailed, std::nullopt};
   }
   return {current, std::nullopt};
 }
@@ -121,9 +126,12 @@ bool perceptionMayRevise(Status status) {
 }
 
 Evidence classifyOutcome(const SkillOutcome& outcome, const MemoryConfig& config) {
-  if (!outcome.success) return Evidence::kSkillFailed;
-  if (!outcome.verified) return Evidence::kSkillUnverified;
   const auto effect = config.status_skills.find(outcome.skill);
+  if (!outcome.success) {
+    const bool pick = effect != config.status_skills.end() && effect->second == Status::kGrasped;
+    return pick && outcome.verified ? Evidence::kGraspLost : Evidence::kSkillFailed;
+  }
+  if (!outcome.verified) return Evidence::kSkillUnverified;
   if (effect == config.status_skills.end()) return Evidence::kOtherSkillVerified;
   return effect->second == Status::kDelivered ? Evidence::kDeliverVerified
                                               : Evidence::kGraspVerified;

@@ -123,7 +123,11 @@ INSTANTIATE_TEST_SUITE_P(
         // A failure marks for reconsideration and keeps completed work.
         Row{O, Evidence::kSkillFailed, F, false}, Row{A, Evidence::kSkillFailed, F, false},
         Row{G, Evidence::kSkillFailed, G, false}, Row{D, Evidence::kSkillFailed, D, false},
-        Row{F, Evidence::kSkillFailed, F, false}));
+        Row{F, Evidence::kSkillFailed, F, false},
+        // A verified failed pick: the hand holds nothing, whatever memory thought.
+        Row{O, Evidence::kGraspLost, F, false}, Row{A, Evidence::kGraspLost, F, false},
+        Row{G, Evidence::kGraspLost, F, false}, Row{D, Evidence::kGraspLost, D, false},
+        Row{F, Evidence::kGraspLost, F, false}));
 
 TEST(PerceptionMayRevise, OnlyBeforeGraspOrDelivery) {
   EXPECT_TRUE(perceptionMayRevise(O));
@@ -138,6 +142,12 @@ TEST(ClassifyOutcome, UsesTheConfiguredSkillEffects) {
   SkillOutcome outcome;
   outcome.skill = "grasp";
   EXPECT_EQ(classifyOutcome(outcome, config), Evidence::kSkillFailed);
+  outcome.verified = true;  // the gripper servo saw it empty
+  EXPECT_EQ(classifyOutcome(outcome, config), Evidence::kGraspLost);
+  outcome.skill = "deliver";  // a verified failed delivery says nothing about the hand
+  EXPECT_EQ(classifyOutcome(outcome, config), Evidence::kSkillFailed);
+  outcome.skill = "grasp";
+  outcome.verified = false;
   outcome.success = true;
   EXPECT_EQ(classifyOutcome(outcome, config), Evidence::kSkillUnverified);
   outcome.verified = true;

@@ -13,12 +13,18 @@ from geometry_msgs.msg import PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction
 from nav_msgs.msg import OccupancyGrid, Path
 
-from adm_sim.navigation import Point, follow, inflate, plan_path, simplify
+from adm.msg import EntityRecord, MemorySnapshot
+
+from adm_sim.navigation import Point, follow, inflate, mark_discs, plan_path, simplify
+
+CAN_RADIUS = 0.033
+ON_THE_FLOOR = (EntityRecord.OBSERVED, EntityRecord.ASSIGNED, EntityRecord.FAILED)
 
 
 class TwinMoveBase:
-    """move_base's action server for the twin: plan on `map` (inflated by ~footprint_radius),
-    follow with cmd_vel, succeed within ~xy_goal_tolerance and ~yaw_goal_tolerance, abort
+    """move_base's action server for the twin: plan on `map` and on the containers memory
+    knows on the floor (both inflated by ~footprint_radius: what move_base's obstacle layer
+    gets from the depth camera, since the LiDAR's plane passes over a can), follow with cmd_vel, succeed within ~xy_goal_tolerance and ~yaw_goal_tolerance, abort
     when no path exists or ~timeout passes. The plan is published on ~plan for rviz."""
 
     def __init__(self) -> None:
@@ -34,7 +40,9 @@ class TwinMoveBase:
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
+        self.containers: List[Point] = []
         rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
+        rospy.Subscriber("memory/records", MemorySnapshot, self.on_records, queue_size=1)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, self.execute, False)
         self.server.start()
 
@@ -43,6 +51,10 @@ class TwinMoveBase:
         cells = int(math.ceil(self.radius / msg.info.resolution))
         self.grid = (inflate(occupied, cells), msg.info.resolution, msg.info.origin.position.x,
                      msg.info.origin.position.y)
+
+    def on_records(self, msg: MemorySnapshot) -> None:
+        self.containers = [(r.pose.position.x, r.pose.position.y) for r in msg.records
+                           if r.status in ON_THE_FLOOR and r.num_candidates > 0]
 
     def pose(self) -> Optional[Tuple[float, float, float]]:
         try:
@@ -55,8 +67,9 @@ class TwinMoveBase:
         yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
         return t.transform.translation.x, t.transform.translation.y, yaw
 
-    def waypoints(self, start: Point, goal: Point) -> Optional[List[Point]]:
-        blocked, resolution, ox, oy = self.grid
+    def waypoints(self, start: Point, goal: Point, containers: List[Point]) -> Optional[List[Point]]:
+        walls, resolution, ox, oy = self.grid
+        blocked = mark_discs(walls, containers, CAN_RADIUS + self.radius, resolution, (ox, oy))
 
         def cell(p: Point) -> Tuple[int, int]:
             return (min(max(int((p[1] - oy) / resolution), 0), blocked.shape[0] - 1),
@@ -81,7 +94,11 @@ class TwinMoveBase:
         if robot is None or self.grid is None:
             self.server.set_aborted(text="no map or no robot pose")
             return
-        route = self.waypoints(robot[:2], (gx, gy))
+        route = self.waypoints(robot[:2], (gx, gy), list(self.containers))
+        if route is None and self.containers:
+            # move_base's recovery: clear the obstacle layer and plan on the map alone.
+            rospy.logwarn("move_base (twin): no path around the containers; planning on the map")
+            route = self.waypoints(robot[:2], (gx, gy), [])
         if route is None:
             self.server.set_aborted(text="no path to the goal")
             return

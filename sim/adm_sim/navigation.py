@@ -28,6 +28,21 @@ def inflate(occupied: np.ndarray, cells: int) -> np.ndarray:
     return out
 
 
+def mark_discs(blocked: np.ndarray, centres: List[Point], radius: float, resolution: float,
+               origin: Point) -> np.ndarray:
+    """A copy of `blocked` with every cell whose centre lies within `radius` of a centre
+    marked: the obstacle layer of containers on the floor, which the 2-D LiDAR passes over."""
+    out = blocked.copy()
+    if not centres:
+        return out
+    rows, cols = np.indices(blocked.shape)
+    xs = origin[0] + (cols + 0.5) * resolution
+    ys = origin[1] + (rows + 0.5) * resolution
+    for cx, cy in centres:
+        out |= (xs - cx) ** 2 + (ys - cy) ** 2 <= radius * radius
+    return out
+
+
 def plan_path(blocked: np.ndarray, start: Tuple[int, int], goal: Tuple[int, int]
               ) -> Optional[List[Tuple[int, int]]]:
     """8-connected A* over free cells, (row, col) from start to goal; None without a path.

@@ -45,6 +45,7 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 
 from adm_sim.node import SyntheticSensors
+from adm_sim.twin_flight import DroneFlight
 from adm_sim.twin import (ARM_JOINTS, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig)
 from adm_sim.world import Container, Station, World, WorldConfig
@@ -73,32 +74,6 @@ def quaternion_from_matrix(R: np.ndarray) -> Tuple[float, float, float, float]:
     y = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])) / 2.0, R[0, 2] - R[2, 0])
     z = math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])) / 2.0, R[1, 0] - R[0, 1])
     return x, y, z, w
-
-
-class DroneFlight:
-    """The scripted Tello: hover at each waypoint, then fly straight to the next."""
-
-    def __init__(self, waypoints: List[List[float]], speed: float) -> None:
-        self.legs: List[Tuple[float, np.ndarray, float, float]] = []  # start time, pose, yaw, hover
-        self.period = 0.0
-        for i, w in enumerate(waypoints):
-            nxt = waypoints[(i + 1) % len(waypoints)]
-            self.legs.append((self.period, np.array(w[:3], dtype=float), float(w[3]), float(w[4])))
-            self.period += float(w[4]) + math.dist(w[:3], nxt[:3]) / speed
-
-    def pose(self, t: float) -> Tuple[np.ndarray, float]:
-        t = t % self.period
-        for i, (start, position, yaw, hover) in enumerate(self.legs):
-            end = self.legs[i + 1][0] if i + 1 < len(self.legs) else self.period
-            if t >= end:
-                continue
-            if t < start + hover:
-                return position, yaw
-            _, target, target_yaw, _ = self.legs[(i + 1) % len(self.legs)]
-            share = (t - start - hover) / max(end - start - hover, 1e-9)
-            turn = math.atan2(math.sin(target_yaw - yaw), math.cos(target_yaw - yaw))
-            return position + (target - position) * share, yaw + turn * share
-        return self.legs[0][1], self.legs[0][2]
 
 
 def load_twin_config(mission: dict, statics: dict) -> TwinConfig:

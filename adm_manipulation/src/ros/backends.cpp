@@ -388,8 +388,10 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   // The servo stops short of closed only while a can is between the fingers.
   const double servo = gripperPosition();
   if (!(servo > capture_min_ && servo < capture_max_)) {
-    return {false, true, "the can was lost in transit (gripper servo at " + std::to_string(servo) +
-                             ", closed on nothing)"};
+    return {false, true,
+            "the can was lost in transit (gripper servo at " + std::to_string(servo) +
+                ", closed on nothing)",
+            true};
   }
   if (!gripper(false, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};

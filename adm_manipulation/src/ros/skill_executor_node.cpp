@@ -103,6 +103,7 @@ class SkillExecutorNode {
                                                                          << apply.response.reason);
     }
     executed_pub_.publish(outcome);
+    if (result.hand_empty && held != 0) reportLostGrasp(held, result.reason);
     adm::ExecuteSkillResult action_result;
     action_result.outcome = outcome;
     ROS_INFO_STREAM_NAMED(
@@ -112,6 +113,22 @@ class SkillExecutorNode {
     } else {
       server_.setSucceeded(action_result, result.reason);
     }
+  }
+
+  /// The gripper was found empty while memory holds `held` as grasped: a verified failed
+  /// grasp of it tells memory the can is loose again (memory marks it failed).
+  void reportLostGrasp(EntityId held, const std::string& why) {
+    adm::ApplyOutcome apply;
+    apply.request.outcome.skill = "grasp";
+    apply.request.outcome.entity_id = held;
+    apply.request.outcome.success = false;
+    apply.request.outcome.verified = true;
+    apply.request.outcome.reason = why;
+    apply.request.outcome.stamp = ros::Time::now();
+    if (!apply_.call(apply) || !apply.response.accepted) {
+      ROS_ERROR_STREAM_NAMED("executor", "memory did not take the lost grasp of entity " << held);
+    }
+    executed_pub_.publish(apply.request.outcome);
   }
 
   ros::NodeHandle nh_;

@@ -32,6 +32,7 @@ struct SkillResult {
   bool success = false;
   bool verified = false;
   std::string reason;
+  bool hand_empty = false;  ///< a sensor showed the gripper holds nothing it was thought to
 };
 
 /// Returns true once the goal has been preempted; backends poll it while they work.

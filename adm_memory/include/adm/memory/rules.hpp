@@ -40,6 +40,7 @@ enum class Evidence {
   kOtherSkillVerified,  ///< verified success of a skill that does not change status
   kSkillUnverified,     ///< success reported without verification
   kSkillFailed,         ///< the skill failed
+  kGraspLost,           ///< a verified failure of the pick skill: the hand holds nothing
 };
 
 const char* toString(Evidence evidence);

@@ -1,0 +1,163 @@
+#!/usr/bin/python3
+"""The paper's physical mission in the twin (twin.launch): five cans delivered to their bins
+through the real graph on PyBullet, checked against the physics' ground truth (twin/truth),
+not only against what the planner believes.
+
+  rendered  sensors:=rendered: onboard_detector and tello_bridge on rendered images. The
+            Tello link goes silent for 5 s at 15 s of simulated time; the bridge must say so
+            on /diagnostics and report again afterwards. Prints the localization errors of
+            the onboard and the aerial path against the truth.
+  faults    sensors:=synthetic: right after the first verified grasp the can slips from the
+            gripper (the delivery must fail, memory must hear of it, the planner replan);
+            right after the third, joint2 is blocked until the failure it causes arrives.
+
+Faults are driven from the executor's outcome log (skill_outcomes/executed), which nothing
+can miss; every other wait is on a monotone count or the final truth."""
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import sys
+import threading
+import unittest
+from typing import Dict, List, Tuple
+
+import rospy
+import rostest
+import yaml
+from adm.msg import ObservationArray, PlannerStatus, SkillOutcome
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from std_msgs.msg import String
+
+SCENARIO = "rendered"
+
+
+class TwinMission(unittest.TestCase):
+    def setUp(self) -> None:
+        rospy.init_node("test_twin_mission")
+        self.lock = threading.Lock()
+        self.status = None
+        self.truth: Dict = {}
+        self.truths: List[Dict] = []
+        self.outcomes: List[SkillOutcome] = []
+        self.bridge_levels: List[Tuple[float, int, int]] = []  # time, level, published
+        self.observations: List[Tuple[float, str, str, float, float]] = []
+        self.fault = rospy.Publisher("twin/fault", String, queue_size=10)
+        rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
+        rospy.Subscriber("twin/truth", String, self.on_truth)
+        rospy.Subscriber("skill_outcomes/executed", SkillOutcome, self.on_outcome, queue_size=100)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=100)
+        for topic in ("observations/onboard", "observations/aerial"):
+            rospy.Subscriber(topic, ObservationArray, self.on_observations, queue_size=100)
+
+    def on_status(self, msg: PlannerStatus) -> None:
+        self.status = msg
+
+    def on_truth(self, msg: String) -> None:
+        truth = yaml.safe_load(msg.data)
+        with self.lock:
+            self.truth = truth
+            self.truths.append(truth)
+
+    def on_outcome(self, msg: SkillOutcome) -> None:
+        with self.lock:
+            self.outcomes.append(msg)
+            grasps = sum(1 for o in self.outcomes if o.skill == "grasp" and o.success)
+        if SCENARIO != "faults" or not (msg.skill == "grasp" and msg.success):
+            if SCENARIO == "faults" and not msg.success and "did not reach" in msg.reason:
+                self.fault.publish(String(data="unblock_arm"))
+            return
+        if grasps == 1:
+            self.fault.publish(String(data="slip"))
+        elif grasps == 3:
+            self.fault.publish(String(data="block_arm joint2"))
+
+    def on_diagnostics(self, msg: DiagnosticArray) -> None:
+        for status in msg.status:
+            if status.name == "tello_bridge: link":
+                values = {kv.key: kv.value for kv in status.values}
+                with self.lock:
+                    self.bridge_levels.append((msg.header.stamp.to_sec(), status.level,
+                                               int(values.get("published", 0))))
+
+    def on_observations(self, msg: ObservationArray) -> None:
+        with self.lock:
+            for o in msg.observations:
+                if not o.absent and o.pose.header.frame_id == "map":
+                    self.observations.append((o.pose.header.stamp.to_sec(), o.source, o.class_name,
+                                              o.pose.pose.position.x, o.pose.pose.position.y))
+
+    def wait(self, condition, timeout: float) -> bool:
+        deadline = rospy.get_time() + timeout
+        while not rospy.is_shutdown() and rospy.get_time() < deadline:
+            if condition():
+                return True
+            rospy.sleep(0.5)
+        return condition()
+
+    def localization_errors(self) -> Dict[str, List[float]]:
+        """Each positive observation against the truth published just before it: the
+        distance to the nearest can of its class (lying or standing, on the floor)."""
+        errors: Dict[str, List[float]] = {"onboard": [], "aerial": []}
+        with self.lock:
+            truths = list(self.truths)
+            observations = list(self.observations)
+        classes = {"c1": "red_can", "c2": "blue_can", "c3": "red_can", "c4": "blue_can",
+                   "c5": "red_can"}
+        for stamp, source, cls, x, y in observations:
+            before = [t for t in truths if t["time"] <= stamp]
+            if not before:
+                continue
+            truth = before[-1]
+            cans = [c for name, c in truth["cans"].items() if classes.get(name) == cls
+                    and name not in truth["delivered"] and name != truth["held"]]
+            if cans:
+                errors[source].append(min(math.hypot(c[0] - x, c[1] - y) for c in cans))
+        return errors
+
+    def test_mission(self) -> None:
+        self.assertTrue(self.wait(lambda: rospy.get_time() > 0, 60), "no /clock")
+        if SCENARIO == "rendered":
+            self.assertTrue(self.wait(lambda: rospy.get_time() > 15.0, 120))
+            self.fault.publish(String(data="tello_silent 5"))
+        done = self.wait(lambda: self.status is not None and self.status.state == "done", 600)
+        self.assertTrue(self.wait(lambda: self.truth.get("correct", 0) == 5, 20),
+                        f"truth: {self.truth}")
+        self.assertTrue(done, f"planner: {self.status}")
+        self.assertIsNone(self.truth["held"])
+        with self.lock:
+            outcomes = list(self.outcomes)
+            levels = list(self.bridge_levels)
+        if SCENARIO == "faults":
+            lost = [o for o in outcomes if o.skill == "deliver" and not o.success
+                    and "lost in transit" in o.reason]
+            self.assertEqual(len(lost), 1, [o.reason for o in outcomes if not o.success])
+            blocked = [o for o in outcomes if not o.success and "joint2" in o.reason]
+            self.assertGreaterEqual(len(blocked), 1)
+            print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}")
+        else:
+            silent = [t for t, level, _ in levels if level == DiagnosticStatus.ERROR]
+            self.assertTrue(silent, "the bridge never reported the silent link")
+            after = [p for t, level, p in levels if t > max(silent) and level == DiagnosticStatus.OK]
+            self.assertTrue(after and after[-1] > max(p for t, _, p in levels if t <= max(silent)),
+                            "no aerial report after the link came back")
+            for source, errors in self.localization_errors().items():
+                self.assertTrue(errors, f"no {source} observation")
+                errors.sort()
+                print(f"twin localization, {source}: {len(errors)} observations, median "
+                      f"{100 * statistics.median(errors):.1f} cm, 90th percentile "
+                      f"{100 * errors[int(0.9 * (len(errors) - 1))]:.1f} cm, max "
+                      f"{100 * errors[-1]:.1f} cm")
+                self.assertLess(statistics.median(errors), 0.05)
+        print(f"twin mission ({SCENARIO}): {self.status.delivered}/{self.status.total} delivered, "
+              f"{self.truth['correct']} in the right bin by the physics' truth, "
+              f"{self.status.skills_executed} skills, {rospy.get_time():.0f} s simulated")
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--scenario", default="rendered", choices=("rendered", "faults"))
+    args, _ = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
+    SCENARIO = args.scenario
+    rostest.rosrun("adm", f"twin_mission_{SCENARIO}", TwinMission, sys.argv)

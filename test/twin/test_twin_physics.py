@@ -1,0 +1,144 @@
+"""The twin's physics (adm_sim.twin) without ROS: the camera model it publishes, the
+holonomic base, the contact-gated grasp, a slip, a blocked joint, delivery into a bin, and
+the scripted drone. Numbers are worked out by hand in the comments."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+import pytest
+import yaml
+
+from adm_sim.twin import Camera, CanSpec, Twin, TwinConfig
+from adm_sim.twin_flight import DroneFlight
+
+ROOT = Path(__file__).resolve().parents[2]
+URDF = str(ROOT / "sim" / "urdf" / "jetrover_twin.urdf")
+POSES = yaml.safe_load((ROOT / "config" / "twin" / "executor.yaml").read_text())["arm_poses"]
+
+
+def run(twin: Twin, seconds: float) -> None:
+    for _ in range(int(round(seconds * 120))):
+        twin.step()
+
+
+@pytest.fixture
+def twin():
+    world = Twin(TwinConfig(cans=[CanSpec("c1", "red_can", 0.35, 0.0)],
+                            bins=[("bin_red", 1.3, 0.0, "red_can")]), URDF)
+    yield world
+    world.close()
+
+
+@pytest.mark.parametrize("width,height,vfov", [(960, 720, 55.0), (640, 480, 42.0), (424, 240, 42.0)])
+def test_the_published_principal_point_is_where_the_renderer_puts_the_axis(width, height, vfov):
+    client = pb.connect(pb.DIRECT)
+    try:
+        # A flat red square 3 m straight ahead of a camera at (0, 0, 1) looking along +x.
+        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[0.001, 0.03, 0.03],
+                                      rgbaColor=[1, 0, 0, 1], physicsClientId=client)
+        pb.createMultiBody(0, -1, visual, [3, 0, 1], physicsClientId=client)
+        camera = Camera(width, height, vfov)
+        view = pb.computeViewMatrix([0, 0, 1], [1, 0, 1], [0, 0, 1], physicsClientId=client)
+        _, _, rgba, _, _ = pb.getCameraImage(width, height, view, camera.projection(),
+                                             renderer=pb.ER_TINY_RENDERER, physicsClientId=client)
+        image = np.asarray(rgba, np.uint8).reshape(height, width, 4).astype(int)
+        ys, xs = np.nonzero(image[:, :, 0] > image[:, :, 1] + 60)
+        assert (xs.mean(), ys.mean()) == pytest.approx(camera.principal_point, abs=0.26)
+        assert camera.principal_point == (width / 2, height / 2 - 1)
+    finally:
+        pb.disconnect(client)
+
+
+def test_the_base_moves_as_cmd_vel_says(twin):
+    run(twin, 0.5)
+    twin.drive(0.0, 0.2, 0.0)  # 0.2 m/s to the left for 1 s: y = 0.2
+    run(twin, 1.0)
+    twin.drive(0.0, 0.0, 0.0)
+    run(twin, 0.2)
+    x, y, yaw = twin.robot_pose()
+    assert (x, y, yaw) == pytest.approx((0.0, 0.2, 0.0), abs=0.01)
+    twin.drive(2.0, 0.0, 0.0)  # clamped to max_speed 0.5
+    assert twin.velocity == (0.5, 0.0, 0.0)
+
+
+def grasp(twin: Twin) -> None:
+    for pose in ("pre_grasp", "grasp"):
+        twin.set_arm(POSES[pose], 1.5)
+        run(twin, 2.0)
+    twin.set_gripper(0.045)
+    run(twin, 1.0)
+
+
+def test_a_grasp_holds_only_while_both_fingers_touch(twin):
+    run(twin, 0.5)
+    grasp(twin)
+    assert twin.held == "c1"
+    # A 66 mm can stops each finger after (0.090 - 0.066) / 2 = 12 mm.
+    assert twin.joint_positions()["r_joint"] == pytest.approx(0.012, abs=0.004)
+    twin.set_arm(POSES["carry"], 1.5)
+    run(twin, 2.0)
+    assert twin.can_pose("c1")[0][2] > 0.25  # lifted with the arm
+    assert twin.slip() == "c1"
+    run(twin, 1.5)
+    assert twin.held is None
+    assert twin.can_pose("c1")[0][2] < 0.07  # fell to the floor
+
+
+def test_closing_on_nothing_holds_nothing(twin):
+    twin.set_arm(POSES["carry"], 1.0)
+    run(twin, 1.5)
+    twin.set_gripper(0.045)
+    run(twin, 1.5)
+    assert twin.held is None
+    assert twin.joint_positions()["r_joint"] == pytest.approx(0.045, abs=0.002)
+
+
+def test_a_blocked_joint_stays_where_it_is(twin):
+    run(twin, 0.5)
+    twin.arm_blocked = "joint2"
+    twin.set_arm(POSES["carry"], 1.0)
+    run(twin, 2.0)
+    positions = twin.joint_positions()
+    assert positions["joint2"] == pytest.approx(0.0, abs=0.02)
+    assert positions["joint3"] == pytest.approx(POSES["carry"][2], abs=0.02)
+
+
+def test_a_can_released_over_a_bin_is_delivered(twin):
+    run(twin, 0.5)
+    grasp(twin)
+    twin.set_arm(POSES["carry"], 1.5)
+    run(twin, 2.0)
+    twin.drive(0.25, 0.0, 0.0)  # 3.6 s at 0.25 m/s: 0.90 m, to 0.40 m short of the bin
+    run(twin, 3.6)
+    twin.drive(0.0, 0.0, 0.0)
+    twin.set_arm(POSES["place"], 1.5)
+    run(twin, 2.0)
+    twin.set_gripper(0.0)
+    run(twin, 2.0)
+    assert twin.delivered == {"c1": "bin_red"}
+    assert twin.correct_deliveries() == 1
+
+
+def test_a_knocked_over_can_lies(twin):
+    assert not twin.can_lying("c1")
+    twin.knock_over("c1")
+    run(twin, 0.5)
+    assert twin.can_lying("c1")
+
+
+def test_the_drone_hovers_then_flies_straight():
+    # Hover 2 s at A, fly 2 m at 0.5 m/s (4 s) to B, hover 1 s, fly back 4 s: period 11 s.
+    flight = DroneFlight([[0, 0, 2, 0, 2.0], [2, 0, 2, math.pi / 2, 1.0]], 0.5)
+    assert flight.period == pytest.approx(11.0)
+    position, yaw = flight.pose(1.0)
+    assert list(position) == [0, 0, 2] and yaw == 0
+    position, yaw = flight.pose(4.0)  # half way
+    assert list(position) == pytest.approx([1.0, 0.0, 2.0])
+    assert yaw == pytest.approx(math.pi / 4)
+    position, _ = flight.pose(6.5)
+    assert list(position) == [2, 0, 2]
+    position, _ = flight.pose(11.0 + 1.0)  # the loop repeats
+    assert list(position) == [0, 0, 2]
