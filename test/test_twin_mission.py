@@ -97,8 +97,8 @@ class TwinMission(unittest.TestCase):
         return condition()
 
     def localization_errors(self) -> Dict[str, List[float]]:
-        """Each positive observation against the truth published just before it: the
-        distance to the nearest can of its class (lying or standing, on the floor)."""
+        """Each positive observation against the truth published just before it (1 Hz): the
+        distance to the nearest can of its class that is not in the gripper."""
         errors: Dict[str, List[float]] = {"onboard": [], "aerial": []}
         with self.lock:
             truths = list(self.truths)
@@ -110,8 +110,10 @@ class TwinMission(unittest.TestCase):
             if not before:
                 continue
             truth = before[-1]
+            # Cans in a bin count: seeing one there is a correct observation (memory
+            # refuses it as inside_station).
             cans = [c for name, c in truth["cans"].items() if classes.get(name) == cls
-                    and name not in truth["delivered"] and name != truth["held"]]
+                    and name != truth["held"]]
             if cans:
                 errors[source].append(min(math.hypot(c[0] - x, c[1] - y) for c in cans))
         return errors

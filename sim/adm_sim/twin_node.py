@@ -37,17 +37,18 @@ import tf2_ros
 import yaml
 from adm.msg import EntityRecord, MemorySnapshot
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
+from geometry_msgs.msg import Point, PoseStamped, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState, LaserScan
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
+from visualization_msgs.msg import Marker, MarkerArray
 
 from adm_sim.node import SyntheticSensors
-from adm_sim.twin_flight import DroneFlight
 from adm_sim.twin import (ARM_JOINTS, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig)
+from adm_sim.twin_flight import DroneFlight
 from adm_sim.world import Container, Station, World, WorldConfig
 
 D435_VFOV_DEG = 42.0   # colour sensor, 16:9 modes
@@ -112,7 +113,7 @@ class BulletWorldNode:
                       "scan": Rate(float(rospy.get_param("~scan_rate", 10.0))),
                       "d435": Rate(float(rospy.get_param("~d435_rate", 6.0))),
                       "tello": Rate(float(rospy.get_param("~tello_rate", 5.0))),
-                      "sensors": Rate(50.0), "diagnostics": Rate(1.0)}
+                      "sensors": Rate(50.0), "diagnostics": Rate(1.0), "markers": Rate(5.0)}
         self.tello_silent_until = 0.0
         self.records: List[EntityRecord] = []
         self.counters: Dict[str, int] = {"steps": 0, "d435_frames": 0, "tello_frames": 0,
@@ -137,6 +138,7 @@ class BulletWorldNode:
         self.mocap_pub = rospy.Publisher("vrpn_client_node/tello/pose", PoseStamped, queue_size=10)
         self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.truth_pub = rospy.Publisher("twin/truth", String, queue_size=1, latch=True)
+        self.marker_pub = rospy.Publisher("twin/markers", MarkerArray, queue_size=1)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
         rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm, queue_size=1)
         rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper, queue_size=1)
@@ -371,6 +373,36 @@ class BulletWorldNode:
         self.tello_pub.publish(self.image(rgb, rospy.Time(0), ""))
         self.counters["tello_frames"] += 1
 
+    def publish_markers(self, stamp: rospy.Time) -> None:
+        """The drone and the floor its camera sees (the frustum's corners on z = 0), for rviz."""
+        position, yaw = self.twin.drone_pose
+        body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
+                         [0.0, 0.0, 1.0]])
+        R = body @ self.tello_mount_rotation()
+        drone = Marker(type=Marker.CUBE, action=Marker.ADD, ns="tello", id=0)
+        drone.header.frame_id, drone.header.stamp = "map", stamp
+        drone.pose.position = Point(*position)
+        drone.pose.orientation.z, drone.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        drone.scale.x = drone.scale.y = 0.18
+        drone.scale.z = 0.04
+        drone.color.r = drone.color.g = drone.color.b = drone.color.a = 0.9
+        view = Marker(type=Marker.LINE_LIST, action=Marker.ADD, ns="tello", id=1)
+        view.header = drone.header
+        view.pose.orientation.w = 1.0
+        view.scale.x = 0.02
+        view.color.r, view.color.g, view.color.b, view.color.a = 1.0, 0.8, 0.1, 0.9
+        half_v = math.radians(TELLO_VFOV_DEG) / 2
+        half_h = math.atan(math.tan(half_v) * self.tello.width / self.tello.height)
+        corners = []
+        for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+            ray = R @ np.array([sx * math.tan(half_h), sy * math.tan(half_v), 1.0])
+            reach = -position[2] / ray[2] if ray[2] < -1e-3 else 6.0
+            corners.append(position + ray * min(reach, 6.0 / np.linalg.norm(ray)))
+        for i, corner in enumerate(corners):
+            view.points += [Point(*position), Point(*corner), Point(*corner),
+                            Point(*corners[(i + 1) % 4])]
+        self.marker_pub.publish(MarkerArray(markers=[drone, view]))
+
     def sync_synthetic_world(self) -> None:
         """Hand the physics' truth to sim_world's sensor model."""
         w = self.world
@@ -425,6 +457,8 @@ class BulletWorldNode:
             self.clock.publish(Clock(clock=stamp))
             if self.rates["tf"].due(t):
                 self.publish_tf(stamp)
+            if self.rates["markers"].due(t):
+                self.publish_markers(stamp)
             if self.rates["joints"].due(t):
                 self.publish_joints(stamp)
             if self.rates["scan"].due(t):
