@@ -86,6 +86,7 @@ class Twin:
         pb.setGravity(0, 0, -9.81, physicsClientId=self.client)
         pb.setTimeStep(1.0 / STEP_HZ, physicsClientId=self.client)
         self.time = 0.0
+        self.steps = 0
         self.floor = pb.loadURDF("plane.urdf", physicsClientId=self.client)
         self._build_arena()
         x, y, yaw = config.robot_start
@@ -107,7 +108,7 @@ class Twin:
         self.velocity = (0.0, 0.0, 0.0)           # body frame vx, vy, wz
         self.arm_goal = [0.0] * len(ARM_JOINTS)
         self.arm_speed = [1.0] * len(ARM_JOINTS)  # rad/s per joint of the current move
-        self.arm_blocked: Optional[str] = None    # a joint held where it is (fault)
+        self.arm_blocked: Dict[str, float] = {}   # joints held where they were (fault)
         self.gripper_goal = 0.0
         self.cans: Dict[str, int] = {}
         self.can_class: Dict[str, str] = {}
@@ -225,6 +226,13 @@ class Twin:
         low, high = self.limits[GRIPPER_JOINT]
         self.gripper_goal = max(low, min(high, closing))
 
+    def block_joint(self, name: str) -> None:
+        """The joint jams where it is now (fault); unblock_arm frees every joint."""
+        self.arm_blocked[name] = self.joint_positions()[name]
+
+    def unblock_arm(self) -> None:
+        self.arm_blocked.clear()
+
     def push_can(self, name: str, x: float, y: float) -> None:
         """A relocation: the can is moved by someone, standing, to (x, y)."""
         if name == self.held or name in self.delivered:
@@ -266,7 +274,7 @@ class Twin:
                              [0.0, 0.0, wz], physicsClientId=self.client)
         state = self.joint_positions()
         for name, goal, speed in zip(ARM_JOINTS, self.arm_goal, self.arm_speed):
-            target = state[name] if name == self.arm_blocked else goal
+            target = self.arm_blocked.get(name, goal)
             pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
                                      targetPosition=target, maxVelocity=speed, force=6.0,
                                      physicsClientId=self.client)
@@ -281,8 +289,10 @@ class Twin:
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
         self.time += 1.0 / STEP_HZ
+        self.steps += 1
         self._update_grasp()
-        self._update_bins()
+        if self.steps % 12 == 0:  # 10 Hz is plenty to see a can come to rest in a bin
+            self._update_bins()
 
     def _touching(self, can: int, link: str) -> bool:
         return bool(pb.getContactPoints(self.robot, can, self.links[link], -1,

@@ -254,9 +254,9 @@ class BulletWorldNode:
         elif kind == "block_arm":
             if words[1] not in ARM_JOINTS:
                 raise KeyError(words[1])
-            self.twin.arm_blocked = words[1]
+            self.twin.block_joint(words[1])
         elif kind == "unblock_arm":
-            self.twin.arm_blocked = None
+            self.twin.unblock_arm()
         elif kind == "knock_over":
             if words[1] not in self.twin.cans:
                 raise KeyError(words[1])

@@ -98,7 +98,7 @@ def test_closing_on_nothing_holds_nothing(twin):
 
 def test_a_blocked_joint_stays_where_it_is(twin):
     run(twin, 0.5)
-    twin.arm_blocked = "joint2"
+    twin.block_joint("joint2")
     twin.set_arm(POSES["carry"], 1.0)
     run(twin, 2.0)
     positions = twin.joint_positions()
