@@ -142,12 +142,12 @@ class Twin:
             self._box([half, half, 0.25], [ox, oy, 0.25], (0.55, 0.55, 0.55, 1.0))
         self.bins: Dict[str, Tuple[float, float, str]] = {}
         for name, bx, by, cls in self.config.bins:
-            # A low open box: four walls 0.08 m high around a 0.20 m square.
+            # A low open box: four walls 0.08 m high around a 0.24 m square.
             rgba = COLOURS.get(cls, (0.3, 0.3, 0.3, 1.0))
             # Pastel: too pale (HSV saturation under 100) to pass for a can of its colour.
             rgba = (rgba[0] * 0.3 + 0.45, rgba[1] * 0.3 + 0.45, rgba[2] * 0.3 + 0.45, 1.0)
-            for dx, dy, hx, hy in ((0.10, 0, 0.01, 0.10), (-0.10, 0, 0.01, 0.10),
-                                   (0, 0.10, 0.10, 0.01), (0, -0.10, 0.10, 0.01)):
+            for dx, dy, hx, hy in ((0.125, 0, 0.005, 0.13), (-0.125, 0, 0.005, 0.13),
+                                   (0, 0.125, 0.13, 0.005), (0, -0.125, 0.13, 0.005)):
                 self._box([hx, hy, 0.04], [bx + dx, by + dy, 0.04], rgba)
             self.bins[name] = (bx, by, cls)
 
@@ -363,7 +363,7 @@ class Twin:
             if np.linalg.norm(velocity) > 0.05 or position[2] > 0.25:
                 continue
             for bin_name, (bx, by, _cls) in self.bins.items():
-                if abs(position[0] - bx) < 0.10 and abs(position[1] - by) < 0.10:
+                if abs(position[0] - bx) < 0.12 and abs(position[1] - by) < 0.12:
                     self.delivered[name] = bin_name
 
     def correct_deliveries(self) -> int:

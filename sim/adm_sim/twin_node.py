@@ -181,7 +181,7 @@ class BulletWorldNode:
         for ox, oy, half in self.twin.config.obstacles:
             occupied |= (abs(X - ox) <= half) & (abs(Y - oy) <= half)
         for _name, bx, by, _cls in self.twin.config.bins:
-            occupied |= (abs(X - bx) <= 0.11) & (abs(Y - by) <= 0.11)
+            occupied |= (abs(X - bx) <= 0.13) & (abs(Y - by) <= 0.13)
         grid.data = np.where(occupied, 100, 0).astype(np.int8).ravel().tolist()
         self.map_pub.publish(grid)
 

@@ -111,8 +111,8 @@ def test_a_can_released_over_a_bin_is_delivered(twin):
     grasp(twin)
     twin.set_arm(POSES["carry"], 1.5)
     run(twin, 2.0)
-    twin.drive(0.25, 0.0, 0.0)  # 3.6 s at 0.25 m/s: 0.90 m, to 0.40 m short of the bin
-    run(twin, 3.6)
+    twin.drive(0.25, 0.0, 0.0)  # 3.52 s at 0.25 m/s: 0.88 m, to 0.42 m short of the bin
+    run(twin, 3.52)
     twin.drive(0.0, 0.0, 0.0)
     twin.set_arm(POSES["place"], 1.5)
     run(twin, 2.0)

@@ -184,9 +184,9 @@ class OnboardDetector {
             r.status == adm::EntityRecord::DELIVERED) {
           continue;
         }
-        std::vector<Eigen::Vector3d> spots;
-        for (const auto& c : r.candidates) spots.emplace_back(c.position.x, c.position.y, 0.0);
-        if (spots.empty()) spots.emplace_back(r.pose.position.x, r.pose.position.y, 0.0);
+        std::vector<Eigen::Vector3d> spots;  // where each candidate's centroid was seen
+        for (const auto& c : r.candidates) spots.emplace_back(c.position.x, c.position.y, c.position.z);
+        if (spots.empty()) spots.emplace_back(r.pose.position.x, r.pose.position.y, r.pose.position.z);
         for (const auto& spot : spots) {
           const bool detected = std::any_of(
               seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
@@ -197,8 +197,11 @@ class OnboardDetector {
               config_.classes.begin(), config_.classes.end(),
               [&r](const ColourClass& c) { return c.name == r.class_name; });
           if (cls == config_.classes.end()) continue;  // no colour to look for: never absent
+          // The can stands with its centroid at the candidate's height (on the floor: half
+          // its height; an aerial report says 0, the floor).
+          const Eigen::Vector3d base(spot.x(), spot.y(), std::max(0.0, spot.z() - cls->height / 2));
           std::vector<Eigen::Vector3d> silhouette;
-          for (const auto& p : silhouettePoints(spot, eye, cls->diameter / 2, cls->height)) {
+          for (const auto& p : silhouettePoints(base, eye, cls->diameter / 2, cls->height)) {
             silhouette.push_back(camera_from_map * p);
           }
           if (!clearlyEmpty(silhouette, depth_m, camera, config_.min_depth, config_.absence_range,
