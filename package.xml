@@ -44,6 +44,7 @@
   <depend>libcurl-dev</depend>
 
   <exec_depend>rviz</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-jsonschema</exec_depend>

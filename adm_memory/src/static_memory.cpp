@@ -105,9 +105,8 @@ const Region* StaticMemory::arena() const {
 }
 
 bool StaticMemory::insideStation(const Position& p, double radius) const {
-  return std::any_of(stations_.begin(), stations_.end(), [&](const Station& s) {
-    return (s.position - p).head<2>().norm() <= radius;
-  });
+  return std::any_of(stations_.begin(), stations_.end(),
+                     [&](const Station& s) { return (s.position - p).head<2>().norm() <= radius; });
 }
 
 bool StaticMemory::insideArena(const Position& p) const {

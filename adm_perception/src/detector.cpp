@@ -62,8 +62,9 @@ bool inFrustum(const Eigen::Vector3d& p, const CameraModel& c, double min_depth,
   return u >= 0 && v >= 0 && u < c.width && v < c.height;
 }
 
-std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base, const Eigen::Vector3d& eye,
-                                              double radius, double height) {
+std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base,
+                                              const Eigen::Vector3d& eye, double radius,
+                                              double height) {
   Eigen::Vector2d sight = (base - eye).head<2>();
   sight = sight.norm() > 1e-9 ? sight.normalized() : Eigen::Vector2d(1.0, 0.0);
   const Eigen::Vector3d across(-sight.y(), sight.x(), 0.0);

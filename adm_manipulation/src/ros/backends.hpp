@@ -112,11 +112,11 @@ class JetroverBackend : public RosBackendBase {
   double gripper_open_ = 0.0, gripper_closed_ = 1.5;
   double capture_min_ = 0.3, capture_max_ = 1.3;  ///< servo range that means "closed on a can"
   double arm_move_time_ = 1.5;
-  double arm_settle_time_ = 2.0;   ///< after arm_move_time, for the joints to get there
-  double joint_tolerance_ = 0.05;  ///< rad
+  double arm_settle_time_ = 2.0;    ///< after arm_move_time, for the joints to get there
+  double joint_tolerance_ = 0.05;   ///< rad
   double release_tolerance_ = 0.2;  ///< servo units from gripper_open_ that count as open
   std::string arm_pose_;            ///< the named pose the joints last reached; empty: unknown
-  JointReadings joints_;           ///< from joint_states, guarded by mutex_
+  JointReadings joints_;            ///< from joint_states, guarded by mutex_
 };
 
 }  // namespace adm::manipulation

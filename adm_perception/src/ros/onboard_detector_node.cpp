@@ -185,17 +185,19 @@ class OnboardDetector {
           continue;
         }
         std::vector<Eigen::Vector3d> spots;  // where each candidate's centroid was seen
-        for (const auto& c : r.candidates) spots.emplace_back(c.position.x, c.position.y, c.position.z);
-        if (spots.empty()) spots.emplace_back(r.pose.position.x, r.pose.position.y, r.pose.position.z);
+        for (const auto& c : r.candidates)
+          spots.emplace_back(c.position.x, c.position.y, c.position.z);
+        if (spots.empty())
+          spots.emplace_back(r.pose.position.x, r.pose.position.y, r.pose.position.z);
         for (const auto& spot : spots) {
           const bool detected = std::any_of(
               seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
                 return s.first == r.class_name && (s.second - spot).head<2>().norm() < 0.15;
               });
           if (detected) continue;
-          const auto cls = std::find_if(
-              config_.classes.begin(), config_.classes.end(),
-              [&r](const ColourClass& c) { return c.name == r.class_name; });
+          const auto cls =
+              std::find_if(config_.classes.begin(), config_.classes.end(),
+                           [&r](const ColourClass& c) { return c.name == r.class_name; });
           if (cls == config_.classes.end()) continue;  // no colour to look for: never absent
           // The can stands with its centroid at the candidate's height (on the floor: half
           // its height; an aerial report says 0, the floor).

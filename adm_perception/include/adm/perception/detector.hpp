@@ -59,8 +59,9 @@ bool inFrustum(const Eigen::Vector3d& p, const CameraModel& camera, double min_d
 /// Points of the silhouette a standing can would show the camera at `eye` if its axis met
 /// the floor at `base` (both in one frame, z up): on its axis and on both flanks (0.8 of the
 /// radius, across the line of sight) at 0.3, 0.6 and 0.9 of its height.
-std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base, const Eigen::Vector3d& eye,
-                                              double radius, double height);
+std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base,
+                                              const Eigen::Vector3d& eye, double radius,
+                                              double height);
 
 /// Whether a can at these silhouette points (optical frame) would be clearly visible and the
 /// camera sees that it is not there: every point projects into the image within
