@@ -21,6 +21,7 @@ COLOURS = {"red_can": (0.85, 0.08, 0.06, 1.0), "blue_can": (0.05, 0.2, 0.85, 1.0
 ARM_JOINTS = ["joint1", "joint2", "joint3", "joint4", "joint5"]
 GRIPPER_JOINT, GRIPPER_MIMIC = "r_joint", "l_joint"
 SQUEEZE_TRAVEL = 0.004  # m each finger must have closed before a touch is a grip
+MAX_GRIP_TRAVEL = 0.030  # m: fingers that closed further hold a chord too thin to carry
 
 
 @dataclass
@@ -310,8 +311,9 @@ class Twin:
         if self.gripper_goal <= 0.0:
             return
         # Fingers that rest on a can without having closed on it (a lying can caught by
-        # its ends) do not hold it.
-        if self.joint_positions()[GRIPPER_JOINT] < SQUEEZE_TRAVEL:
+        # its ends), or that closed on a thin chord of it, do not hold it: the same band the
+        # executor reads from the servo as "closed on a can".
+        if not SQUEEZE_TRAVEL <= self.joint_positions()[GRIPPER_JOINT] <= MAX_GRIP_TRAVEL:
             return
         for name, body in self.cans.items():
             if name in self.delivered:
