@@ -21,6 +21,11 @@ CAN_RADIUS = 0.033
 ON_THE_FLOOR = (EntityRecord.OBSERVED, EntityRecord.ASSIGNED, EntityRecord.FAILED)
 
 
+def yaw_of(q) -> float:
+    """The heading of a quaternion (geometry_msgs Quaternion) about z."""
+    return math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+
+
 class TwinMoveBase:
     """move_base's action server for the twin: plan on `map` and on the containers memory
     knows on the floor (both inflated by ~footprint_radius: what move_base's obstacle layer
@@ -63,9 +68,7 @@ class TwinMoveBase:
         except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
                 tf2_ros.ConnectivityException):
             return None
-        q = t.transform.rotation
-        yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
-        return t.transform.translation.x, t.transform.translation.y, yaw
+        return t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
 
     def waypoints(self, start: Point, goal: Point, containers: List[Point]) -> Optional[List[Point]]:
         walls, resolution, ox, oy = self.grid
@@ -88,8 +91,7 @@ class TwinMoveBase:
     def execute(self, goal) -> None:
         target = goal.target_pose.pose
         gx, gy = target.position.x, target.position.y
-        q = target.orientation
-        gyaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+        gyaw = yaw_of(target.orientation)
         robot = self.pose()
         if robot is None or self.grid is None:
             self.server.set_aborted(text="no map or no robot pose")
