@@ -313,7 +313,9 @@ class Twin:
         # Fingers that rest on a can without having closed on it (a lying can caught by
         # its ends), or that closed on a thin chord of it, do not hold it: the same band the
         # executor reads from the servo as "closed on a can".
-        if not SQUEEZE_TRAVEL <= self.joint_positions()[GRIPPER_JOINT] <= MAX_GRIP_TRAVEL:
+        travel = pb.getJointState(self.robot, self.joints[GRIPPER_JOINT],
+                                  physicsClientId=self.client)[0]
+        if not SQUEEZE_TRAVEL <= travel <= MAX_GRIP_TRAVEL:
             return
         for name, body in self.cans.items():
             if name in self.delivered:
