@@ -2,7 +2,9 @@
 """Sum JUnit XML results (gtest, rostest/rosunit, pytest, checks) into one line.
 
     test_summary.py RESULTS_DIR [--expect LIST]
-        prints each failed case, then "N passed, N failed" (", N skipped" if any);
+        prints each failed case with the last lines of its failure message (CI shows only
+        the tail of its output, so the reason must stand next to the name), then
+        "N passed, N failed" (", N skipped" if any);
         exits 1 when a case failed or none ran. LIST names, one a line, the result files
         that must exist (the build writes it: adm_expected_results.txt); each missing one
         counts as a failed suite, with its name.
@@ -32,6 +34,14 @@ class Summary:
         return text + (f", {self.skipped} skipped" if self.skipped else "")
 
 
+def failure_reason(element: ET.Element, lines: int = 3, width: int = 300) -> str:
+    """The last non-empty lines of a failure's text (or its message), each cut to `width`:
+    for a Python traceback that is the assertion and its message."""
+    text = (element.text or "").strip() or element.get("message", "")
+    tail = [line.strip()[:width] for line in text.splitlines() if line.strip()][-lines:]
+    return "\n".join(f"    {line}" for line in tail)
+
+
 def summarize_file(path: Path, summary: Summary) -> None:
     try:
         root = ET.parse(path).getroot()
@@ -45,9 +55,13 @@ def summarize_file(path: Path, summary: Summary) -> None:
         summary.failures.append(f"{path.name}: {root.get('errors')} errors, no test cases")
     for case in cases:
         name = f"{case.get('classname', '')}.{case.get('name', '')}".strip(".")
-        if case.find("failure") is not None or case.find("error") is not None:
+        problem = case.find("failure")
+        if problem is None:
+            problem = case.find("error")
+        if problem is not None:
             summary.failed += 1
-            summary.failures.append(f"{path.name}: {name}")
+            reason = failure_reason(problem)
+            summary.failures.append(f"{path.name}: {name}" + (f"\n{reason}" if reason else ""))
         elif case.find("skipped") is not None:
             summary.skipped += 1
         else:

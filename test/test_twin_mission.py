@@ -118,15 +118,29 @@ class TwinMission(unittest.TestCase):
                 errors[source].append(min(math.hypot(c[0] - x, c[1] - y) for c in cans))
         return errors
 
+    def progress(self) -> str:
+        """One line on where the mission stands, for a failure's message (CI prints the
+        last lines of each)."""
+        status = self.status
+        planner = "no planner status" if status is None else (
+            f"planner {status.state}, {status.delivered}/{status.total} delivered, "
+            f"{status.skills_executed} skills, current {status.current_skill or '-'}, "
+            f"last decision: {status.last_decision}")
+        with self.lock:
+            failed = [f"{o.skill}: {o.reason}" for o in self.outcomes if not o.success][-3:]
+            truth = {key: self.truth.get(key) for key in ("time", "correct", "held")}
+            truth["cans"] = {name: [round(v, 2) for v in c]
+                             for name, c in self.truth.get("cans", {}).items()}
+        return f"{planner}; failed skills (last 3): {failed}; truth: {truth}"
+
     def test_mission(self) -> None:
         self.assertTrue(self.wait(lambda: rospy.get_time() > 0, 60), "no /clock")
         if SCENARIO == "rendered":
             self.assertTrue(self.wait(lambda: rospy.get_time() > 15.0, 120))
             self.fault.publish(String(data="tello_silent 5"))
         done = self.wait(lambda: self.status is not None and self.status.state == "done", 600)
-        self.assertTrue(self.wait(lambda: self.truth.get("correct", 0) == 5, 20),
-                        f"truth: {self.truth}")
-        self.assertTrue(done, f"planner: {self.status}")
+        self.assertTrue(self.wait(lambda: self.truth.get("correct", 0) == 5, 20), self.progress())
+        self.assertTrue(done, self.progress())
         self.assertIsNone(self.truth["held"])
         with self.lock:
             outcomes = list(self.outcomes)

@@ -21,7 +21,7 @@ def test_counts_passed_failed_and_skipped(tmp_path: Path) -> None:
     summary = test_summary.summarize(tmp_path)
     assert (summary.passed, summary.failed, summary.skipped) == (1, 1, 1)
     assert summary.line() == "1 passed, 1 failed, 1 skipped"
-    assert summary.failures == ["gtest.xml: Belief.b"]
+    assert summary.failures == ["gtest.xml: Belief.b\n    x"]
 
 
 def test_a_runner_that_died_counts_as_a_failure(tmp_path: Path) -> None:
@@ -53,3 +53,21 @@ def test_a_suite_that_never_wrote_its_result_counts_as_failed_by_name(tmp_path: 
     assert (summary.passed, summary.failed) == (1, 2)
     assert summary.failures[-1].startswith("rostest-test_planner_policy.xml: no result file")
     assert test_summary.main([str(results), "--expect", str(expect)]) == 1
+
+
+ROSUNIT_FAILURE = """<?xml version="1.0"?>
+<testsuite tests="1" failures="1"><testcase classname="__main__.TwinMission" name="test_mission">
+<failure type="AssertionError">Traceback (most recent call last):
+  File "test_twin_mission.py", line 130, in test_mission
+    self.assertTrue(done, f"planner: {self.status}")
+AssertionError: False is not true : planner: state: waiting
+</failure></testcase></testsuite>"""
+
+
+def test_a_failure_is_printed_with_its_reason(tmp_path: Path) -> None:
+    (tmp_path / "rosunit.xml").write_text(ROSUNIT_FAILURE)
+    [failure] = test_summary.summarize(tmp_path).failures
+    name, *reason = failure.splitlines()
+    assert name == "rosunit.xml: __main__.TwinMission.test_mission"
+    assert reason[-1] == "    AssertionError: False is not true : planner: state: waiting"
+    assert len(reason) == 3
