@@ -39,7 +39,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(benchmark QUIET)
 find_package(Threads REQUIRED)
 find_package(CURL REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common filters)
 
 catkin_python_setup()

@@ -10,7 +10,11 @@ add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
 add_dependencies(onboard_detector ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 target_link_libraries(onboard_detector ${PERCEPTION_CORE} ${catkin_LIBRARIES})
 
-install(TARGETS ${PERCEPTION_CORE} onboard_detector
+# The core on one saved frame, for the twin's scene tests (test/twin) and by hand.
+add_executable(detect_frame src/tools/detect_frame.cpp)
+target_link_libraries(detect_frame ${PERCEPTION_CORE} ${OpenCV_LIBRARIES} nlohmann_json::nlohmann_json)
+
+install(TARGETS ${PERCEPTION_CORE} onboard_detector detect_frame
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}

@@ -31,6 +31,9 @@ DetectorConfig loadDetectorConfig(const std::string& path) {
   }
   DetectorConfig config;
   if (root["size_tolerance"]) config.size_tolerance = root["size_tolerance"].as<double>();
+  if (root["relative_value_floor"])
+    config.relative_value_floor = root["relative_value_floor"].as<double>();
+  if (root["min_value"]) config.min_value = root["min_value"].as<int>();
   if (!root["classes"] || !root["classes"].IsSequence()) {
     throw std::runtime_error("perception classes: `classes` must be a list");
   }
@@ -94,6 +97,138 @@ bool onFloor(const Eigen::Vector3d& in_base, double max_height) {
   return in_base.z() <= max_height;
 }
 
+cv::Vec3d whitePatchGains(const cv::Mat& bgr, double share, double max_gain) {
+  int histogram[256] = {0};
+  for (int v = 0; v < bgr.rows; ++v) {
+    const auto* row = bgr.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < bgr.cols; ++u) ++histogram[std::max({row[u][0], row[u][1], row[u][2]})];
+  }
+  const double wanted = share * static_cast<double>(bgr.total());
+  int threshold = 255;
+  for (double seen = 0; threshold > 0 && seen + histogram[threshold] < wanted; --threshold)
+    seen += histogram[threshold];
+  cv::Vec3d sum(0, 0, 0);
+  double count = 0;
+  for (int v = 0; v < bgr.rows; ++v) {
+    const auto* row = bgr.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < bgr.cols; ++u) {
+      if (std::max({row[u][0], row[u][1], row[u][2]}) < threshold) continue;
+      sum += cv::Vec3d(row[u][0], row[u][1], row[u][2]);
+      ++count;
+    }
+  }
+  cv::Vec3d gains(1, 1, 1);
+  const double strongest = std::max({sum[0], sum[1], sum[2]});
+  if (count == 0 || strongest <= 0) return gains;
+  for (int c = 0; c < 3; ++c)
+    gains[c] = sum[c] > 0 ? std::min(max_gain, strongest / sum[c]) : max_gain;
+  return gains;
+}
+
+int adaptiveValueFloor(int configured, double bright_level, double relative, int minimum) {
+  const int dimmed = static_cast<int>(std::lround(relative * bright_level));
+  return std::min(configured, std::max(minimum, dimmed));
+}
+
+double brightLevel(const cv::Mat& hsv) {
+  int histogram[256] = {0};
+  for (int v = 0; v < hsv.rows; ++v) {
+    const auto* row = hsv.ptr<cv::Vec3b>(v);
+    for (int u = 0; u < hsv.cols; ++u) ++histogram[row[u][2]];
+  }
+  const double wanted = 0.9 * static_cast<double>(hsv.total());
+  double seen = 0;
+  for (int value = 0; value < 256; ++value) {
+    seen += histogram[value];
+    if (seen >= wanted) return value;
+  }
+  return 255;
+}
+
+BlobCuts blobCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth_m, double margin) {
+  constexpr int kStep = 2;  // pixels beyond the edge: past anti-aliasing and mixed depth
+  // Whether the blob's edge pixel (u, v) has, kStep further out along (du, dv), the border or
+  // something nearer than itself.
+  auto cut_at = [&](int u, int v, int du, int dv) {
+    const int uo = u + kStep * du, vo = v + kStep * dv;
+    if (uo < 0 || vo < 0 || uo >= depth_m.cols || vo >= depth_m.rows) return true;
+    const float edge = depth_m.at<float>(v, u), outside = depth_m.at<float>(vo, uo);
+    return std::isfinite(edge) && std::isfinite(outside) && outside > 0.0F && edge > 0.0F &&
+           outside < edge - margin;
+  };
+  int rows = 0, left = 0, right = 0, columns = 0, top = 0, bottom = 0;
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    int first = -1, last = -1;
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      if (blob.at<std::uint8_t>(v, u) == 0) continue;
+      if (first < 0) first = u;
+      last = u;
+    }
+    if (first < 0) continue;
+    ++rows;
+    left += cut_at(first, v, -1, 0);
+    right += cut_at(last, v, 1, 0);
+  }
+  for (int u = box.x; u < box.x + box.width; ++u) {
+    int first = -1, last = -1;
+    for (int v = box.y; v < box.y + box.height; ++v) {
+      if (blob.at<std::uint8_t>(v, u) == 0) continue;
+      if (first < 0) first = v;
+      last = v;
+    }
+    if (first < 0) continue;
+    ++columns;
+    top += cut_at(u, first, 0, -1);
+    bottom += cut_at(u, last, 0, 1);
+  }
+  auto mostly = [](int cut, int of) { return of > 0 && 3 * cut >= of; };
+  return {mostly(left, rows), mostly(right, rows), mostly(top, columns), mostly(bottom, columns)};
+}
+
+bool sizeFits(double width, double height, const BlobCuts& cuts, const ColourClass& cls,
+              double tolerance) {
+  const double longest = (cls.height + cls.diameter) * (1.0 + tolerance);
+  const double low = cls.diameter * (1.0 - tolerance), high = cls.diameter * (1.0 + tolerance);
+  if (width > longest || height > longest) return false;
+  if (cuts.horizontal() && cuts.vertical()) return false;
+  if (cuts.horizontal()) return height >= low;
+  if (cuts.vertical()) return width >= low;
+  const double narrower = std::min(width, height);
+  return narrower >= low && narrower <= high;
+}
+
+Eigen::Vector3d axisBehindSurface(const Eigen::Vector3d& surface, double radius) {
+  return surface + surface.normalized() * (M_PI / 4.0 * radius);
+}
+
+std::vector<Detection> mergeParts(std::vector<Detection> detections,
+                                  const std::vector<ColourClass>& classes) {
+  auto diameter_of = [&classes](const std::string& name) {
+    for (const auto& c : classes)
+      if (c.name == name) return c.diameter;
+    return 0.0;
+  };
+  std::vector<Detection> merged;
+  for (auto& d : detections) {
+    auto part_of = std::find_if(merged.begin(), merged.end(), [&](const Detection& m) {
+      return m.class_name == d.class_name &&
+             (m.position - d.position).norm() < diameter_of(d.class_name);
+    });
+    if (part_of == merged.end()) {
+      merged.push_back(d);
+      continue;
+    }
+    const double total = static_cast<double>(part_of->pixels + d.pixels);
+    part_of->position = (part_of->position * static_cast<double>(part_of->pixels) +
+                         d.position * static_cast<double>(d.pixels)) /
+                        std::max(1.0, total);
+    part_of->diameter = std::max(part_of->diameter, d.diameter);
+    part_of->confidence = std::max(part_of->confidence, d.confidence);
+    part_of->pixels += d.pixels;
+  }
+  return merged;
+}
+
 double detectionConfidence(double fill, double valid_depth_ratio) {
   return std::clamp(0.3 + 0.35 * fill + 0.33 * valid_depth_ratio, 0.0, 0.98);
 }
@@ -104,11 +239,18 @@ std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const 
     if (rejections != nullptr) rejections->push_back(reason);
   };
   std::vector<Detection> out;
-  cv::Mat hsv_image;
-  cv::cvtColor(bgr, hsv_image, cv::COLOR_BGR2HSV);
+  cv::Mat balanced, hsv_image;
+  const cv::Vec3d gains = whitePatchGains(bgr, config.white_patch_share, config.max_white_gain);
+  bgr.convertTo(balanced, CV_32FC3);
+  balanced = balanced.mul(cv::Scalar(gains[0], gains[1], gains[2]));
+  balanced.convertTo(balanced, CV_8UC3);  // saturates at 255
+  cv::cvtColor(balanced, hsv_image, cv::COLOR_BGR2HSV);
+  const double bright = brightLevel(hsv_image);
   for (const auto& cls : config.classes) {
     cv::Mat mask = cv::Mat::zeros(bgr.size(), CV_8UC1), part;
-    for (const auto& [low, high] : cls.hsv_ranges) {
+    for (auto [low, high] : cls.hsv_ranges) {
+      low[2] = adaptiveValueFloor(static_cast<int>(low[2]), bright, config.relative_value_floor,
+                                  config.min_value);
       cv::inRange(hsv_image, low, high, part);
       mask |= part;
     }
@@ -151,19 +293,22 @@ std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const 
         continue;
       }
       const Eigen::Vector3d surface = centroid.head<3>().cast<double>();
-      const double diameter = box.width * surface.z() / camera.fx;
-      if (std::abs(diameter / cls.diameter - 1.0) > config.size_tolerance) {
+      const double width = box.width * surface.z() / camera.fx;
+      const double height = box.height * surface.z() / camera.fy;
+      const BlobCuts cuts = blobCuts(blob, box, depth_m, config.cut_margin);
+      if (!sizeFits(width, height, cuts, cls, config.size_tolerance)) {
         reject("wrong_size");
         continue;
       }
-      // The camera sees the front of the can: its axis lies half a diameter further along
-      // the viewing ray.
-      const Eigen::Vector3d axis = surface + surface.normalized() * (diameter / 2.0);
+      const double seen = cuts.horizontal() ? height
+                          : cuts.vertical() ? width
+                                            : std::min(width, height);
       const double fill = area / std::max(1.0, static_cast<double>(box.area()));
-      out.push_back({cls.name, axis, diameter, detectionConfidence(fill, valid)});
+      out.push_back({cls.name, axisBehindSurface(surface, cls.diameter / 2.0), seen,
+                     detectionConfidence(fill, valid), pixels});
     }
   }
-  return out;
+  return mergeParts(std::move(out), config.classes);
 }
 
 }  // namespace adm::perception

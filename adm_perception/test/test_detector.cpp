@@ -121,5 +121,98 @@ TEST(Detect, RejectsTheRightColourAtTheWrongSizeAndBlobsWithoutDepth) {
   EXPECT_EQ(rejections, (std::vector<std::string>{"no_valid_depth", "no_valid_depth"}));
 }
 
+TEST(Light, ValueFloorDropsInADimSceneButNotBelowTheMinimum) {
+  EXPECT_EQ(adaptiveValueFloor(70, 255.0, 0.3, 12), 70);  // 0.3 * 255 = 76.5: the configured 70
+  EXPECT_EQ(adaptiveValueFloor(70, 53.0, 0.3, 12), 16);   // 0.3 * 53 = 15.9
+  EXPECT_EQ(adaptiveValueFloor(70, 20.0, 0.3, 12), 12);   // 6: the minimum
+}
+
+TEST(Light, BrightLevelIsThe90thPercentileOfV) {
+  cv::Mat hsv(10, 10, CV_8UC3, cv::Scalar(0, 0, 50));
+  hsv(cv::Rect(0, 0, 10, 1)).setTo(cv::Scalar(0, 0, 200));  // 10 % of the pixels at 200
+  EXPECT_EQ(brightLevel(hsv), 50.0);                        // the 90th pixel of 100 is 50
+  hsv(cv::Rect(0, 1, 10, 1)).setTo(cv::Scalar(0, 0, 200));  // 20 %
+  EXPECT_EQ(brightLevel(hsv), 200.0);
+}
+
+TEST(Light, WhitePatchGainsNeutraliseTheBrightestPixels) {
+  // 95 % grey at 100 and 5 % of warm white (B 100, G 150, R 200): the illuminant is
+  // (100, 150, 200), so blue is raised 2x and green 4/3.
+  cv::Mat bgr(20, 20, CV_8UC3, cv::Scalar(100, 100, 100));
+  bgr(cv::Rect(0, 0, 20, 1)).setTo(cv::Scalar(100, 150, 200));
+  const cv::Vec3d gains = whitePatchGains(bgr, 0.05, 3.0);
+  EXPECT_NEAR(gains[0], 2.0, 1e-12);
+  EXPECT_NEAR(gains[1], 4.0 / 3.0, 1e-12);
+  EXPECT_NEAR(gains[2], 1.0, 1e-12);
+  EXPECT_NEAR(whitePatchGains(bgr, 0.05, 1.5)[0], 1.5, 1e-12);  // capped
+  const cv::Vec3d neutral =
+      whitePatchGains(cv::Mat(8, 8, CV_8UC3, cv::Scalar(90, 90, 90)), 0.05, 3);
+  EXPECT_EQ(neutral, cv::Vec3d(1, 1, 1));
+}
+
+TEST(Size, BlobCutsByAnOccluderOrTheBorderOnly) {
+  cv::Mat depth(100, 100, CV_32FC1, cv::Scalar(2.0F));  // floor behind, 2 m
+  cv::Mat blob = cv::Mat::zeros(100, 100, CV_8UC1);
+  const cv::Rect box(40, 30, 10, 30);
+  blob(box).setTo(255);
+  depth(box).setTo(1.0F);
+  BlobCuts cuts = blobCuts(blob, box, depth, 0.03);
+  EXPECT_FALSE(cuts.left || cuts.right || cuts.top || cuts.bottom);  // farther all round
+  depth(cv::Rect(30, 0, 10, 100)).setTo(0.8F);  // a box 0.2 m nearer, just left of the blob
+  cuts = blobCuts(blob, box, depth, 0.03);
+  EXPECT_TRUE(cuts.left);
+  EXPECT_FALSE(cuts.right || cuts.top || cuts.bottom);
+  EXPECT_TRUE(cuts.horizontal());
+  depth(cv::Rect(30, 0, 10, 100)).setTo(0.98F);  // 2 cm nearer: within the margin, a neighbour
+  EXPECT_FALSE(blobCuts(blob, box, depth, 0.03).left);
+  const cv::Rect at_top(60, 0, 10, 20);  // touching the image's top edge
+  blob(at_top).setTo(255);
+  depth(at_top).setTo(1.0F);
+  cuts = blobCuts(blob, at_top, depth, 0.03);
+  EXPECT_TRUE(cuts.top && cuts.vertical());
+  EXPECT_FALSE(cuts.bottom || cuts.horizontal());
+}
+
+TEST(Size, FitsStandingLyingAndCutCansByHand) {
+  ColourClass can;       // 0.066 x 0.12: with tolerance 0.5 the diameter may read 0.033 .. 0.099
+  can.diameter = 0.066;  // and no side may exceed (0.12 + 0.066) * 1.5 = 0.279
+  can.height = 0.12;
+  const BlobCuts whole, left{true, false, false, false}, top{false, false, true, false};
+  const BlobCuts left_top{true, false, true, false};
+  EXPECT_TRUE(sizeFits(0.066, 0.13, whole, can, 0.5));      // standing
+  EXPECT_TRUE(sizeFits(0.12, 0.07, whole, can, 0.5));       // lying across the view
+  EXPECT_FALSE(sizeFits(0.30, 0.12, whole, can, 0.5));      // a red box
+  EXPECT_FALSE(sizeFits(0.022, 0.13, whole, can, 0.5));     // a thin red strip
+  EXPECT_TRUE(sizeFits(0.022, 0.13, left, can, 0.5));       // a third of a can behind an edge
+  EXPECT_FALSE(sizeFits(0.022, 0.02, left, can, 0.5));      // too short for a can's side
+  EXPECT_TRUE(sizeFits(0.066, 0.02, top, can, 0.5));        // the bottom of a can at the top edge
+  EXPECT_FALSE(sizeFits(0.066, 0.13, left_top, can, 0.5));  // cut both ways: unjudgeable
+}
+
+TEST(Geometry, AxisLiesAQuarterPiOfTheRadiusBehindTheSurface) {
+  // pi / 4 * 0.033 = 0.025918 m further along the ray.
+  const Eigen::Vector3d axis = axisBehindSurface({0.0, 0.0, 1.0}, 0.033);
+  EXPECT_NEAR(axis.z(), 1.025918, 1e-6);
+  const Eigen::Vector3d slanted = axisBehindSurface({0.6, 0.0, 0.8}, 0.033);  // a 3-4-5 ray
+  EXPECT_NEAR(slanted.x(), 0.6 + 0.6 * 0.025918, 1e-6);
+  EXPECT_NEAR(slanted.z(), 0.8 + 0.8 * 0.025918, 1e-6);
+}
+
+TEST(Merge, PartsOfOneCanBecomeOneDetection) {
+  const std::vector<ColourClass> classes = config().classes;  // diameters 0.066
+  std::vector<Detection> parts = {
+      {"red_can", {0.0, 0.0, 1.0}, 0.03, 0.6, 100},
+      {"red_can", {0.04, 0.0, 1.0}, 0.03, 0.7, 300},   // 4 cm away: the same can
+      {"blue_can", {0.04, 0.0, 1.0}, 0.066, 0.9, 50},  // another class there: another can
+      {"red_can", {0.2, 0.0, 1.0}, 0.066, 0.8, 80}};   // 20 cm away: another red can
+  const auto merged = mergeParts(parts, classes);
+  ASSERT_EQ(merged.size(), 3U);
+  EXPECT_NEAR(merged[0].position.x(), (0.0 * 100 + 0.04 * 300) / 400, 1e-12);  // 0.03
+  EXPECT_EQ(merged[0].pixels, 400U);
+  EXPECT_DOUBLE_EQ(merged[0].confidence, 0.7);
+  EXPECT_EQ(merged[1].class_name, "blue_can");
+  EXPECT_DOUBLE_EQ(merged[2].position.x(), 0.2);
+}
+
 }  // namespace
 }  // namespace adm::perception

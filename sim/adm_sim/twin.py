@@ -68,7 +68,7 @@ class TwinConfig:
     robot_start: Tuple[float, float, float] = (0.0, 0.0, 0.0)
     light: float = 1.0                 # ambient scale of the rendered cameras (0.2 = dim)
     light_direction: Tuple[float, float, float] = (0.3, 0.2, 1.0)
-    light_colour: Tuple[float, float, float] = (1.0, 1.0, 1.0)
+    light_colour: Tuple[float, float, float] = (1.0, 1.0, 1.0)  # the illuminant; warm: (1, .75, .45)
     max_speed: float = 0.5             # m/s, the base's limit
     max_turn: float = 1.5              # rad/s
 
@@ -382,11 +382,15 @@ class Twin:
         light = self.config
         _, _, rgba, z_buffer, _ = pb.getCameraImage(
             camera.width, camera.height, view, camera.projection(),
-            lightDirection=list(light.light_direction), lightColor=list(light.light_colour),
+            lightDirection=list(light.light_direction), lightColor=[1.0, 1.0, 1.0],
             lightAmbientCoeff=0.6 * light.light, lightDiffuseCoeff=0.5 * light.light,
             lightSpecularCoeff=0.05 * light.light, shadow=0, renderer=pb.ER_TINY_RENDERER,
             flags=pb.ER_NO_SEGMENTATION_MASK, physicsClientId=self.client)
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3]
+        if light.light_colour != (1.0, 1.0, 1.0):
+            # The room's illuminant tints all of its light, ambient included (TinyRenderer's
+            # lightColor tints only the direct part).
+            rgb = np.clip(rgb * np.asarray(light.light_colour), 0, 255).astype(np.uint8)
         if not depth:
             return np.ascontiguousarray(rgb), None
         z = np.asarray(z_buffer, dtype=np.float32).reshape(camera.height, camera.width)

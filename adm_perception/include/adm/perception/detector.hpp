@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,14 @@ struct DetectorConfig {
   /// through it; well below a can's radius, so a can that HSV missed is never "seen through".
   double see_through_margin = 0.02;
   double max_floor_height = 0.15;  ///< metres: a can's axis point higher is not on the floor
+  /// Dim light: the HSV ranges' V floor drops to this share of the scene's bright level (its
+  /// 90th-percentile V), never below min_value, so a can in a dim room still segments.
+  double relative_value_floor = 0.3;
+  int min_value = 12;
+  double white_patch_share = 0.05;  ///< brightest pixels that estimate the illuminant
+  double max_white_gain = 3.0;
+  double cut_margin =
+      0.03;  ///< metres nearer than a blob's edge that makes a neighbour an occluder
 };
 
 /// Pinhole intrinsics of the aligned colour/depth pair.
@@ -42,8 +51,17 @@ struct CameraModel {
 struct Detection {
   std::string class_name;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< on the can's axis
-  double diameter = 0.0;
+  double diameter = 0.0;                               ///< the blob's narrower uncut extent, metres
   double confidence = 0.0;
+  std::size_t pixels = 0;  ///< of the blob, for merging the parts of one can
+};
+
+/// Which sides of a blob are cut off by the image border or by something nearer the camera
+/// (an occluder): there the blob shows less than the can.
+struct BlobCuts {
+  bool left = false, right = false, top = false, bottom = false;
+  bool horizontal() const { return left || right; }
+  bool vertical() const { return top || bottom; }
 };
 
 /// Read the class table. Throws std::runtime_error naming the key.
@@ -74,6 +92,43 @@ bool clearlyEmpty(const std::vector<Eigen::Vector3d>& points, const cv::Mat& dep
 /// Whether a detection's axis point (base frame, z up from the floor) is low enough to be a
 /// container standing or lying on the floor, not one held in the gripper.
 bool onFloor(const Eigen::Vector3d& in_base, double max_height);
+
+/// White balance by the white-patch rule: the illuminant is the mean colour of the brightest
+/// `share` of the pixels (by their largest channel), and each weaker channel is raised to
+/// match the strongest, by at most `max_gain`. A warm room then no longer turns an orange or
+/// brown object red; under white light the gains stay near 1.
+cv::Vec3d whitePatchGains(const cv::Mat& bgr, double share, double max_gain);
+
+/// The V floor to segment with: the configured one, lowered in a dim scene to `relative` of
+/// its bright level, never below `minimum`.
+int adaptiveValueFloor(int configured, double bright_level, double relative, int minimum);
+
+/// The 90th-percentile V of an HSV image: how bright its well-lit surfaces are.
+double brightLevel(const cv::Mat& hsv);
+
+/// Which sides of `blob` (a mask, its bounding box `box`) are cut: a side is cut where at
+/// least a third of its edge pixels have, two pixels further out, the image border or a depth
+/// nearer than the edge pixel's by more than `margin`.
+BlobCuts blobCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth_m, double margin);
+
+/// Whether a blob's metric extents (width and height in the image, metres at its depth) fit a
+/// can of `cls` standing or lying, within `tolerance`: no side longer than its height plus
+/// its diameter; its narrower side about a diameter. A cut side only bounds from below, so
+/// with the width cut (a can behind an edge) the height must be at least about a diameter,
+/// with the height cut the width must; with both cut too little is left to judge.
+bool sizeFits(double width, double height, const BlobCuts& cuts, const ColourClass& cls,
+              double tolerance);
+
+/// The can's axis point from the centroid of its visible front surface: that surface lies on
+/// average pi/4 of the radius nearer the camera than the axis (the mean of sqrt(r^2 - x^2)
+/// over the width), so the axis is that much further along the viewing ray.
+Eigen::Vector3d axisBehindSurface(const Eigen::Vector3d& surface, double radius);
+
+/// One detection per can: detections of a class whose axis points lie within one diameter of
+/// each other are parts of one can (split by a highlight, a shadow or a thin occluder) and
+/// become one, at their pixel-weighted mean, with the larger confidence.
+std::vector<Detection> mergeParts(std::vector<Detection> detections,
+                                  const std::vector<ColourClass>& classes);
 
 /// Confidence from blob quality (how disc- or box-like the blob is) and depth validity.
 double detectionConfidence(double fill, double valid_depth_ratio);

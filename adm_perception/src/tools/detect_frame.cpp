@@ -1,0 +1,132 @@
+// detect_frame: onboard_detector's core on one saved frame, without ROS. For scene tests
+// (test/twin renders a scene in the twin and checks what the detector makes of it) and for
+// looking at a recorded frame by hand.
+//
+//   detect_frame CLASSES.yaml FX FY CX CY COLOUR.png DEPTH.png
+//                [--world-from-camera R00 R01 R02 R10 R11 R12 R20 R21 R22 TX TY TZ
+//                 --candidate CLASS X Y ...]
+//
+// COLOUR is any 8-bit colour image OpenCV reads; DEPTH is 16-bit, millimetres, aligned to
+// it (realsense2_camera's aligned_depth_to_color). Prints one JSON object:
+// {"detections": [{"class", "position": [x, y, z] (optical frame, m), "diameter",
+// "confidence"}], "rejections": [reason, ...], "absence": [{"class", "x", "y",
+// "clearly_empty"}]}. With the camera's pose in a z-up world frame, each candidate (a can of
+// CLASS standing on the floor at X, Y) is judged as onboard_detector judges a memory
+// candidate for a verified absence. Exit status 2 on bad arguments or files.
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <sys/stat.h>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "adm/perception/detector.hpp"
+
+namespace {
+
+/// Only a regular file: a FIFO would block the read, and a device such as /dev/zero never ends.
+const char* regularFile(const char* path) {
+  struct stat info {};
+  if (::stat(path, &info) != 0) throw std::runtime_error(std::string(path) + ": no such file");
+  if (!S_ISREG(info.st_mode)) throw std::runtime_error(std::string(path) + ": not a regular file");
+  return path;
+}
+
+double number(const char* text, const char* what) {
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (end == text || *end != '\0')
+    throw std::invalid_argument(std::string(what) + " is not a number");
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace adm::perception;
+  if (argc < 8) {
+    std::cerr << "usage: detect_frame CLASSES.yaml FX FY CX CY COLOUR.png DEPTH.png "
+                 "[--world-from-camera R(9) T(3) --candidate CLASS X Y ...]\n";
+    return 2;
+  }
+  try {
+    Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+    bool posed = false;
+    struct Candidate {
+      std::string cls;
+      double x, y;
+    };
+    std::vector<Candidate> candidates;
+    for (int i = 8; i < argc;) {
+      const std::string option = argv[i];
+      if (option == "--world-from-camera" && i + 12 < argc) {
+        for (int k = 0; k < 9; ++k)
+          world_from_camera.linear()(k / 3, k % 3) = number(argv[i + 1 + k], "R");
+        for (int k = 0; k < 3; ++k)
+          world_from_camera.translation()[k] = number(argv[i + 10 + k], "T");
+        posed = true;
+        i += 13;
+      } else if (option == "--candidate" && i + 3 < argc) {
+        candidates.push_back({argv[i + 1], number(argv[i + 2], "X"), number(argv[i + 3], "Y")});
+        i += 4;
+      } else {
+        throw std::invalid_argument("unknown or incomplete option " + option);
+      }
+    }
+    if (!candidates.empty() && !posed)
+      throw std::invalid_argument("--candidate needs --world-from-camera");
+    const DetectorConfig config = loadDetectorConfig(regularFile(argv[1]));
+    const cv::Mat bgr = cv::imread(regularFile(argv[6]), cv::IMREAD_COLOR);
+    const cv::Mat depth_mm = cv::imread(regularFile(argv[7]), cv::IMREAD_ANYDEPTH);
+    if (bgr.empty()) throw std::runtime_error(std::string(argv[6]) + ": not an image");
+    if (depth_mm.empty() || depth_mm.type() != CV_16UC1)
+      throw std::runtime_error(std::string(argv[7]) + ": not a 16-bit depth image");
+    if (bgr.size() != depth_mm.size())
+      throw std::runtime_error("the colour and depth images differ in size");
+    const CameraModel camera{number(argv[2], "FX"),
+                             number(argv[3], "FY"),
+                             number(argv[4], "CX"),
+                             number(argv[5], "CY"),
+                             bgr.cols,
+                             bgr.rows};
+    cv::Mat depth_m;
+    depth_mm.convertTo(depth_m, CV_32FC1, 0.001);
+    std::vector<std::string> rejections;
+    nlohmann::json out = {{"detections", nlohmann::json::array()}, {"rejections", nullptr}};
+    for (const auto& d : detect(bgr, depth_m, camera, config, &rejections)) {
+      out["detections"].push_back({{"class", d.class_name},
+                                   {"position", {d.position.x(), d.position.y(), d.position.z()}},
+                                   {"diameter", d.diameter},
+                                   {"confidence", d.confidence}});
+    }
+    out["rejections"] = rejections;
+    out["absence"] = nlohmann::json::array();
+    const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+    for (const auto& c : candidates) {
+      const auto cls = std::find_if(config.classes.begin(), config.classes.end(),
+                                    [&c](const ColourClass& k) { return k.name == c.cls; });
+      if (cls == config.classes.end()) throw std::invalid_argument("unknown class " + c.cls);
+      std::vector<Eigen::Vector3d> points;
+      for (const auto& p : silhouettePoints({c.x, c.y, 0.0}, world_from_camera.translation(),
+                                            cls->diameter / 2.0, cls->height)) {
+        points.push_back(camera_from_world * p);
+      }
+      out["absence"].push_back(
+          {{"class", c.cls},
+           {"x", c.x},
+           {"y", c.y},
+           {"clearly_empty", clearlyEmpty(points, depth_m, camera, config.min_depth,
+                                          config.absence_range, config.see_through_margin)}});
+    }
+    std::cout << out.dump() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "detect_frame: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

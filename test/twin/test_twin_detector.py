@@ -1,0 +1,115 @@
+"""onboard_detector's core on twin scenes: the robot's D435i view rendered by PyBullet as
+bullet_world publishes it, through the real detector (the detect_frame tool), checked
+against the physics' truth. One scene per failure mode of issue 11: upright, lying, partly
+occluded and split cans; dim, backlit and warm light; no false absence, no duplicate.
+
+Light levels (TwinConfig.light scales the ambient and direct light; 1.0 is the mission's):
+found from 1.0 down to 0.1; at 0.05 segmentation breaks the can into fragments that fail
+the size check, and at 0.02 nothing segments. In neither is the can judged absent."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from adm_sim.twin import CanSpec
+from scenes import Frame, add_box, axis_point, detect_frame_tool, light, look, make_twin
+
+TOOL = detect_frame_tool()
+pytestmark = pytest.mark.skipif(TOOL is None, reason="build the workspace first (detect_frame)")
+
+UPRIGHT = [CanSpec("c1", "red_can", 0.55, 0.05), CanSpec("c2", "blue_can", 0.6, -0.12)]
+
+
+def scene(cans, boxes=(), candidates=(), **lighting) -> tuple:
+    twin = make_twin(cans, **lighting)
+    try:
+        for half, position in boxes:
+            add_box(twin, half, position)
+        frame = look(twin, TOOL, candidates)
+        truth = {spec.name: (spec.cls, axis_point(twin, spec.name)) for spec in cans}
+    finally:
+        twin.close()
+    return frame, truth
+
+
+def errors_by_can(frame: Frame, truth: dict) -> dict:
+    """For each can, the horizontal errors of the detections of its class nearest to it."""
+    found = {name: [] for name in truth}
+    for seen in frame.detections:
+        name = min(truth, key=lambda n: np.linalg.norm((truth[n][1] - seen.world)[:2]))
+        assert truth[name][0] == seen.cls, f"{seen.cls} reported at {truth[name][0]} {name}"
+        found[name].append(float(np.linalg.norm((truth[name][1] - seen.world)[:2])))
+    return found
+
+
+def test_upright_cans_are_found_once_each_on_their_axis():
+    frame, truth = scene(UPRIGHT)
+    found = errors_by_can(frame, truth)
+    # Within 1 cm: the axis lies pi/4 of the radius behind the visible surface, not a whole
+    # radius (that was a +0.3 to +1.5 cm outward bias).
+    assert all(len(e) == 1 and e[0] < 0.01 for e in found.values()), found
+    assert frame.rejections == []
+
+
+@pytest.mark.parametrize("yaw", [0.3, 1.5], ids=["across", "end_on"])
+def test_a_lying_can_passes_the_size_check(yaw):
+    frame, truth = scene([CanSpec("c1", "red_can", 0.6, 0.0, lying=True, yaw=yaw)])
+    found = errors_by_can(frame, truth)
+    # End on, the camera sees the can's end, 6 cm in front of its centre: within 3 cm.
+    assert len(found["c1"]) == 1 and found["c1"][0] < 0.03, (found, frame.rejections)
+
+
+def test_a_can_a_third_visible_behind_a_box_is_found():
+    # The box's edge at y = -0.015 leaves the can (y -0.033 .. 0.033) about a quarter to a
+    # third visible from the camera.
+    frame, truth = scene([CanSpec("c1", "red_can", 0.9, 0.0)],
+                         boxes=[([0.05, 0.05, 0.1], [0.7, 0.035, 0.1])])
+    found = errors_by_can(frame, truth)
+    assert len(found["c1"]) == 1 and found["c1"][0] < 0.04, (found, frame.rejections)
+
+
+def test_a_can_split_in_two_blobs_is_one_detection():
+    # A thin pole in front cuts the can in two, as a highlight or a shadow band in backlight
+    # does on a real can.
+    frame, truth = scene([CanSpec("c1", "red_can", 0.6, 0.0)],
+                         boxes=[([0.05, 0.006, 0.2], [0.45, 0.0, 0.2])])
+    found = errors_by_can(frame, truth)
+    assert len(found["c1"]) == 1 and found["c1"][0] < 0.02, found
+
+
+def test_backlit_cans_give_no_duplicate():
+    frame, truth = scene(UPRIGHT, **light(1.0, direction=(1.0, 0.0, 0.2)))
+    found = errors_by_can(frame, truth)
+    assert all(len(e) == 1 for e in found.values()), found
+
+
+@pytest.mark.parametrize("level", [1.0, 0.6, 0.35, 0.2, 0.1])
+def test_dim_light_down_to_a_tenth(level):
+    frame, truth = scene(UPRIGHT, candidates=[("red_can", 0.55, 0.05), ("blue_can", 0.6, -0.12)],
+                         **light(level))
+    found = errors_by_can(frame, truth)
+    assert all(len(e) == 1 and e[0] < 0.01 for e in found.values()), (level, found)
+    assert frame.clearly_empty == [False, False]
+
+
+@pytest.mark.parametrize("level", [0.05, 0.02])
+def test_darker_still_the_can_is_missed_but_never_judged_absent(level):
+    frame, _ = scene(UPRIGHT, candidates=[("red_can", 0.55, 0.05), ("blue_can", 0.6, -0.12)],
+                     **light(level))
+    assert frame.clearly_empty == [False, False], frame.detections
+
+
+def test_an_empty_spot_in_view_is_clearly_empty():
+    # The absence check can say "not there": a candidate on bare floor 0.15 m from the cans.
+    frame, _ = scene(UPRIGHT, candidates=[("red_can", 0.55, 0.2)])
+    assert frame.clearly_empty == [True]
+
+
+@pytest.mark.parametrize("colour", [(1.0, 0.75, 0.45), (1.0, 0.6, 0.3), (1.0, 0.5, 0.2)],
+                         ids=["warm", "warmer", "candle"])
+def test_warm_light_does_not_turn_a_brown_cup_into_a_red_can(colour):
+    frame, truth = scene([CanSpec("c1", "red_can", 0.55, 0.0), CanSpec("c3", "brown_cup", 0.6, 0.15)],
+                         **light(1.0, colour=colour))
+    reds = [s for s in frame.detections if s.cls == "red_can"]
+    assert len(reds) == 1, [(s.cls, s.world) for s in frame.detections]
+    assert np.linalg.norm((reds[0].world - truth["c1"][1])[:2]) < 0.01
