@@ -145,18 +145,25 @@ double brightLevel(const cv::Mat& hsv) {
   return 255;
 }
 
-BlobCuts blobCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth_m, double margin) {
+namespace {
+
+/// Along the rows of `box`: how many rows hold blob pixels, and of those how many have their
+/// first (last) blob pixel next to the border or something nearer than itself, kStep pixels
+/// further out. blobCuts runs it on the transposed images for the columns.
+struct RowCuts {
+  int rows = 0, first = 0, last = 0;
+};
+
+RowCuts rowCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth_m, double margin) {
   constexpr int kStep = 2;  // pixels beyond the edge: past anti-aliasing and mixed depth
-  // Whether the blob's edge pixel (u, v) has, kStep further out along (du, dv), the border or
-  // something nearer than itself.
-  auto cut_at = [&](int u, int v, int du, int dv) {
-    const int uo = u + kStep * du, vo = v + kStep * dv;
-    if (uo < 0 || vo < 0 || uo >= depth_m.cols || vo >= depth_m.rows) return true;
-    const float edge = depth_m.at<float>(v, u), outside = depth_m.at<float>(vo, uo);
+  auto cut_at = [&](int u, int v, int du) {
+    const int uo = u + kStep * du;
+    if (uo < 0 || uo >= depth_m.cols) return true;
+    const float edge = depth_m.at<float>(v, u), outside = depth_m.at<float>(v, uo);
     return std::isfinite(edge) && std::isfinite(outside) && outside > 0.0F && edge > 0.0F &&
            outside < edge - margin;
   };
-  int rows = 0, left = 0, right = 0, columns = 0, top = 0, bottom = 0;
+  RowCuts cuts;
   for (int v = box.y; v < box.y + box.height; ++v) {
     int first = -1, last = -1;
     for (int u = box.x; u < box.x + box.width; ++u) {
@@ -165,24 +172,22 @@ BlobCuts blobCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth
       last = u;
     }
     if (first < 0) continue;
-    ++rows;
-    left += cut_at(first, v, -1, 0);
-    right += cut_at(last, v, 1, 0);
+    ++cuts.rows;
+    cuts.first += cut_at(first, v, -1);
+    cuts.last += cut_at(last, v, 1);
   }
-  for (int u = box.x; u < box.x + box.width; ++u) {
-    int first = -1, last = -1;
-    for (int v = box.y; v < box.y + box.height; ++v) {
-      if (blob.at<std::uint8_t>(v, u) == 0) continue;
-      if (first < 0) first = v;
-      last = v;
-    }
-    if (first < 0) continue;
-    ++columns;
-    top += cut_at(u, first, 0, -1);
-    bottom += cut_at(u, last, 0, 1);
-  }
+  return cuts;
+}
+
+}  // namespace
+
+BlobCuts blobCuts(const cv::Mat& blob, const cv::Rect& box, const cv::Mat& depth_m, double margin) {
+  const RowCuts rows = rowCuts(blob, box, depth_m, margin);
+  const RowCuts columns =
+      rowCuts(blob.t(), cv::Rect(box.y, box.x, box.height, box.width), depth_m.t(), margin);
   auto mostly = [](int cut, int of) { return of > 0 && 3 * cut >= of; };
-  return {mostly(left, rows), mostly(right, rows), mostly(top, columns), mostly(bottom, columns)};
+  return {mostly(rows.first, rows.rows), mostly(rows.last, rows.rows),
+          mostly(columns.first, columns.rows), mostly(columns.last, columns.rows)};
 }
 
 bool sizeFits(double width, double height, const BlobCuts& cuts, const ColourClass& cls,
