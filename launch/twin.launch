@@ -41,7 +41,7 @@
   </node>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   <node pkg="adm" type="twin_move_base" name="move_base" output="$(arg output)">
-    <param name="footprint_radius" value="0.22"/>
+    <param name="footprint_radius" value="0.2"/>  <!-- 0.30 x 0.22 base: half-diagonal 0.186 -->
     <param name="max_vel_x" value="0.4"/>
   </node>
 

@@ -117,6 +117,10 @@ bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
   return false;
 }
 
+double placeSlot(const std::vector<double>& slots, std::size_t placed_before) {
+  return slots.empty() ? 0.0 : slots[placed_before % slots.size()];
+}
+
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
                                 double max_speed, double tolerance) {
   const Eigen::Vector2d error(target_in_base.x() - distance, target_in_base.y());

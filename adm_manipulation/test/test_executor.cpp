@@ -53,6 +53,15 @@ TEST(StandoffPose, StopsShortOnTheLineFacingTheTarget) {
   EXPECT_DOUBLE_EQ(here.x, 0.0);
 }
 
+TEST(PlaceSlot, TakesTheSlotsInTurn) {
+  const std::vector<double> slots = {0.0, 0.09, -0.09};
+  EXPECT_DOUBLE_EQ(placeSlot(slots, 0), 0.0);
+  EXPECT_DOUBLE_EQ(placeSlot(slots, 1), 0.09);
+  EXPECT_DOUBLE_EQ(placeSlot(slots, 2), -0.09);
+  EXPECT_DOUBLE_EQ(placeSlot(slots, 3), 0.0);  // a fourth can: the centre again
+  EXPECT_DOUBLE_EQ(placeSlot({}, 5), 0.0);
+}
+
 TEST(ApproachCommand, CentresTheTargetAtTheGraspDistanceWithYawHeld) {
   // target 0.55 ahead and 0.1 left: error (0.2, 0.1), gain 1 -> (0.2, 0.1), under the limit
   ApproachCommand c = approachCommand(Eigen::Vector2d(0.55, 0.1), 0.35, 1.0, 0.3, 0.02);

@@ -10,7 +10,7 @@ arm_poses:
   grasp:     [0.0, 1.3929, 1.4193, -1.2414, 0.0]
   carry:     [0.0, -1.1294, 1.4223, 1.2779, 0.0]
   place:     [0.0, 1.2197, 0.7854, -0.4343, 0.0]
-station_standoff: 0.42         # m: a bin's walls end 0.13 m from its centre; the base's radius is 0.22
+station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; the base's radius is 0.22
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm
@@ -18,3 +18,8 @@ capture_max: 0.030
 arm_move_time: 1.5
 joint_tolerance: 0.05
 release_tolerance: 0.004        # m from open that counts as released
+# Each bin takes its cans in turn at these offsets across the approach (m, + to the left): the
+# place pose lowers a can's bottom below the top of one already standing at the centre, and
+# 0.09 m leaves the open fingers (0.053 m out) clear of a neighbour (0.057 m).
+place_slots: [0.0, 0.09, -0.09]
+footprint_radius: 0.2          # m: the twin's base is 0.30 x 0.22, half-diagonal 0.186

@@ -22,6 +22,7 @@ ARM_JOINTS = ["joint1", "joint2", "joint3", "joint4", "joint5"]
 GRIPPER_JOINT, GRIPPER_MIMIC = "r_joint", "l_joint"
 SQUEEZE_TRAVEL = 0.004  # m each finger must have closed before a touch is a grip
 MAX_GRIP_TRAVEL = 0.030  # m: fingers that closed further hold a chord too thin to carry
+BIN_HALF = 0.15  # m from a bin's centre to its walls' centre line: three cans side by side
 
 
 @dataclass
@@ -143,12 +144,13 @@ class Twin:
             self._box([half, half, 0.25], [ox, oy, 0.25], (0.55, 0.55, 0.55, 1.0))
         self.bins: Dict[str, Tuple[float, float, str]] = {}
         for name, bx, by, cls in self.config.bins:
-            # A low open box: four walls 0.08 m high around a 0.24 m square.
+            # A low open box: four walls 0.08 m high around a 0.29 m square.
             rgba = COLOURS.get(cls, (0.3, 0.3, 0.3, 1.0))
             # Pastel: too pale (HSV saturation under 100) to pass for a can of its colour.
             rgba = (rgba[0] * 0.3 + 0.45, rgba[1] * 0.3 + 0.45, rgba[2] * 0.3 + 0.45, 1.0)
-            for dx, dy, hx, hy in ((0.125, 0, 0.005, 0.13), (-0.125, 0, 0.005, 0.13),
-                                   (0, 0.125, 0.13, 0.005), (0, -0.125, 0.13, 0.005)):
+            side = BIN_HALF + 0.005
+            for dx, dy, hx, hy in ((BIN_HALF, 0, 0.005, side), (-BIN_HALF, 0, 0.005, side),
+                                   (0, BIN_HALF, side, 0.005), (0, -BIN_HALF, side, 0.005)):
                 self._box([hx, hy, 0.04], [bx + dx, by + dy, 0.04], rgba)
             self.bins[name] = (bx, by, cls)
 
@@ -367,7 +369,8 @@ class Twin:
             if np.linalg.norm(velocity) > 0.05 or position[2] > 0.25:
                 continue
             for bin_name, (bx, by, _cls) in self.bins.items():
-                if abs(position[0] - bx) < 0.12 and abs(position[1] - by) < 0.12:
+                inside = BIN_HALF - 0.005
+                if abs(position[0] - bx) < inside and abs(position[1] - by) < inside:
                     self.delivered[name] = bin_name
 
     def correct_deliveries(self) -> int:

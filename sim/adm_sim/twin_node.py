@@ -46,7 +46,7 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 from adm_sim.node import SyntheticSensors
-from adm_sim.twin import (ARM_JOINTS, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
+from adm_sim.twin import (ARM_JOINTS, BIN_HALF, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig)
 from adm_sim.twin_flight import DroneFlight
 from adm_sim.world import Container, Station, World, WorldConfig
@@ -181,7 +181,7 @@ class BulletWorldNode:
         for ox, oy, half in self.twin.config.obstacles:
             occupied |= (abs(X - ox) <= half) & (abs(Y - oy) <= half)
         for _name, bx, by, _cls in self.twin.config.bins:
-            occupied |= (abs(X - bx) <= 0.13) & (abs(Y - by) <= 0.13)
+            occupied |= (abs(X - bx) <= BIN_HALF + 0.005) & (abs(Y - by) <= BIN_HALF + 0.005)
         grid.data = np.where(occupied, 100, 0).astype(np.int8).ravel().tolist()
         self.map_pub.publish(grid)
 

@@ -69,7 +69,7 @@ bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {
 }
 
 std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request,
-                                                       std::string& why) {
+                                                       std::string& why, double sideways) {
   if (request.pose) return *request.pose;
   Eigen::Vector3d robot;
   double yaw = 0.0;
@@ -81,9 +81,15 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   const Eigen::Vector3d target = to_entity ? request.entity_position : request.station_position;
   const double standoff = to_entity ? entity_standoff_ : station_standoff_;
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!map_) return standoffPose(robot, target, standoff);  // no map yet: trust the planner's pose
-  const auto goal = freeStandoff(*map_, robot, target, standoff, footprint_radius_);
-  if (!goal) why = "every standoff pose around the target collides with the map";
+  // No map yet: trust the planner's pose.
+  auto goal = map_ ? freeStandoff(*map_, robot, target, standoff, footprint_radius_)
+                   : standoffPose(robot, target, standoff);
+  if (!goal) {
+    why = "every standoff pose around the target collides with the map";
+    return goal;
+  }
+  goal->x -= std::sin(goal->yaw) * sideways;
+  goal->y += std::cos(goal->yaw) * sideways;
   return goal;
 }
 
@@ -227,6 +233,7 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("arm_settle_time", arm_settle_time_, arm_settle_time_);
   pnh.param("joint_tolerance", joint_tolerance_, joint_tolerance_);
   pnh.param("release_tolerance", release_tolerance_, release_tolerance_);
+  pnh.param("place_slots", place_slots_, place_slots_);
   XmlRpc::XmlRpcValue poses;
   if (pnh.getParam("arm_poses", poses) && poses.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& [name, values] : poses) {
@@ -276,8 +283,13 @@ SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempt
 }
 
 SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
+  return navigateTo(request, preempted, 0.0);
+}
+
+SkillResult JetroverBackend::navigateTo(const SkillRequest& request, const Preempted& preempted,
+                                        double sideways) {
   std::string why;
-  const auto goal = goalFor(request, why);
+  const auto goal = goalFor(request, why, sideways);
   if (!goal) return {false, false, why};
   // Drive with the arm stowed: a grasp that failed or was preempted may have left it
   // reaching out in front of the base, where it would sweep the floor.
@@ -381,7 +393,8 @@ SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& pr
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
-  const SkillResult reached = navigate(request, preempted);
+  const double slot = placeSlot(place_slots_, placed_[request.station]);
+  const SkillResult reached = navigateTo(request, preempted, slot);
   if (!reached.success) return reached;
   std::string why;
   if (!armTo("place", preempted, why)) return {false, false, why};
@@ -397,6 +410,7 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
     return {false, false, why};
   }
   const bool released = std::abs(gripperPosition() - gripper_open_) < release_tolerance_;
+  if (released) ++placed_[request.station];
   return {released, true, released ? "gripper opened over the bin" : "gripper did not open"};
 }
 

@@ -25,8 +25,10 @@ class RosBackendBase : public SkillBackend {
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
-  /// A collision-free standoff goal for the request's target (entity, station or pose).
-  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why);
+  /// A collision-free standoff goal for the request's target (entity, station or pose),
+  /// moved `sideways` (m, + to the base's left: a place slot).
+  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why,
+                                         double sideways = 0.0);
   /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
   /// with yaw held (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
@@ -92,6 +94,8 @@ class JetroverBackend : public RosBackendBase {
 
  private:
   SkillResult moveBase(const planner::Pose2D& goal, const Preempted& preempted);
+  /// navigate, to the goal moved `sideways` (see goalFor).
+  SkillResult navigateTo(const SkillRequest& request, const Preempted& preempted, double sideways);
   /// Send one named arm pose from ~arm_poses and wait until joint_states report every arm
   /// joint within ~joint_tolerance of it (~arm_move_time + ~arm_settle_time at most). False
   /// with `why` when a joint does not get there or reports nothing.
@@ -112,11 +116,13 @@ class JetroverBackend : public RosBackendBase {
   double gripper_open_ = 0.0, gripper_closed_ = 1.5;
   double capture_min_ = 0.3, capture_max_ = 1.3;  ///< servo range that means "closed on a can"
   double arm_move_time_ = 1.5;
-  double arm_settle_time_ = 2.0;    ///< after arm_move_time, for the joints to get there
-  double joint_tolerance_ = 0.05;   ///< rad
-  double release_tolerance_ = 0.2;  ///< servo units from gripper_open_ that count as open
-  std::string arm_pose_;            ///< the named pose the joints last reached; empty: unknown
-  JointReadings joints_;            ///< from joint_states, guarded by mutex_
+  double arm_settle_time_ = 2.0;     ///< after arm_move_time, for the joints to get there
+  double joint_tolerance_ = 0.05;    ///< rad
+  double release_tolerance_ = 0.2;   ///< servo units from gripper_open_ that count as open
+  std::string arm_pose_;             ///< the named pose the joints last reached; empty: unknown
+  std::vector<double> place_slots_;  ///< ~place_slots, see placeSlot
+  std::map<std::string, std::size_t> placed_;  ///< cans this executor released, by station
+  JointReadings joints_;                       ///< from joint_states, guarded by mutex_
 };
 
 }  // namespace adm::manipulation

@@ -101,6 +101,11 @@ struct ApproachCommand {
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
                                 double max_speed, double tolerance);
 
+/// Where in a bin the next can goes: the offsets (m across the approach, + to the base's
+/// left) are used in turn, so a can is not lowered onto one placed before it. No slots: the
+/// centre.
+double placeSlot(const std::vector<double>& slots, std::size_t placed_before);
+
 /// An occupancy grid as nav_msgs/OccupancyGrid holds it (row-major, -1 unknown, 0-100).
 struct OccupancyGrid {
   double resolution = 0.05;
