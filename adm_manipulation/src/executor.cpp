@@ -117,6 +117,26 @@ bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
   return false;
 }
 
+std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
+                                                const ArmGeometry& arm) {
+  const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);
+  // The wrist pitch joint, in the arm's vertical plane, from the shoulder.
+  const double a = std::hypot(target.x() - arm.shoulder_x, target.y()) - arm.reach;
+  const double b = target.z() - arm.shoulder_z;
+  const double cos_elbow =
+      (a * a + b * b - arm.upper * arm.upper - arm.fore * arm.fore) / (2.0 * arm.upper * arm.fore);
+  if (std::abs(cos_elbow) > 1.0) return std::nullopt;
+  const double elbow = std::acos(cos_elbow);
+  // Pitch angles count from straight up towards the front.
+  const double shoulder = std::atan2(a, b) - std::atan2(arm.fore * std::sin(elbow),
+                                                        arm.upper + arm.fore * std::cos(elbow));
+  const double wrist = M_PI / 2.0 - shoulder - elbow;  // the three pitches sum to level
+  std::vector<double> joints = {yaw, shoulder, elbow, wrist, 0.0};
+  for (const double q : joints)
+    if (std::abs(q) > arm.joint_limit) return std::nullopt;
+  return joints;
+}
+
 double placeSlot(const std::vector<double>& slots, std::size_t placed_before) {
   return slots.empty() ? 0.0 : slots[placed_before % slots.size()];
 }

@@ -53,6 +53,27 @@ TEST(StandoffPose, StopsShortOnTheLineFacingTheTarget) {
   EXPECT_DOUBLE_EQ(here.x, 0.0);
 }
 
+TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {
+  // The twin's arm (ArmGeometry's defaults). Grasp point (0.35, 0, 0.06): the wrist is at
+  // a = 0.35 - 0.10 - 0.08 = 0.17 ahead of and b = 0.06 - 0.16 = -0.10 below the shoulder;
+  // cos(elbow) = (0.17^2 + 0.10^2 - 2 * 0.13^2) / (2 * 0.13^2) = 0.0051 / 0.0338 = 0.1509,
+  // elbow 1.4193; shoulder = atan2(0.17, -0.10) - atan2(0.13 sin e, 0.13 + 0.13 cos e)
+  // = 2.1025 - 0.7097 = 1.3929; wrist = pi/2 - 1.3929 - 1.4193 = -1.2414.
+  const ArmGeometry arm;
+  auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-4) << i;
+  };
+  near(*levelGraspIk({0.35, 0.0, 0.06}, arm), {0.0, 1.3929, 1.4193, -1.2414, 0.0});
+  near(*levelGraspIk({0.33, 0.0, 0.14}, arm), {0.0, 0.7538, 1.8992, -1.0821, 0.0});  // pre-grasp
+  near(*levelGraspIk({0.42, 0.0, 0.15}, arm), {0.0, 1.2197, 0.7854, -0.4343, 0.0});  // place
+  // 5 cm to the left: joint1 turns atan2(0.05, 0.25) = 0.1974 and the plane's reach grows
+  // to hypot(0.25, 0.05) = 0.2550.
+  near(*levelGraspIk({0.35, 0.05, 0.06}, arm), {0.1974, 1.4061, 1.3680, -1.2033, 0.0});
+  EXPECT_FALSE(levelGraspIk({0.60, 0.0, 0.06}, arm));  // the wrist 0.42 away: beyond 0.26
+  EXPECT_FALSE(levelGraspIk({0.10, 0.0, 0.80}, arm));  // straight up, too far
+}
+
 TEST(PlaceSlot, TakesTheSlotsInTurn) {
   const std::vector<double> slots = {0.0, 0.09, -0.09};
   EXPECT_DOUBLE_EQ(placeSlot(slots, 0), 0.0);

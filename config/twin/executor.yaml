@@ -1,16 +1,20 @@
 # skill_executor in the twin: loaded over config/jetrover/executor.yaml (same backend, same
-# topics). The twin's arm (sim/urdf/jetrover_twin.urdf) is not the Hiwonder arm, so its poses
-# and gripper travel differ. Each pose is the analytic IK of the URDF's arm for a grasp point
-# in base_footprint: pre_grasp (0.33, 0, 0.14), grasp (0.35, 0, 0.06) at the can's centre
-# when the approach leaves it grasp_distance ahead, carry (the lift; 0.10, 0, 0.34: folded
-# back over the deck, behind the camera), place (0.42, 0, 0.15) over the bin that
-# station_standoff leaves 0.42 m ahead, its bottom 1 cm above the walls. The gripper stays level in every pose.
+# topics). The twin's arm (sim/urdf/jetrover_twin.urdf) is not the Hiwonder arm, so its
+# geometry and gripper travel differ. The grasp solves IK at run time (levelGraspIk) to the
+# requested class's back-projected detection: pre-grasp 2 cm nearer and 8 cm above, descent
+# to the can's centre height, closure, lift to carry. The named poses are that IK for fixed
+# points in base_footprint: pre_grasp (0.33, 0, 0.14) for extend_arm, carry (the lift; 0.10,
+# 0, 0.34: folded back over the deck, behind the camera), place (0.42, 0, 0.15) over the bin
+# that station_standoff leaves 0.42 m ahead, its bottom 1 cm above the walls. The gripper
+# stays level in every pose.
+arm_geometry: {shoulder_x: 0.10, shoulder_z: 0.16, upper: 0.13, fore: 0.13, reach: 0.08,
+               joint_limit: 2.09}
+grasp_height: 0.06             # m: a standing can's centre
 arm_poses:
   pre_grasp: [0.0, 0.7538, 1.8992, -1.0821, 0.0]
-  grasp:     [0.0, 1.3929, 1.4193, -1.2414, 0.0]
   carry:     [0.0, -1.1294, 1.4223, 1.2779, 0.0]
   place:     [0.0, 1.2197, 0.7854, -0.4343, 0.0]
-station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; the base's radius is 0.22
+station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; footprint_radius below
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm

@@ -234,6 +234,19 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("joint_tolerance", joint_tolerance_, joint_tolerance_);
   pnh.param("release_tolerance", release_tolerance_, release_tolerance_);
   pnh.param("place_slots", place_slots_, place_slots_);
+  pnh.param("grasp_height", grasp_height_, grasp_height_);
+  pnh.param("pre_grasp_back", pre_grasp_back_, pre_grasp_back_);
+  pnh.param("pre_grasp_lift", pre_grasp_lift_, pre_grasp_lift_);
+  if (pnh.hasParam("arm_geometry")) {
+    ArmGeometry arm;
+    pnh.param("arm_geometry/shoulder_x", arm.shoulder_x, arm.shoulder_x);
+    pnh.param("arm_geometry/shoulder_z", arm.shoulder_z, arm.shoulder_z);
+    pnh.param("arm_geometry/upper", arm.upper, arm.upper);
+    pnh.param("arm_geometry/fore", arm.fore, arm.fore);
+    pnh.param("arm_geometry/reach", arm.reach, arm.reach);
+    pnh.param("arm_geometry/joint_limit", arm.joint_limit, arm.joint_limit);
+    arm_geometry_ = arm;
+  }
   XmlRpc::XmlRpcValue poses;
   if (pnh.getParam("arm_poses", poses) && poses.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
     for (auto& [name, values] : poses) {
@@ -303,14 +316,23 @@ SkillResult JetroverBackend::approach(const SkillRequest& request, const Preempt
 
 bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted, std::string& why) {
   const auto joints = arm_poses_.find(pose);
-  if (joints == arm_poses_.end() || joints->second.size() != arm_joints_.size()) {
-    why = "arm pose `" + pose + "` is missing or has the wrong size";
+  if (joints == arm_poses_.end()) {
+    why = "arm pose `" + pose + "` is missing";
+    return false;
+  }
+  return armToJoints(pose, joints->second, preempted, why);
+}
+
+bool JetroverBackend::armToJoints(const std::string& pose, const std::vector<double>& goal,
+                                  const Preempted& preempted, std::string& why) {
+  if (goal.size() != arm_joints_.size()) {
+    why = "arm pose `" + pose + "` has the wrong size";
     return false;
   }
   trajectory_msgs::JointTrajectory trajectory;
   trajectory.joint_names = arm_joints_;
   trajectory_msgs::JointTrajectoryPoint point;
-  point.positions = joints->second;
+  point.positions = goal;
   point.time_from_start = ros::Duration(arm_move_time_);
   trajectory.points.push_back(point);
   const double since = now();
@@ -324,7 +346,7 @@ bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted,
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (jointsReached(arm_joints_, joints->second, joints_, since, joint_tolerance_, why)) {
+      if (jointsReached(arm_joints_, goal, joints_, since, joint_tolerance_, why)) {
         arm_pose_ = pose;
         return true;
       }
@@ -365,12 +387,56 @@ bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::strin
   return true;
 }
 
-SkillResult JetroverBackend::grasp(const SkillRequest&, const Preempted& preempted) {
-  // The approach skill leaves the can at a fixed spot ahead, so fixed joint poses reach it.
+bool JetroverBackend::graspJoints(const SkillRequest& request, std::vector<double>& pre,
+                                  std::vector<double>& at, std::string& why) {
+  if (!arm_geometry_) {
+    const auto fixed_pre = arm_poses_.find("pre_grasp"), fixed_at = arm_poses_.find("grasp");
+    if (fixed_pre == arm_poses_.end() || fixed_at == arm_poses_.end()) {
+      why = "arm poses `pre_grasp` and `grasp` are missing, and there is no ~arm_geometry";
+      return false;
+    }
+    pre = fixed_pre->second;
+    at = fixed_at->second;
+    return true;
+  }
+  std::optional<Eigen::Vector2d> target;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!detections_stamp_.isZero() &&
+        (ros::Time::now() - detections_stamp_).toSec() <= target_max_age_) {
+      target = targetOfClass(detections_, request.entity_class);
+    }
+  }
+  if (!target) {
+    why = "no " + request.entity_class + " in view to grasp";
+    return false;
+  }
+  const Eigen::Vector3d grasp_point(target->x(), target->y(), grasp_height_);
+  const Eigen::Vector2d outward =
+      (*target - Eigen::Vector2d(arm_geometry_->shoulder_x, 0.0)).normalized();
+  const Eigen::Vector3d pre_point(grasp_point.x() - pre_grasp_back_ * outward.x(),
+                                  grasp_point.y() - pre_grasp_back_ * outward.y(),
+                                  grasp_point.z() + pre_grasp_lift_);
+  const auto pre_joints = levelGraspIk(pre_point, *arm_geometry_);
+  const auto at_joints = levelGraspIk(grasp_point, *arm_geometry_);
+  if (!pre_joints || !at_joints) {
+    char where[64];
+    std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", grasp_point.x(), grasp_point.y(),
+                  grasp_point.z());
+    why = "the " + request.entity_class + " at " + where + " is out of the arm's reach";
+    return false;
+  }
+  pre = *pre_joints;
+  at = *at_joints;
+  return true;
+}
+
+SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
   std::string why;
-  if (!gripper(false, preempted, why) || !armTo("pre_grasp", preempted, why) ||
-      !armTo("grasp", preempted, why) || !gripper(true, preempted, why) ||
-      !armTo("carry", preempted, why)) {
+  std::vector<double> pre, at;
+  if (!graspJoints(request, pre, at, why) || !gripper(false, preempted, why) ||
+      !armToJoints("pre_grasp", pre, preempted, why) || !armToJoints("grasp", at, preempted, why) ||
+      !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
   }
   const double servo = gripperPosition();

@@ -100,6 +100,15 @@ class JetroverBackend : public RosBackendBase {
   /// joint within ~joint_tolerance of it (~arm_move_time + ~arm_settle_time at most). False
   /// with `why` when a joint does not get there or reports nothing.
   bool armTo(const std::string& pose, const Preempted& preempted, std::string& why);
+  /// The same for joint goals computed at run time; `label` names them in `why`.
+  bool armToJoints(const std::string& label, const std::vector<double>& goal,
+                   const Preempted& preempted, std::string& why);
+  /// The pre-grasp and grasp joints: with ~arm_geometry, inverse kinematics to the requested
+  /// class's detection (back-projected by onboard_detector, base frame) at ~grasp_height,
+  /// the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; without, the fixed
+  /// ~arm_poses pre_grasp and grasp.
+  bool graspJoints(const SkillRequest& request, std::vector<double>& pre, std::vector<double>& at,
+                   std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
   /// has reported no position since the command.
   bool gripper(bool close, const Preempted& preempted, std::string& why);
@@ -121,6 +130,10 @@ class JetroverBackend : public RosBackendBase {
   double release_tolerance_ = 0.2;   ///< servo units from gripper_open_ that count as open
   std::string arm_pose_;             ///< the named pose the joints last reached; empty: unknown
   std::vector<double> place_slots_;  ///< ~place_slots, see placeSlot
+  std::optional<ArmGeometry> arm_geometry_;    ///< ~arm_geometry: run-time IK for the grasp
+  double grasp_height_ = 0.06;                 ///< m: a standing can's centre
+  double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
+  double pre_grasp_lift_ = 0.08;               ///< m above it
   std::map<std::string, std::size_t> placed_;  ///< cans this executor released, by station
   JointReadings joints_;                       ///< from joint_states, guarded by mutex_
 };

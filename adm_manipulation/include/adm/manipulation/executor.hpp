@@ -101,6 +101,25 @@ struct ApproachCommand {
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
                                 double max_speed, double tolerance);
 
+/// A 5-DOF arm of the JetRover's kind: a yaw joint (joint1) at (shoulder_x, 0) in the base
+/// frame, three pitch joints (joint2-4) with the shoulder at height shoulder_z, links `upper`
+/// and `fore` long, the grasp point `reach` beyond the wrist pitch joint, and a wrist roll
+/// (joint5). Every joint within +-joint_limit.
+struct ArmGeometry {
+  double shoulder_x = 0.10;
+  double shoulder_z = 0.16;
+  double upper = 0.13;
+  double fore = 0.13;
+  double reach = 0.08;
+  double joint_limit = 2.09;
+};
+
+/// Inverse kinematics with the gripper level (pointing away from the base, fingers closing
+/// sideways): joint1..joint5 that put the grasp point at `target` (base frame), elbow up.
+/// nullopt when the target is out of reach or a joint would pass its limit.
+std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
+                                                const ArmGeometry& arm);
+
 /// Where in a bin the next can goes: the offsets (m across the approach, + to the base's
 /// left) are used in turn, so a can is not lowered onto one placed before it. No slots: the
 /// centre.
