@@ -97,31 +97,44 @@ bool onFloor(const Eigen::Vector3d& in_base, double max_height) {
   return in_base.z() <= max_height;
 }
 
-cv::Vec3d whitePatchGains(const cv::Mat& bgr, double share, double max_gain) {
+double percentileOf(const cv::Mat& values, double quantile, const cv::Mat& mask) {
   int histogram[256] = {0};
-  for (int v = 0; v < bgr.rows; ++v) {
-    const auto* row = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < bgr.cols; ++u) ++histogram[std::max({row[u][0], row[u][1], row[u][2]})];
-  }
-  const double wanted = share * static_cast<double>(bgr.total());
-  int threshold = 255;
-  for (double seen = 0; threshold > 0 && seen + histogram[threshold] < wanted; --threshold)
-    seen += histogram[threshold];
-  cv::Vec3d sum(0, 0, 0);
-  double count = 0;
-  for (int v = 0; v < bgr.rows; ++v) {
-    const auto* row = bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < bgr.cols; ++u) {
-      if (std::max({row[u][0], row[u][1], row[u][2]}) < threshold) continue;
-      sum += cv::Vec3d(row[u][0], row[u][1], row[u][2]);
+  int count = 0;
+  for (int v = 0; v < values.rows; ++v) {
+    const auto* row = values.ptr<std::uint8_t>(v);
+    const auto* keep = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < values.cols; ++u) {
+      if (keep != nullptr && keep[u] == 0) continue;
+      ++histogram[row[u]];
       ++count;
     }
   }
+  const double wanted = quantile * count;
+  double seen = 0;
+  for (int value = 0; value < 256; ++value) {
+    seen += histogram[value];
+    if (count > 0 && seen >= wanted) return value;
+  }
+  return 255;
+}
+
+cv::Vec3d whitePatchGains(const cv::Mat& bgr, double share, double max_gain) {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  std::vector<cv::Mat> channels;
+  cv::split(hsv, channels);
+  const cv::Mat& saturation = channels[1];
+  const cv::Mat& value = channels[2];  // the largest channel
+  // Candidates for white: the less colourful half of the scene (a warm room tints its white
+  // surfaces too, but never as much as a red can).
+  const cv::Mat neutral = saturation <= percentileOf(saturation, 0.5, cv::Mat());
+  const cv::Mat brightest = neutral & (value >= percentileOf(value, 1.0 - share, neutral));
+  const cv::Scalar illuminant = cv::mean(bgr, brightest);
+  const double strongest = std::max({illuminant[0], illuminant[1], illuminant[2]});
   cv::Vec3d gains(1, 1, 1);
-  const double strongest = std::max({sum[0], sum[1], sum[2]});
-  if (count == 0 || strongest <= 0) return gains;
+  if (strongest <= 0) return gains;
   for (int c = 0; c < 3; ++c)
-    gains[c] = sum[c] > 0 ? std::min(max_gain, strongest / sum[c]) : max_gain;
+    gains[c] = illuminant[c] > 0 ? std::min(max_gain, strongest / illuminant[c]) : max_gain;
   return gains;
 }
 
@@ -131,18 +144,9 @@ int adaptiveValueFloor(int configured, double bright_level, double relative, int
 }
 
 double brightLevel(const cv::Mat& hsv) {
-  int histogram[256] = {0};
-  for (int v = 0; v < hsv.rows; ++v) {
-    const auto* row = hsv.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < hsv.cols; ++u) ++histogram[row[u][2]];
-  }
-  const double wanted = 0.9 * static_cast<double>(hsv.total());
-  double seen = 0;
-  for (int value = 0; value < 256; ++value) {
-    seen += histogram[value];
-    if (seen >= wanted) return value;
-  }
-  return 255;
+  cv::Mat value;
+  cv::extractChannel(hsv, value, 2);
+  return percentileOf(value, 0.9, cv::Mat());
 }
 
 namespace {

@@ -135,19 +135,32 @@ TEST(Light, BrightLevelIsThe90thPercentileOfV) {
   EXPECT_EQ(brightLevel(hsv), 200.0);
 }
 
-TEST(Light, WhitePatchGainsNeutraliseTheBrightestPixels) {
-  // 95 % grey at 100 and 5 % of warm white (B 100, G 150, R 200): the illuminant is
-  // (100, 150, 200), so blue is raised 2x and green 4/3.
-  cv::Mat bgr(20, 20, CV_8UC3, cv::Scalar(100, 100, 100));
-  bgr(cv::Rect(0, 0, 20, 1)).setTo(cv::Scalar(100, 150, 200));
+TEST(Light, WhitePatchGainsNeutraliseTheBrightestNeutralPixels) {
+  // A warm room: a dim floor (50, 75, 100) and 10 % of brighter white (100, 150, 200), both
+  // saturation 0.5, and 10 % of a red can (30, 30, 220), saturation 0.86. The less saturated
+  // half is floor and white; its brightest 5 % are white, so the illuminant is
+  // (100, 150, 200): blue is raised 2x and green 4/3, whatever the red can's brightness.
+  cv::Mat bgr(20, 20, CV_8UC3, cv::Scalar(50, 75, 100));
+  bgr(cv::Rect(0, 0, 20, 2)).setTo(cv::Scalar(100, 150, 200));
+  bgr(cv::Rect(0, 2, 20, 2)).setTo(cv::Scalar(30, 30, 220));
   const cv::Vec3d gains = whitePatchGains(bgr, 0.05, 3.0);
   EXPECT_NEAR(gains[0], 2.0, 1e-12);
   EXPECT_NEAR(gains[1], 4.0 / 3.0, 1e-12);
   EXPECT_NEAR(gains[2], 1.0, 1e-12);
   EXPECT_NEAR(whitePatchGains(bgr, 0.05, 1.5)[0], 1.5, 1e-12);  // capped
-  const cv::Vec3d neutral =
-      whitePatchGains(cv::Mat(8, 8, CV_8UC3, cv::Scalar(90, 90, 90)), 0.05, 3);
-  EXPECT_EQ(neutral, cv::Vec3d(1, 1, 1));
+  // Grey walls with a red and a blue can brighter than them: the cans are not the white.
+  cv::Mat cans(20, 20, CV_8UC3, cv::Scalar(110, 110, 110));
+  cans(cv::Rect(0, 0, 20, 3)).setTo(cv::Scalar(30, 30, 220));
+  cans(cv::Rect(0, 3, 20, 1)).setTo(cv::Scalar(220, 80, 30));
+  EXPECT_EQ(whitePatchGains(cans, 0.05, 3.0), cv::Vec3d(1, 1, 1));
+}
+
+TEST(Light, PercentileOfCountsOnlyTheMaskedPixels) {
+  cv::Mat values(1, 10, CV_8UC1);
+  for (int i = 0; i < 10; ++i) values.at<std::uint8_t>(0, i) = static_cast<std::uint8_t>(10 * i);
+  EXPECT_EQ(percentileOf(values, 0.5, cv::Mat()), 40.0);  // the 5th of 0, 10, .., 90
+  cv::Mat upper = values >= 50;                           // 50 .. 90
+  EXPECT_EQ(percentileOf(values, 0.5, upper), 70.0);      // 2.5 of 5: the 3rd
 }
 
 TEST(Size, BlobCutsByAnOccluderOrTheBorderOnly) {

@@ -17,6 +17,9 @@ from adm_sim.twin_flight import DroneFlight
 ROOT = Path(__file__).resolve().parents[2]
 URDF = str(ROOT / "sim" / "urdf" / "jetrover_twin.urdf")
 POSES = yaml.safe_load((ROOT / "config" / "twin" / "executor.yaml").read_text())["arm_poses"]
+# The executor solves the grasp at run time (levelGraspIk); at the nominal point (0.35, 0,
+# 0.06), where the approach leaves a can, it gives these joints (test_executor.cpp checks).
+POSES["grasp"] = [0.0, 1.3929, 1.4193, -1.2414, 0.0]
 
 
 def run(twin: Twin, seconds: float) -> None:

@@ -93,10 +93,15 @@ bool clearlyEmpty(const std::vector<Eigen::Vector3d>& points, const cv::Mat& dep
 /// container standing or lying on the floor, not one held in the gripper.
 bool onFloor(const Eigen::Vector3d& in_base, double max_height);
 
-/// White balance by the white-patch rule: the illuminant is the mean colour of the brightest
-/// `share` of the pixels (by their largest channel), and each weaker channel is raised to
-/// match the strongest, by at most `max_gain`. A warm room then no longer turns an orange or
-/// brown object red; under white light the gains stay near 1.
+/// The value below which `quantile` of an 8-bit single-channel image's pixels lie (only those
+/// where `mask` is set, if it is not empty).
+double percentileOf(const cv::Mat& values, double quantile, const cv::Mat& mask);
+
+/// White balance by the white-patch rule on the scene's neutral surfaces: the illuminant is
+/// the mean colour of the brightest `share` (by their largest channel) of the less saturated
+/// half of the pixels, and each weaker channel is raised to match the strongest, by at most
+/// `max_gain`. A warm room then no longer turns a brown object red; under white light, or in
+/// a scene of grey and saturated colours, the gains stay near 1.
 cv::Vec3d whitePatchGains(const cv::Mat& bgr, double share, double max_gain);
 
 /// The V floor to segment with: the configured one, lowered in a dim scene to `relative` of
