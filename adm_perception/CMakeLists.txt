@@ -14,7 +14,7 @@ target_link_libraries(onboard_detector ${PERCEPTION_CORE} ${catkin_LIBRARIES})
 add_executable(detect_frame src/tools/detect_frame.cpp)
 target_link_libraries(detect_frame ${PERCEPTION_CORE} ${OpenCV_LIBRARIES} nlohmann_json::nlohmann_json)
 
-install(TARGETS ${PERCEPTION_CORE} onboard_detector detect_frame
+install(TARGETS ${PERCEPTION_CORE} detect_frame onboard_detector
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
