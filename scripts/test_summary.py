@@ -34,12 +34,17 @@ class Summary:
         return text + (f", {self.skipped} skipped" if self.skipped else "")
 
 
-def failure_reason(element: ET.Element, lines: int = 3, width: int = 300) -> str:
-    """The last non-empty lines of a failure's text (or its message), each cut to `width`:
-    for a Python traceback that is the assertion and its message."""
-    text = (element.text or "").strip() or element.get("message", "")
-    tail = [line.strip()[:width] for line in text.splitlines() if line.strip()][-lines:]
-    return "\n".join(f"    {line}" for line in tail)
+def failure_reason(element: ET.Element, width: int = 300) -> str:
+    """A failure's message attribute, the first line of its text (rosunit puts the
+    assertion's message there) and the text's last two lines (a traceback's assertion), each
+    cut to `width`, without repeats."""
+    text = [line.strip() for line in (element.text or "").splitlines() if line.strip()]
+    message = (element.get("message") or "").strip().splitlines()[:1]
+    lines: List[str] = []
+    for line in message + text[:1] + text[-2:]:
+        if line[:width] not in lines:
+            lines.append(line[:width])
+    return "\n".join(f"    {line}" for line in lines)
 
 
 def summarize_file(path: Path, summary: Summary) -> None:

@@ -57,10 +57,11 @@ def test_a_suite_that_never_wrote_its_result_counts_as_failed_by_name(tmp_path: 
 
 ROSUNIT_FAILURE = """<?xml version="1.0"?>
 <testsuite tests="1" failures="1"><testcase classname="__main__.TwinMission" name="test_mission">
-<failure type="AssertionError">Traceback (most recent call last):
+<failure type="AssertionError">False is not true : planner: state: waiting
+  File "/usr/lib/python3.11/unittest/case.py", line 57, in testPartExecutor
+    yield
   File "test_twin_mission.py", line 130, in test_mission
     self.assertTrue(done, f"planner: {self.status}")
-AssertionError: False is not true : planner: state: waiting
 </failure></testcase></testsuite>"""
 
 
@@ -69,5 +70,6 @@ def test_a_failure_is_printed_with_its_reason(tmp_path: Path) -> None:
     [failure] = test_summary.summarize(tmp_path).failures
     name, *reason = failure.splitlines()
     assert name == "rosunit.xml: __main__.TwinMission.test_mission"
-    assert reason[-1] == "    AssertionError: False is not true : planner: state: waiting"
-    assert len(reason) == 3
+    assert reason == ["    False is not true : planner: state: waiting",
+                      '    File "test_twin_mission.py", line 130, in test_mission',
+                      '    self.assertTrue(done, f"planner: {self.status}")']
