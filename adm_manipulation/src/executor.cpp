@@ -89,6 +89,23 @@ std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& d
   return best;
 }
 
+std::optional<Eigen::Vector2d> averagedTarget(const std::vector<std::vector<BaseDetection>>& frames,
+                                              const std::string& class_name, double radius) {
+  if (frames.empty()) return std::nullopt;
+  const auto latest = targetOfClass(frames.back(), class_name);
+  if (!latest) return std::nullopt;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int count = 0;
+  for (const auto& frame : frames) {
+    for (const auto& d : frame) {
+      if (d.class_name != class_name || (d.position - *latest).norm() > radius) continue;
+      sum += d.position;
+      ++count;
+    }
+  }
+  return sum / count;  // the latest detection itself is among them
+}
+
 planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
                              double standoff) {
   const Eigen::Vector2d delta = (target - robot).head<2>();

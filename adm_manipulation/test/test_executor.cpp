@@ -74,6 +74,22 @@ TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {
   EXPECT_FALSE(levelGraspIk({0.10, 0.0, 0.80}, arm));  // straight up, too far
 }
 
+TEST(AveragedTarget, MeansTheRequestedCanOverFrames) {
+  // Three frames of a red can seen at x 0.34, 0.36, 0.35 (y 0.01, -0.01, 0.0), with a blue
+  // can beside it and, in the first frame, another red can 0.3 m away: the mean is
+  // (0.35, 0.0); the far red can and the blue one are left out.
+  const std::vector<std::vector<BaseDetection>> frames = {
+      {{"red_can", {0.34, 0.01}}, {"red_can", {0.35, 0.30}}, {"blue_can", {0.35, 0.05}}},
+      {{"red_can", {0.36, -0.01}}},
+      {{"blue_can", {0.35, 0.05}}, {"red_can", {0.35, 0.0}}}};
+  const auto target = averagedTarget(frames, "red_can", 0.05);
+  ASSERT_TRUE(target);
+  EXPECT_NEAR(target->x(), 0.35, 1e-12);
+  EXPECT_NEAR(target->y(), 0.0, 1e-12);
+  EXPECT_FALSE(averagedTarget({frames[1]}, "blue_can", 0.05));  // not in the last frame
+  EXPECT_FALSE(averagedTarget({}, "red_can", 0.05));
+}
+
 TEST(PlaceSlot, TakesTheSlotsInTurn) {
   const std::vector<double> slots = {0.0, 0.09, -0.09};
   EXPECT_DOUBLE_EQ(placeSlot(slots, 0), 0.0);

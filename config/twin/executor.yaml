@@ -22,7 +22,7 @@ capture_max: 0.030
 arm_move_time: 1.5
 joint_tolerance: 0.05
 release_tolerance: 0.004        # m from open that counts as released
-# Each bin takes its cans in turn at these offsets across the approach (m, + to the left): the
+# Each bin takes its cans in turn at these offsets along its y axis (m): the
 # place pose lowers a can's bottom below the top of one already standing at the centre, and
 # 0.09 m leaves the open fingers (0.053 m out) clear of a neighbour (0.057 m).
 place_slots: [0.0, 0.09, -0.09]

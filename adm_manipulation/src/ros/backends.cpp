@@ -24,6 +24,7 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("approach_gain", approach_gain_, approach_gain_);
   pnh.param("approach_speed", approach_speed_, approach_speed_);
   pnh.param("approach_timeout", approach_timeout_, approach_timeout_);
+  pnh.param("grasp_average_window", grasp_average_window_, grasp_average_window_);
   pnh.param("target_max_age", target_max_age_, target_max_age_);
   pnh.param("navigation_timeout", navigation_timeout_, navigation_timeout_);
   std::string target_topic = "perception/targets";
@@ -49,6 +50,12 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
               {o.class_name, Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y)});
         }
         std::lock_guard<std::mutex> lock(mutex_);
+        recent_detections_.emplace_back(msg->header.stamp, detections);
+        while (!recent_detections_.empty() &&
+               (msg->header.stamp - recent_detections_.front().first).toSec() >
+                   grasp_average_window_) {
+          recent_detections_.pop_front();
+        }
         detections_ = std::move(detections);
         detections_stamp_ = msg->header.stamp;
       });
@@ -69,7 +76,7 @@ bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {
 }
 
 std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request,
-                                                       std::string& why, double sideways) {
+                                                       std::string& why) {
   if (request.pose) return *request.pose;
   Eigen::Vector3d robot;
   double yaw = 0.0;
@@ -81,15 +88,9 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   const Eigen::Vector3d target = to_entity ? request.entity_position : request.station_position;
   const double standoff = to_entity ? entity_standoff_ : station_standoff_;
   std::lock_guard<std::mutex> lock(mutex_);
-  // No map yet: trust the planner's pose.
-  auto goal = map_ ? freeStandoff(*map_, robot, target, standoff, footprint_radius_)
-                   : standoffPose(robot, target, standoff);
-  if (!goal) {
-    why = "every standoff pose around the target collides with the map";
-    return goal;
-  }
-  goal->x -= std::sin(goal->yaw) * sideways;
-  goal->y += std::cos(goal->yaw) * sideways;
+  if (!map_) return standoffPose(robot, target, standoff);  // no map yet: trust the planner's pose
+  const auto goal = freeStandoff(*map_, robot, target, standoff, footprint_radius_);
+  if (!goal) why = "every standoff pose around the target collides with the map";
   return goal;
 }
 
@@ -296,13 +297,8 @@ SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempt
 }
 
 SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
-  return navigateTo(request, preempted, 0.0);
-}
-
-SkillResult JetroverBackend::navigateTo(const SkillRequest& request, const Preempted& preempted,
-                                        double sideways) {
   std::string why;
-  const auto goal = goalFor(request, why, sideways);
+  const auto goal = goalFor(request, why);
   if (!goal) return {false, false, why};
   // Drive with the arm stowed: a grasp that failed or was preempted may have left it
   // reaching out in front of the base, where it would sweep the floor.
@@ -387,8 +383,9 @@ bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::strin
   return true;
 }
 
-bool JetroverBackend::graspJoints(const SkillRequest& request, std::vector<double>& pre,
-                                  std::vector<double>& at, std::string& why) {
+bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& since,
+                                  std::vector<double>& pre, std::vector<double>& at,
+                                  std::string& why) {
   if (!arm_geometry_) {
     const auto fixed_pre = arm_poses_.find("pre_grasp"), fixed_at = arm_poses_.find("grasp");
     if (fixed_pre == arm_poses_.end() || fixed_at == arm_poses_.end()) {
@@ -401,10 +398,14 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, std::vector<doubl
   }
   std::optional<Eigen::Vector2d> target;
   {
+    // The frames since the grasp began: the base stands still while the gripper opens.
     std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::vector<BaseDetection>> frames;
+    for (const auto& [stamp, detections] : recent_detections_)
+      if (stamp >= since) frames.push_back(detections);
     if (!detections_stamp_.isZero() &&
         (ros::Time::now() - detections_stamp_).toSec() <= target_max_age_) {
-      target = targetOfClass(detections_, request.entity_class);
+      target = averagedTarget(frames, request.entity_class, 0.05);
     }
   }
   if (!target) {
@@ -434,7 +435,8 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, std::vector<doubl
 SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
   std::string why;
   std::vector<double> pre, at;
-  if (!graspJoints(request, pre, at, why) || !gripper(false, preempted, why) ||
+  const ros::Time since = ros::Time::now();
+  if (!gripper(false, preempted, why) || !graspJoints(request, since, pre, at, why) ||
       !armToJoints("pre_grasp", pre, preempted, why) || !armToJoints("grasp", at, preempted, why) ||
       !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
@@ -459,8 +461,16 @@ SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& pr
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
+  // The can goes to the bin's next slot: the base stands off from that point instead.
+  SkillRequest at_slot = request;
   const double slot = placeSlot(place_slots_, placed_[request.station]);
-  const SkillResult reached = navigateTo(request, preempted, slot);
+  at_slot.station_position +=
+      slot * Eigen::Vector3d(-std::sin(request.station_yaw), std::cos(request.station_yaw), 0.0);
+  ROS_INFO_STREAM_NAMED("executor", "deliver: can " << placed_[request.station] + 1 << " of "
+                                                    << request.station << " at ("
+                                                    << at_slot.station_position.x() << ", "
+                                                    << at_slot.station_position.y() << ")");
+  const SkillResult reached = navigate(at_slot, preempted);
   if (!reached.success) return reached;
   std::string why;
   if (!armTo("place", preempted, why)) return {false, false, why};

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -25,10 +26,8 @@ class RosBackendBase : public SkillBackend {
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
-  /// A collision-free standoff goal for the request's target (entity, station or pose),
-  /// moved `sideways` (m, + to the base's left: a place slot).
-  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why,
-                                         double sideways = 0.0);
+  /// A collision-free standoff goal for the request's target (entity, station or pose).
+  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why);
   /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
   /// with yaw held (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
@@ -52,6 +51,9 @@ class RosBackendBase : public SkillBackend {
   std::unique_ptr<OccupancyGrid> map_;
   std::vector<BaseDetection> detections_;  ///< the latest perception/targets
   ros::Time detections_stamp_;
+  /// perception/targets of the last ~grasp_average_window seconds, oldest first.
+  std::deque<std::pair<ros::Time, std::vector<BaseDetection>>> recent_detections_;
+  double grasp_average_window_ = 1.0;
   ros::Subscriber map_sub_;
   ros::Subscriber target_sub_;
   ros::Publisher cmd_vel_pub_;
@@ -94,8 +96,6 @@ class JetroverBackend : public RosBackendBase {
 
  private:
   SkillResult moveBase(const planner::Pose2D& goal, const Preempted& preempted);
-  /// navigate, to the goal moved `sideways` (see goalFor).
-  SkillResult navigateTo(const SkillRequest& request, const Preempted& preempted, double sideways);
   /// Send one named arm pose from ~arm_poses and wait until joint_states report every arm
   /// joint within ~joint_tolerance of it (~arm_move_time + ~arm_settle_time at most). False
   /// with `why` when a joint does not get there or reports nothing.
@@ -107,8 +107,8 @@ class JetroverBackend : public RosBackendBase {
   /// class's detection (back-projected by onboard_detector, base frame) at ~grasp_height,
   /// the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; without, the fixed
   /// ~arm_poses pre_grasp and grasp.
-  bool graspJoints(const SkillRequest& request, std::vector<double>& pre, std::vector<double>& at,
-                   std::string& why);
+  bool graspJoints(const SkillRequest& request, const ros::Time& since, std::vector<double>& pre,
+                   std::vector<double>& at, std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
   /// has reported no position since the command.
   bool gripper(bool close, const Preempted& preempted, std::string& why);

@@ -91,6 +91,12 @@ struct BaseDetection {
 std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& detections,
                                              const std::string& class_name);
 
+/// The grasp target from several frames of a standing robot: the mean of the detections of
+/// `class_name` within `radius` of the nearest one in the last frame, so that one frame's noise
+/// does not put the fingers off the can's axis. nullopt when the last frame has none.
+std::optional<Eigen::Vector2d> averagedTarget(const std::vector<std::vector<BaseDetection>>& frames,
+                                              const std::string& class_name, double radius);
+
 /// One cycle of RGB-D centering: hold yaw and translate so the target sits `distance` ahead
 /// of the base on its x axis. The command is clipped to `max_speed` (m/s).
 struct ApproachCommand {
@@ -120,9 +126,8 @@ struct ArmGeometry {
 std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
                                                 const ArmGeometry& arm);
 
-/// Where in a bin the next can goes: the offsets (m across the approach, + to the base's
-/// left) are used in turn, so a can is not lowered onto one placed before it. No slots: the
-/// centre.
+/// Where in a bin the next can goes: the offsets (m along the station's y axis) are used in
+/// turn, so a can is not lowered onto one placed before it. No slots: the centre.
 double placeSlot(const std::vector<double>& slots, std::size_t placed_before);
 
 /// An occupancy grid as nav_msgs/OccupancyGrid holds it (row-major, -1 unknown, 0-100).
