@@ -109,10 +109,7 @@ class BulletWorldNode:
                            int(rospy.get_param("~d435_height", 240)), D435_VFOV_DEG, near=0.1,
                            far=6.0)
         self.tello = Camera(960, 720, TELLO_VFOV_DEG, near=0.1, far=8.0)
-        # /clock goes to every node of the graph: at 120 Hz its fan-out, not the physics, is
-        # what bounds the real-time factor (rospy's publish yields the GIL once per subscriber).
-        self.rates = {"clock": Rate(float(rospy.get_param("~clock_rate", STEP_HZ))),
-                      "tf": Rate(50.0), "joints": Rate(30.0),
+        self.rates = {"clock": Rate(STEP_HZ), "tf": Rate(50.0), "joints": Rate(30.0),
                       "scan": Rate(float(rospy.get_param("~scan_rate", 10.0))),
                       "d435": Rate(float(rospy.get_param("~d435_rate", 6.0))),
                       "tello": Rate(float(rospy.get_param("~tello_rate", 5.0))),
@@ -455,12 +452,11 @@ class BulletWorldNode:
             twin.set_drone(*self.flight.pose(twin.time))
             twin.step()
             self.counters["steps"] += 1
-            t = twin.time
-            # Everything is published on a clock tick, so that no message is stamped ahead
-            # of the clock its subscribers run on.
-            if not self.rates["clock"].due(t):
-                return
             stamp = self.stamp()
+            t = twin.time
+            # /clock every step: its fan-out to every node, not the physics (0.24 ms a step),
+            # bounds the real-time factor, but a coarser clock (40 Hz measured) breaks the
+            # arm's and the gripper's timing.
             self.clock.publish(Clock(clock=stamp))
             if self.rates["tf"].due(t):
                 self.publish_tf(stamp)
