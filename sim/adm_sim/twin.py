@@ -236,12 +236,14 @@ class Twin:
     def unblock_arm(self) -> None:
         self.arm_blocked.clear()
 
-    def push_can(self, name: str, x: float, y: float) -> None:
-        """A relocation: the can is moved by someone, standing, to (x, y)."""
+    def push_can(self, name: str, x: float, y: float) -> bool:
+        """A relocation: the can is moved by someone, standing, to (x, y). False, and nothing
+        moves, when the can is in the gripper or in a bin."""
         if name == self.held or name in self.delivered:
-            return
+            return False
         pb.resetBasePositionAndOrientation(self.cans[name], [x, y, CAN_HEIGHT / 2], _quat_yaw(0.0),
                                            physicsClientId=self.client)
+        return True
 
     def knock_over(self, name: str, yaw: float = 0.0) -> None:
         position, _ = self.can_pose(name)

@@ -447,8 +447,10 @@ class BulletWorldNode:
             twin = self.twin
             while self.relocations and self.relocations[0][0] <= twin.time:
                 _, name, x, y = self.relocations.pop(0)
-                twin.push_can(name, x, y)
-                rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
+                if twin.push_can(name, x, y):
+                    rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
+                else:
+                    rospy.loginfo("bullet_world: %s not pushed: it is held or in a bin", name)
             twin.set_drone(*self.flight.pose(twin.time))
             twin.step()
             self.counters["steps"] += 1

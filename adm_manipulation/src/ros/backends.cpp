@@ -3,12 +3,14 @@
 #include <cmath>
 #include <cstdio>
 
+#include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Pose2D.h>
 #include <geometry_msgs/Twist.h>
 #include <std_msgs/Empty.h>
 #include <std_msgs/Float64.h>
 #include <std_srvs/Trigger.h>
 #include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
 namespace adm::manipulation {
@@ -94,6 +96,22 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   return goal;
 }
 
+Eigen::Vector2d RosBackendBase::targetNow(const Eigen::Vector2d& seen, const ros::Time& stamp) {
+  try {
+    const auto moved = tf_buffer_.lookupTransform(base_frame_, ros::Time(0), base_frame_, stamp,
+                                                  map_frame_, ros::Duration(0.05));
+    geometry_msgs::PointStamped then, now;
+    then.point.x = seen.x();
+    then.point.y = seen.y();
+    tf2::doTransform(then, now, moved);
+    return {now.point.x, now.point.y};
+  } catch (const tf2::TransformException& e) {
+    ROS_WARN_STREAM_THROTTLE_NAMED(
+        5.0, "executor", "steering on the target as seen (no base motion since): " << e.what());
+    return seen;
+  }
+}
+
 SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
                                            const Preempted& preempted) {
   const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
@@ -102,13 +120,14 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
   bool seen_class = false;
   while (ros::ok() && !preempted() && ros::Time::now() < deadline) {
     std::optional<Eigen::Vector2d> target;
-    bool fresh = false;
+    ros::Time stamp;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      fresh = !detections_stamp_.isZero() &&
-              (ros::Time::now() - detections_stamp_).toSec() <= target_max_age_;
-      if (fresh) target = targetOfClass(detections_, request.entity_class);
+      stamp = detections_stamp_;
+      if (!stamp.isZero() && (ros::Time::now() - stamp).toSec() <= target_max_age_)
+        target = targetOfClass(detections_, request.entity_class);
     }
+    if (target) target = targetNow(*target, stamp);
     if (!target) {
       cmd_vel_pub_.publish(stop);  // lost sight of the requested class: wait in place
     } else {

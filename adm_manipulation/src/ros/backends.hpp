@@ -31,6 +31,9 @@ class RosBackendBase : public SkillBackend {
   /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
   /// with yaw held (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
+  /// A target seen in the base frame at `stamp`, in the base frame now: the base moved while
+  /// the frame was rendered and processed, and steering on the old position overshoots.
+  Eigen::Vector2d targetNow(const Eigen::Vector2d& seen, const ros::Time& stamp);
 
   ros::NodeHandle nh_;
   std::string map_frame_ = "map";
