@@ -111,7 +111,9 @@ planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d
   const Eigen::Vector2d delta = (target - robot).head<2>();
   const double distance = delta.norm();
   const double yaw = distance > 1e-9 ? std::atan2(delta.y(), delta.x()) : 0.0;
-  if (distance <= standoff) return {robot.x(), robot.y(), yaw};  // already close enough
+  if (distance <= 1e-9) return {robot.x(), robot.y(), yaw};
+  // Closer than the standoff, the base backs off to it: from nearer, the camera may not see the
+  // target at all (the D435i sees nothing nearer than 0.15 m), and approach would never start.
   const Eigen::Vector2d goal = target.head<2>() - delta / distance * standoff;
   return {goal.x(), goal.y(), yaw};
 }

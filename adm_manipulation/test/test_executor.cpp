@@ -48,9 +48,11 @@ TEST(StandoffPose, StopsShortOnTheLineFacingTheTarget) {
   EXPECT_NEAR(p.x, 2.7, 1e-12);
   EXPECT_NEAR(p.y, 3.6, 1e-12);
   EXPECT_NEAR(p.yaw, std::atan2(4.0, 3.0), 1e-12);
-  const planner::Pose2D here =
+  // 0.3 m from the target with a 0.5 m standoff: back off to x = 0.3 - 0.5 = -0.2, facing it.
+  const planner::Pose2D back =
       standoffPose(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0, 0), 0.5);
-  EXPECT_DOUBLE_EQ(here.x, 0.0);
+  EXPECT_DOUBLE_EQ(back.x, -0.2);
+  EXPECT_DOUBLE_EQ(back.yaw, 0.0);
 }
 
 TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {

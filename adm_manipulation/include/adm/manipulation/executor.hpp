@@ -76,7 +76,7 @@ SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
                          const Preempted& preempted);
 
 /// The navigation goal for reaching `target` from `robot`: `standoff` metres short of it on
-/// the line between them, facing the target.
+/// the line between them, facing the target; from nearer, that means backing off.
 planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
                              double standoff);
 
