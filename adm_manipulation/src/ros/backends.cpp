@@ -52,14 +52,12 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
               {o.class_name, Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y)});
         }
         std::lock_guard<std::mutex> lock(mutex_);
-        recent_detections_.emplace_back(msg->header.stamp, detections);
+        recent_detections_.emplace_back(msg->header.stamp, std::move(detections));
         while (!recent_detections_.empty() &&
                (msg->header.stamp - recent_detections_.front().first).toSec() >
                    grasp_average_window_) {
           recent_detections_.pop_front();
         }
-        detections_ = std::move(detections);
-        detections_stamp_ = msg->header.stamp;
       });
   cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
 }
@@ -112,6 +110,11 @@ Eigen::Vector2d RosBackendBase::targetNow(const Eigen::Vector2d& seen, const ros
   }
 }
 
+bool RosBackendBase::latestIsFresh() const {
+  return !recent_detections_.empty() &&
+         (ros::Time::now() - recent_detections_.back().first).toSec() <= target_max_age_;
+}
+
 SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
                                            const Preempted& preempted) {
   const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
@@ -123,9 +126,10 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
     ros::Time stamp;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      stamp = detections_stamp_;
-      if (!stamp.isZero() && (ros::Time::now() - stamp).toSec() <= target_max_age_)
-        target = targetOfClass(detections_, request.entity_class);
+      if (latestIsFresh()) {
+        stamp = recent_detections_.back().first;
+        target = targetOfClass(recent_detections_.back().second, request.entity_class);
+      }
     }
     if (target) target = targetNow(*target, stamp);
     if (!target) {
@@ -422,10 +426,7 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& 
     std::vector<std::vector<BaseDetection>> frames;
     for (const auto& [stamp, detections] : recent_detections_)
       if (stamp >= since) frames.push_back(detections);
-    if (!detections_stamp_.isZero() &&
-        (ros::Time::now() - detections_stamp_).toSec() <= target_max_age_) {
-      target = averagedTarget(frames, request.entity_class, 0.05);
-    }
+    if (latestIsFresh()) target = averagedTarget(frames, request.entity_class, 0.05);
   }
   if (!target) {
     why = "no " + request.entity_class + " in view to grasp";

@@ -34,6 +34,8 @@ class RosBackendBase : public SkillBackend {
   /// A target seen in the base frame at `stamp`, in the base frame now: the base moved while
   /// the frame was rendered and processed, and steering on the old position overshoots.
   Eigen::Vector2d targetNow(const Eigen::Vector2d& seen, const ros::Time& stamp);
+  /// Whether the latest perception/targets is at most ~target_max_age old. Call under mutex_.
+  bool latestIsFresh() const;
 
   ros::NodeHandle nh_;
   std::string map_frame_ = "map";
@@ -52,9 +54,8 @@ class RosBackendBase : public SkillBackend {
   tf2_ros::TransformListener tf_listener_;
   std::mutex mutex_;  // guards the latest map and detections
   std::unique_ptr<OccupancyGrid> map_;
-  std::vector<BaseDetection> detections_;  ///< the latest perception/targets
-  ros::Time detections_stamp_;
-  /// perception/targets of the last ~grasp_average_window seconds, oldest first.
+  /// perception/targets of the last ~grasp_average_window seconds, oldest first; the latest
+  /// is at the back.
   std::deque<std::pair<ros::Time, std::vector<BaseDetection>>> recent_detections_;
   double grasp_average_window_ = 1.0;
   ros::Subscriber map_sub_;
