@@ -156,8 +156,15 @@ std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
   return joints;
 }
 
-double placeSlot(const std::vector<double>& slots, std::size_t placed_before) {
-  return slots.empty() ? 0.0 : slots[placed_before % slots.size()];
+Eigen::Vector2d placeSlot(const std::vector<Eigen::Vector2d>& slots, std::size_t placed_before,
+                          const Eigen::Vector2d& station, double station_yaw) {
+  if (slots.empty()) return station;
+  return station + Eigen::Rotation2Dd(station_yaw) * slots[placed_before % slots.size()];
+}
+
+Eigen::Vector2d inBaseFrame(const Eigen::Vector2d& point, const Eigen::Vector2d& robot,
+                            double robot_yaw) {
+  return Eigen::Rotation2Dd(-robot_yaw) * (point - robot);
 }
 
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,

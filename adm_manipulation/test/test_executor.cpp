@@ -68,7 +68,10 @@ TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {
   };
   near(*levelGraspIk({0.35, 0.0, 0.06}, arm), {0.0, 1.3929, 1.4193, -1.2414, 0.0});
   near(*levelGraspIk({0.33, 0.0, 0.14}, arm), {0.0, 0.7538, 1.8992, -1.0821, 0.0});  // pre-grasp
-  near(*levelGraspIk({0.42, 0.0, 0.15}, arm), {0.0, 1.2197, 0.7854, -0.4343, 0.0});  // place
+  near(*levelGraspIk({0.42, 0.0, 0.15}, arm), {0.0, 1.2197, 0.7854, -0.4343, 0.0});
+  // place_distance 0.38 ahead: wrist (0.20, -0.01) from the shoulder, cos elbow = (0.0401 - 0.0338)
+  // / 0.0338 = 0.1864, elbow 1.3834; shoulder atan2(0.20, -0.01) - elbow / 2 = 0.9291.
+  near(*levelGraspIk({0.38, 0.0, 0.15}, arm), {0.0, 0.9291, 1.3834, -0.7417, 0.0});
   // 5 cm to the left: joint1 turns atan2(0.05, 0.25) = 0.1974 and the plane's reach grows
   // to hypot(0.25, 0.05) = 0.2550.
   near(*levelGraspIk({0.35, 0.05, 0.06}, arm), {0.1974, 1.4061, 1.3680, -1.2033, 0.0});
@@ -92,13 +95,36 @@ TEST(AveragedTarget, MeansTheRequestedCanOverFrames) {
   EXPECT_FALSE(averagedTarget({}, "red_can", 0.05));
 }
 
-TEST(PlaceSlot, TakesTheSlotsInTurn) {
-  const std::vector<double> slots = {0.0, 0.09, -0.09};
-  EXPECT_DOUBLE_EQ(placeSlot(slots, 0), 0.0);
-  EXPECT_DOUBLE_EQ(placeSlot(slots, 1), 0.09);
-  EXPECT_DOUBLE_EQ(placeSlot(slots, 2), -0.09);
-  EXPECT_DOUBLE_EQ(placeSlot(slots, 3), 0.0);  // a fourth can: the centre again
-  EXPECT_DOUBLE_EQ(placeSlot({}, 5), 0.0);
+TEST(PlaceSlot, TakesTheSlotsInTurnInTheStationsFrame) {
+  const std::vector<Eigen::Vector2d> slots = {{0.06, 0.0}, {-0.04, 0.07}, {-0.04, -0.07}};
+  const Eigen::Vector2d bin(2.65, 1.3);
+  const auto near = [](const Eigen::Vector2d& got, double x, double y) {
+    EXPECT_NEAR(got.x(), x, 1e-12);
+    EXPECT_NEAR(got.y(), y, 1e-12);
+  };
+  near(placeSlot(slots, 0, bin, 0.0), 2.71, 1.3);
+  near(placeSlot(slots, 1, bin, 0.0), 2.61, 1.37);
+  near(placeSlot(slots, 2, bin, 0.0), 2.61, 1.23);
+  near(placeSlot(slots, 3, bin, 0.0), 2.71, 1.3);  // a fourth can: the first slot again
+  // A bin turned a quarter (yaw pi/2): its x axis is the map's +y, (0.06, 0) -> (0, 0.06) and
+  // (-0.04, 0.07) -> (-0.07, -0.04).
+  near(placeSlot(slots, 0, bin, M_PI / 2.0), 2.65, 1.36);
+  near(placeSlot(slots, 1, bin, M_PI / 2.0), 2.58, 1.26);
+  near(placeSlot({}, 5, bin, 1.0), 2.65, 1.3);
+}
+
+TEST(InBaseFrame, RotatesTheOffsetByMinusTheYaw) {
+  // Robot at (1, 2) facing +y (yaw pi/2): a point 0.38 m further along +y is 0.38 ahead, and
+  // one at (0.9, 2.4), 0.1 m towards -x, is 0.1 m to the robot's left.
+  Eigen::Vector2d p = inBaseFrame({1.0, 2.38}, {1.0, 2.0}, M_PI / 2.0);
+  EXPECT_NEAR(p.x(), 0.38, 1e-12);
+  EXPECT_NEAR(p.y(), 0.0, 1e-12);
+  p = inBaseFrame({0.9, 2.4}, {1.0, 2.0}, M_PI / 2.0);
+  EXPECT_NEAR(p.x(), 0.4, 1e-12);
+  EXPECT_NEAR(p.y(), 0.1, 1e-12);
+  // Yaw 0.05 (the twin's goal tolerance) turns a point 0.38 ahead by 0.38 sin 0.05 = 0.0190.
+  p = inBaseFrame({0.38, 0.0}, {0.0, 0.0}, 0.05);
+  EXPECT_NEAR(p.y(), -0.0190, 1e-4);
 }
 
 TEST(ApproachCommand, CentresTheTargetAtTheGraspDistanceWithYawHeld) {

@@ -6,7 +6,9 @@
 # points in base_footprint: pre_grasp (0.33, 0, 0.14) for extend_arm, carry (the lift; 0.10,
 # 0, 0.34: folded back over the deck, behind the camera), place (0.42, 0, 0.15) over the bin
 # that station_standoff leaves 0.42 m ahead, its bottom 1 cm above the walls. The gripper
-# stays level in every pose.
+# stays level in every pose. deliver moves the base so the bin's next slot is place_distance
+# ahead and solves the place by IK to that slot from where the base stopped, at place_height;
+# the named place pose is what extend_arm uses at a bin.
 arm_geometry: {shoulder_x: 0.10, shoulder_z: 0.16, upper: 0.13, fore: 0.13, reach: 0.08,
                joint_limit: 2.09}
 grasp_height: 0.06             # m: a standing can's centre
@@ -15,6 +17,8 @@ arm_poses:
   carry:     [0.0, -1.1294, 1.4223, 1.2779, 0.0]
   place:     [0.0, 1.2197, 0.7854, -0.4343, 0.0]
 station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; footprint_radius below
+place_distance: 0.38           # m: the arm reaches 0.44 m ahead at place_height
+place_height: 0.15             # m: the grasp point over a bin
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm
@@ -22,8 +26,9 @@ capture_max: 0.030
 arm_move_time: 1.5
 joint_tolerance: 0.05
 release_tolerance: 0.004        # m from open that counts as released
-# Each bin takes its cans in turn at these offsets along its y axis (m): the
-# place pose lowers a can's bottom below the top of one already standing at the centre, and
-# 0.09 m leaves the open fingers (0.053 m out) clear of a neighbour (0.057 m).
-place_slots: [0.0, 0.09, -0.09]
+# Each bin takes its cans in turn at these points of its own frame (x, y, m): the place
+# lowers a can's bottom below the top of one already standing in the bin. A triangle 0.12 m
+# a side leaves the open fingers (0.053 m out) clear of a neighbour's side (0.089 m), and
+# each can 4 cm inside the walls (0.145 m from the centre).
+place_slots: [[0.06, 0.0], [-0.04, 0.07], [-0.04, -0.07]]
 footprint_radius: 0.2          # m: the twin's base is 0.30 x 0.22, half-diagonal 0.186

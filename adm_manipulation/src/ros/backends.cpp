@@ -257,8 +257,12 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("arm_settle_time", arm_settle_time_, arm_settle_time_);
   pnh.param("joint_tolerance", joint_tolerance_, joint_tolerance_);
   pnh.param("release_tolerance", release_tolerance_, release_tolerance_);
-  pnh.param("place_slots", place_slots_, place_slots_);
+  XmlRpc::XmlRpcValue slots;
+  if (pnh.getParam("place_slots", slots)) place_slots_ = readSlots(slots);
+  place_distance_ = station_standoff_;
+  pnh.param("place_distance", place_distance_, place_distance_);
   pnh.param("grasp_height", grasp_height_, grasp_height_);
+  pnh.param("place_height", place_height_, place_height_);
   pnh.param("pre_grasp_back", pre_grasp_back_, pre_grasp_back_);
   pnh.param("pre_grasp_lift", pre_grasp_lift_, pre_grasp_lift_);
   if (pnh.hasParam("arm_geometry")) {
@@ -452,6 +456,98 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& 
   return true;
 }
 
+std::vector<Eigen::Vector2d> JetroverBackend::readSlots(XmlRpc::XmlRpcValue& slots) {
+  const auto number = [](XmlRpc::XmlRpcValue& v) {
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+      return static_cast<double>(static_cast<int>(v));
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+    throw memory::MemoryError("skill_executor: ~place_slots holds a value that is not a number");
+  };
+  if (slots.getType() != XmlRpc::XmlRpcValue::TypeArray) {
+    throw memory::MemoryError("skill_executor: ~place_slots must be a list of [x, y] pairs");
+  }
+  std::vector<Eigen::Vector2d> read;
+  for (int i = 0; i < slots.size(); ++i) {
+    if (slots[i].getType() != XmlRpc::XmlRpcValue::TypeArray || slots[i].size() != 2) {
+      throw memory::MemoryError("skill_executor: ~place_slots entry " + std::to_string(i) +
+                                " is not an [x, y] pair");
+    }
+    const Eigen::Vector2d slot(number(slots[i][0]), number(slots[i][1]));
+    if (!slot.allFinite()) {
+      throw memory::MemoryError("skill_executor: ~place_slots entry " + std::to_string(i) +
+                                " is not finite");
+    }
+    read.push_back(slot);
+  }
+  return read;
+}
+
+bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
+                              const Preempted& preempted, std::string& why) {
+  const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
+  ros::Rate rate(20.0);
+  geometry_msgs::Twist stop;
+  while (ros::ok() && ros::Time::now() < deadline) {
+    if (preempted()) {
+      cmd_vel_pub_.publish(stop);
+      why = "preempted";
+      return false;
+    }
+    Eigen::Vector3d robot;
+    double yaw = 0.0;
+    if (!robotPose(robot, yaw)) {
+      cmd_vel_pub_.publish(stop);
+      why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on the bin";
+      return false;
+    }
+    const ApproachCommand c = approachCommand(inBaseFrame(point, robot.head<2>(), yaw), distance,
+                                              approach_gain_, approach_speed_, 0.01);
+    if (c.done) {
+      cmd_vel_pub_.publish(stop);
+      return true;
+    }
+    geometry_msgs::Twist cmd;
+    cmd.linear.x = c.vx;
+    cmd.linear.y = c.vy;  // omnidirectional base: yaw stays fixed
+    cmd_vel_pub_.publish(cmd);
+    rate.sleep();
+  }
+  cmd_vel_pub_.publish(stop);
+  why = "the base did not align on the bin's slot in time";
+  return false;
+}
+
+bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints,
+                                  std::string& why) {
+  if (!arm_geometry_) {
+    const auto fixed = arm_poses_.find("place");
+    if (fixed == arm_poses_.end()) {
+      why = "arm pose `place` is missing, and there is no ~arm_geometry";
+      return false;
+    }
+    joints = fixed->second;
+    return true;
+  }
+  Eigen::Vector3d robot;
+  double yaw = 0.0;
+  if (!robotPose(robot, yaw)) {
+    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to place from";
+    return false;
+  }
+  const Eigen::Vector2d in_base = inBaseFrame(slot, robot.head<2>(), yaw);
+  const auto solved =
+      levelGraspIk(Eigen::Vector3d(in_base.x(), in_base.y(), place_height_), *arm_geometry_);
+  if (!solved) {
+    char where[64];
+    std::snprintf(where, sizeof where, "(%.3f, %.3f)", in_base.x(), in_base.y());
+    why =
+        std::string("the bin's slot at ") + where + " in the base frame is out of the arm's reach";
+    return false;
+  }
+  joints = *solved;
+  return true;
+}
+
 SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
   std::string why;
   std::vector<double> pre, at;
@@ -481,19 +577,21 @@ SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& pr
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
-  // The can goes to the bin's next slot: the base stands off from that point instead.
-  SkillRequest at_slot = request;
-  const double slot = placeSlot(place_slots_, placed_[request.station]);
-  at_slot.station_position +=
-      slot * Eigen::Vector3d(-std::sin(request.station_yaw), std::cos(request.station_yaw), 0.0);
+  // The can goes to the bin's next slot: the base stands off from the bin, then moves so the
+  // slot is ~place_distance ahead, and the arm aims at the slot from where the base stopped.
+  const Eigen::Vector2d slot = placeSlot(place_slots_, placed_[request.station],
+                                         request.station_position.head<2>(), request.station_yaw);
   ROS_INFO_STREAM_NAMED("executor", "deliver: can " << placed_[request.station] + 1 << " of "
-                                                    << request.station << " at ("
-                                                    << at_slot.station_position.x() << ", "
-                                                    << at_slot.station_position.y() << ")");
-  const SkillResult reached = navigate(at_slot, preempted);
+                                                    << request.station << " at (" << slot.x()
+                                                    << ", " << slot.y() << ")");
+  const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std::string why;
-  if (!armTo("place", preempted, why)) return {false, false, why};
+  std::vector<double> place;
+  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, place, why) ||
+      !armToJoints("place", place, preempted, why)) {
+    return {false, false, why};
+  }
   // The servo stops short of closed only while a can is between the fingers.
   const double servo = gripperPosition();
   if (!(servo > capture_min_ && servo < capture_max_)) {

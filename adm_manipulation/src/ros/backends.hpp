@@ -111,6 +111,14 @@ class JetroverBackend : public RosBackendBase {
   /// class's detection (back-projected by onboard_detector, base frame) at ~grasp_height,
   /// the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; without, the fixed
   /// ~arm_poses pre_grasp and grasp.
+  /// ~place_slots: a list of [x, y] pairs; anything else refuses the start with a reason.
+  static std::vector<Eigen::Vector2d> readSlots(XmlRpc::XmlRpcValue& slots);
+  /// Translate the base, yaw held, until `point` (map) is `distance` ahead (within 1 cm).
+  bool alignOn(const Eigen::Vector2d& point, double distance, const Preempted& preempted,
+               std::string& why);
+  /// The place pose: IK to `slot` (map) from the base's pose now with ~arm_geometry, else
+  /// the fixed `place` pose.
+  bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints, std::string& why);
   bool graspJoints(const SkillRequest& request, const ros::Time& since, std::vector<double>& pre,
                    std::vector<double>& at, std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
@@ -129,13 +137,15 @@ class JetroverBackend : public RosBackendBase {
   double gripper_open_ = 0.0, gripper_closed_ = 1.5;
   double capture_min_ = 0.3, capture_max_ = 1.3;  ///< servo range that means "closed on a can"
   double arm_move_time_ = 1.5;
-  double arm_settle_time_ = 2.0;     ///< after arm_move_time, for the joints to get there
-  double joint_tolerance_ = 0.05;    ///< rad
-  double release_tolerance_ = 0.2;   ///< servo units from gripper_open_ that count as open
-  std::string arm_pose_;             ///< the named pose the joints last reached; empty: unknown
-  std::vector<double> place_slots_;  ///< ~place_slots, see placeSlot
+  double arm_settle_time_ = 2.0;    ///< after arm_move_time, for the joints to get there
+  double joint_tolerance_ = 0.05;   ///< rad
+  double release_tolerance_ = 0.2;  ///< servo units from gripper_open_ that count as open
+  std::string arm_pose_;            ///< the named pose the joints last reached; empty: unknown
+  std::vector<Eigen::Vector2d> place_slots_;  ///< ~place_slots, see placeSlot
+  double place_distance_ = 0.35;  ///< m ahead of the base a slot is placed (~station_standoff)
   std::optional<ArmGeometry> arm_geometry_;    ///< ~arm_geometry: run-time IK for the grasp
   double grasp_height_ = 0.06;                 ///< m: a standing can's centre
+  double place_height_ = 0.15;                 ///< m: the grasp point over a bin (IK place)
   double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
   double pre_grasp_lift_ = 0.08;               ///< m above it
   std::map<std::string, std::size_t> placed_;  ///< cans this executor released, by station

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "adm/memory/static_memory.hpp"
 #include "adm/planner/types.hpp"
@@ -126,9 +127,17 @@ struct ArmGeometry {
 std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
                                                 const ArmGeometry& arm);
 
-/// Where in a bin the next can goes: the offsets (m along the station's y axis) are used in
-/// turn, so a can is not lowered onto one placed before it. No slots: the centre.
-double placeSlot(const std::vector<double>& slots, std::size_t placed_before);
+/// Where in a bin the next can goes, in map: the slots (x, y in the station's frame, m) are
+/// used in turn, so a can is not lowered onto one placed before it. No slots: the centre.
+Eigen::Vector2d placeSlot(const std::vector<Eigen::Vector2d>& slots, std::size_t placed_before,
+                          const Eigen::Vector2d& station, double station_yaw);
+
+/// A map point in the base frame of a robot at `robot` (map) facing `robot_yaw`. The place
+/// aligns the base on the slot and aims the arm at it from where the base actually stopped:
+/// the navigation goal is met only within its tolerance (3 cm, 0.05 rad in the twin), more
+/// than a slot's margin in a bin.
+Eigen::Vector2d inBaseFrame(const Eigen::Vector2d& point, const Eigen::Vector2d& robot,
+                            double robot_yaw);
 
 /// An occupancy grid as nav_msgs/OccupancyGrid holds it (row-major, -1 unknown, 0-100).
 struct OccupancyGrid {
