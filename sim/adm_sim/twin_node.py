@@ -29,6 +29,7 @@ import math
 import sys
 import threading
 import time
+import warnings
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
@@ -125,7 +126,12 @@ class BulletWorldNode:
         if self.sensors_mode == "synthetic":
             self.world = self._synthetic_world(statics)
             self.synthetic = SyntheticSensors(self.world, self.base_frame)
-        self.clock = rospy.Publisher("/clock", Clock, queue_size=10)
+        # Synchronous (queue_size None): a queued rospy publisher sleeps(0) per subscriber on
+        # every publish, and /clock goes to every node 120 times a simulated second. rospy
+        # warns about any publisher without a queue; this one has none on purpose.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SyntaxWarning)
+            self.clock = rospy.Publisher("/clock", Clock, queue_size=None)
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=10)
