@@ -31,6 +31,8 @@ std::vector<std::string> MemoryConfig::problems() const {
           "station_radius must be in [0, association_radius)");
   require(max_candidates >= 1, "max_candidates must be >= 1");
   require(max_entities >= 1, "max_entities must be >= 1");
+  require(initial_scan >= 0.0 && std::isfinite(initial_scan),
+          "initial_scan must be >= 0 seconds (0: off)");
   require(max_stamp_future >= 0.0, "max_stamp_future must be >= 0");
   require(positiveFinite(max_stamp_age), "max_stamp_age must be > 0");
   require(!sources.empty(), "at least one evidence source must be configured");

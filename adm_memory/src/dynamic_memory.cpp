@@ -57,7 +57,10 @@ UpdateResult DynamicMemory::observe(const Observation& obs, Time now) {
   UpdateResult result;
   if (const auto rejection = screenObservation(obs, config_, statics_, now)) {
     result = reject(*rejection);
+  } else if (afterInitialScan(obs, scan_start_, config_)) {
+    result = reject(Rejection::kAfterInitialScan);
   } else {
+    if (!obs.absent && !scan_start_) scan_start_ = obs.stamp;
     result = obs.absent ? applyAbsence(obs) : observeAccepted(obs);
   }
   journal(obs, now, result);
@@ -302,6 +305,7 @@ void DynamicMemory::replay(const JournalEntry& entry) {
 bool DynamicMemory::sameStateAs(const DynamicMemory& other) const {
   return records_ == other.records_ && reported_ == other.reported_ && statics_ == other.statics_ &&
          first_id_ == other.first_id_ && next_id_ == other.next_id_ && seq_ == other.seq_ &&
+         scan_start_ == other.scan_start_ &&
          counters_.accepted == other.counters_.accepted &&
          counters_.rejected == other.counters_.rejected &&
          counters_.rejected_by_reason == other.counters_.rejected_by_reason;

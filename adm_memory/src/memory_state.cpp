@@ -63,6 +63,7 @@ std::string DynamicMemory::stateJson() const {
               {"records", records},
               {"first_id", first_id_},
               {"next_id", next_id_},
+              {"scan_start", scan_start_ ? json(*scan_start_) : json(nullptr)},
               {"seq", seq_},
               {"accepted", counters_.accepted},
               {"rejected", counters_.rejected},
@@ -101,6 +102,10 @@ void DynamicMemory::restoreState(const std::string& state_json) {
     reported_ = std::move(reported);
     first_id_ = first_id;
     next_id_ = j.at("next_id").get<EntityId>();
+    // Snapshots written before the static-memory mode have no scan_start: none began.
+    const auto scan = j.find("scan_start");
+    scan_start_ = scan == j.end() || scan->is_null() ? std::nullopt
+                                                     : std::optional<Time>(scan->get<double>());
     seq_ = j.at("seq").get<std::uint64_t>();
     counters_.accepted = j.at("accepted").get<std::uint64_t>();
     counters_.rejected = j.at("rejected").get<std::uint64_t>();

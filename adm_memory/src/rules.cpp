@@ -53,6 +53,12 @@ std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evi
   return std::nullopt;
 }
 
+bool afterInitialScan(const Observation& obs, std::optional<Time> scan_start,
+                      const MemoryConfig& config) {
+  if (config.initial_scan <= 0.0 || obs.absent || !scan_start) return false;
+  return obs.stamp > *scan_start + config.initial_scan;
+}
+
 std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq) {
   if (!last || seq <= *last) return 0;
   return static_cast<std::uint64_t>(seq) - *last - 1;

@@ -14,7 +14,7 @@ constexpr std::array<std::pair<Status, const char*>, 5> kStatusNames{{
     {Status::kFailed, "failed"},
 }};
 
-constexpr std::array<std::pair<Rejection, const char*>, 27> kRejectionNames{{
+constexpr std::array<std::pair<Rejection, const char*>, 28> kRejectionNames{{
     {Rejection::kNonFinitePose, "non_finite_pose"},
     {Rejection::kUnknownClass, "unknown_class"},
     {Rejection::kUnknownSource, "unknown_source"},
@@ -31,6 +31,7 @@ constexpr std::array<std::pair<Rejection, const char*>, 27> kRejectionNames{{
     {Rejection::kBelowPruneThreshold, "below_prune_threshold"},
     {Rejection::kOutsideArena, "outside_arena"},
     {Rejection::kInsideStation, "inside_station"},
+    {Rejection::kAfterInitialScan, "after_initial_scan"},
     {Rejection::kEntityLimit, "entity_limit"},
     {Rejection::kNotGrasped, "not_grasped"},
     {Rejection::kUnknownStation, "unknown_station"},

@@ -46,6 +46,28 @@ class MemoryTest : public ::testing::Test {
   DynamicMemory memory{MemoryConfig{}, statics()};
 };
 
+TEST(StaticMemoryMode, TakesSightingsDuringTheInitialScanOnly) {
+  // initial_scan 30 s: the scan begins with the first sighting (t 10) and ends at t 40. A
+  // sighting at 40 is inside, one at 40.5 is refused and counted; the can found missing at
+  // t 50 still applies, and the state document keeps the scan's start.
+  MemoryConfig config;
+  config.initial_scan = 30.0;
+  DynamicMemory memory(config, statics());
+  ASSERT_TRUE(memory.observe(seen("can", 1, 1, 0.9, 10.0), 10.0).accepted);
+  ASSERT_TRUE(memory.observe(seen("can", 3, 1, 0.9, 40.0), 40.0).accepted);
+  const UpdateResult late = memory.observe(seen("can", 1, 3, 0.9, 40.5, "onboard"), 40.5);
+  EXPECT_FALSE(late.accepted);
+  EXPECT_EQ(late.rejection, Rejection::kAfterInitialScan);
+  EXPECT_EQ(memory.counters().rejected_by_reason.at("after_initial_scan"), 1u);
+  EXPECT_EQ(memory.records().size(), 2u);
+  EXPECT_TRUE(memory.observe(absentAt(1, 1, 50.0), 50.0).accepted);
+
+  DynamicMemory restored(config);
+  restored.restoreState(memory.stateJson());
+  EXPECT_TRUE(restored.sameStateAs(memory));
+  EXPECT_FALSE(restored.observe(seen("can", 2, 2, 0.9, 60.0), 60.0).accepted);
+}
+
 TEST_F(MemoryTest, NewObservationAllocatesARecordWithEveryField) {
   const UpdateResult r = memory.observe(seen("can", 1, 1, 0.9, 0.0), 0.0);
   ASSERT_TRUE(r.accepted);

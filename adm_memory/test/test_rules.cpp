@@ -213,5 +213,20 @@ TEST(ScreenStamp, BoundsAStampByMaxFutureAndMaxAge) {
   EXPECT_EQ(screenStamp(39.5, config, 100.0), Rejection::kStampTooOld);
 }
 
+TEST(AfterInitialScan, RefusesSightingsPastTheScanOnly) {
+  MemoryConfig config;
+  Observation obs;
+  obs.stamp = 45.0;
+  EXPECT_FALSE(afterInitialScan(obs, 10.0, config));  // initial_scan 0: the mode is off
+  config.initial_scan = 30.0;
+  EXPECT_FALSE(afterInitialScan(obs, std::nullopt, config));  // the first sighting begins it
+  EXPECT_TRUE(afterInitialScan(obs, 10.0, config));           // 45 > 10 + 30
+  obs.stamp = 40.0;
+  EXPECT_FALSE(afterInitialScan(obs, 10.0, config));  // the scan's last instant
+  obs.stamp = 45.0;
+  obs.absent = true;
+  EXPECT_FALSE(afterInitialScan(obs, 10.0, config));  // found missing: progress, not revision
+}
+
 }  // namespace
 }  // namespace adm::memory

@@ -30,6 +30,10 @@ struct MemoryConfig {
                                        ///< in it, delivered, not a candidate (0: no check)
   std::size_t max_candidates = 8;      ///< bound on candidates per entity
   std::size_t max_entities = 5000;     ///< bound on records (about 3 KB each in a snapshot)
+  /// The static-memory baseline (Chaplot et al. 2020): sightings are taken for this many
+  /// seconds from the first one, the initial scan, and refused after it; absences and skill
+  /// outcomes still apply (the plan's progress). 0: off, memory is dynamic.
+  double initial_scan = 0.0;
   double max_stamp_future = 1.0;       ///< evidence stamped later than now + this is rejected
   double max_stamp_age = 60.0;         ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};

@@ -113,6 +113,7 @@ class DynamicMemory {
   std::unordered_map<std::string, SpatialIndex> index_by_class_;
   EntityId first_id_ = 1;  ///< id of records_[0]
   EntityId next_id_ = 1;
+  std::optional<Time> scan_start_;  ///< the first sighting taken (MemoryConfig::initial_scan)
   Counters counters_;
   std::uint64_t seq_ = 0;
   JournalSink* journal_ = nullptr;

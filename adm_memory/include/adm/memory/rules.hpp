@@ -26,6 +26,12 @@ std::optional<Rejection> screenObservation(const Observation& obs, const MemoryC
 /// at 0, as roscpp does unless the node sets it) counts no loss.
 std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq);
 
+/// The static-memory baseline: whether a sighting comes after the initial scan that began
+/// at `scan_start` (the first sighting memory took; none yet: it begins the scan). Absences
+/// never do: finding a scanned container missing is the plan's progress, not a revision.
+bool afterInitialScan(const Observation& obs, std::optional<Time> scan_start,
+                      const MemoryConfig& config);
+
 /// Rule 4: a local observation at or above the verified threshold resets the belief.
 bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config);
 

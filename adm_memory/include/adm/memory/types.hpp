@@ -74,6 +74,7 @@ enum class Rejection {
   kBelowPruneThreshold,      ///< too weak to become a candidate of its own
   kOutsideArena,             ///< a pose outside the static memory's arena region
   kInsideStation,            ///< a container seen in a station: delivered, not a candidate
+  kAfterInitialScan,         ///< static-memory mode: a sighting after the initial scan
   kEntityLimit,              ///< memory holds max_entities records already
   kNotGrasped,               ///< a verified delivery of an entity that is not held
   kUnknownStation,           ///< a verified delivery to a station M^s does not have
