@@ -89,6 +89,7 @@ class Twin:
         pb.setTimeStep(1.0 / STEP_HZ, physicsClientId=self.client)
         self.time = 0.0
         self.steps = 0
+        self.path_length = 0.0  # metres the base travelled (Table III's path)
         self.floor = pb.loadURDF("plane.urdf", physicsClientId=self.client)
         self._build_arena()
         x, y, yaw = config.robot_start
@@ -238,8 +239,13 @@ class Twin:
 
     def push_can(self, name: str, x: float, y: float) -> bool:
         """A relocation: the can is moved by someone, standing, to (x, y). False, and nothing
-        moves, when the can is in the gripper or in a bin."""
+        moves, when the can is in the gripper or in a bin, or over a bin's footprint (just
+        released, still falling in: the bin has not counted it yet)."""
         if name == self.held or name in self.delivered:
+            return False
+        position, _ = self.can_pose(name)
+        if any(abs(position[0] - bx) < BIN_HALF + 0.01 and abs(position[1] - by) < BIN_HALF + 0.01
+               for bx, by, _cls in self.bins.values()):
             return False
         pb.resetBasePositionAndOrientation(self.cans[name], [x, y, CAN_HEIGHT / 2], _quat_yaw(0.0),
                                            physicsClientId=self.client)
@@ -293,6 +299,8 @@ class Twin:
                                      targetPosition=target, maxVelocity=0.06, force=8.0,
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
+        moved_x, moved_y, _ = self.robot_pose()
+        self.path_length += math.hypot(moved_x - x, moved_y - y)
         self.time += 1.0 / STEP_HZ
         self.steps += 1
         self._update_grasp()

@@ -63,6 +63,7 @@ def test_the_base_moves_as_cmd_vel_says(twin):
     run(twin, 0.2)
     x, y, yaw = twin.robot_pose()
     assert (x, y, yaw) == pytest.approx((0.0, 0.2, 0.0), abs=0.01)
+    assert twin.path_length == pytest.approx(0.2, abs=0.01)  # the path is what it drove
     twin.drive(2.0, 0.0, 0.0)  # clamped to max_speed 0.5
     assert twin.velocity == (0.5, 0.0, 0.0)
 
@@ -120,7 +121,11 @@ def test_a_can_released_over_a_bin_is_delivered(twin):
     twin.set_arm(POSES["place"], 1.5)
     run(twin, 2.0)
     twin.set_gripper(0.0)
-    run(twin, 2.0)
+    run(twin, 0.3)
+    # Released and falling in, not counted yet: a scheduled push leaves it be.
+    assert twin.held is None and not twin.delivered
+    assert not twin.push_can("c1", 0.5, 0.5)
+    run(twin, 1.7)
     assert twin.delivered == {"c1": "bin_red"}
     assert twin.correct_deliveries() == 1
 
