@@ -117,6 +117,7 @@ catkin_install_python(PROGRAMS
   scripts/make_perception_bags.py
   scripts/mission_report.py
   scripts/scripted_observations.py
+  scripts/twin_study.py
   sim/scripts/bullet_world
   sim/scripts/sim_world
   sim/scripts/twin_move_base

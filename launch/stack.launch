@@ -19,6 +19,8 @@
   <arg name="tello_machine" default="" doc="machine tag that runs the Tello bridge"/>
   <arg name="tello_max_rate" default="5.0" doc="Hz of Tello frames the bridge processes"/>
   <arg name="output" default="log"/>
+  <arg name="memory_mode" default="adm"
+       doc="adm, or a baseline of Table III: unfiltered or static (config/memory_modes)"/>
 
   <include file="$(find adm)/launch/memory.launch">
     <arg name="journal_path" value="$(arg journal_path)"/>
@@ -36,6 +38,9 @@
     <arg name="static_memory" value="$(arg static_memory)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
+  <!-- A baseline's values over memory.yaml and planner.yaml: loaded after them, so they win. -->
+  <rosparam unless="$(eval memory_mode == 'adm')" command="load"
+            file="$(find adm)/config/memory_modes/$(arg memory_mode).yaml"/>
   <node if="$(arg perception)" pkg="adm" type="onboard_detector" name="onboard_detector"
         output="$(arg output)">
     <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>

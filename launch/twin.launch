@@ -20,6 +20,8 @@
   <arg name="d435_rate" default="5.0"/>
   <arg name="tello_rate" default="2.0"/>
   <arg name="report" default="true" doc="print the mission summary and end the launch"/>
+  <arg name="report_json" default="" doc="also write the summary to this file"/>
+  <arg name="memory_mode" default="adm" doc="adm, unfiltered or static (Table III)"/>
   <arg name="timeout" default="600" doc="simulated seconds"/>
   <arg name="rviz" default="false"/>
   <arg name="output" default="log"/>
@@ -54,9 +56,10 @@
     <arg name="perception" value="$(eval sensors == 'rendered')"/>
     <arg name="tello_camera_info_url" value="file://$(find adm)/config/twin/tello_camera.yaml"/>
     <arg name="output" value="$(arg output)"/>
+    <arg name="memory_mode" value="$(arg memory_mode)"/>
   </include>
 
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" required="true" args="--timeout $(arg timeout) --truth twin/truth"/>
+        output="screen" required="true" args="--timeout $(arg timeout) --truth twin/truth --json '$(arg report_json)'"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz"/>
 </launch>

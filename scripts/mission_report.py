@@ -1,16 +1,28 @@
 #!/usr/bin/python3
 """Follow a mission on planner/status, log its progress, and print a summary when it is
-complete or the time limit passes. Exit status 0 only for a completed mission."""
+complete or the time limit passes; --json also writes it as a document (the Table III
+runner reads it). Exit status 0 only for a completed mission."""
 from __future__ import annotations
 
 import argparse
+import collections
+import json
+import os
 import sys
 import time
-from typing import List, Optional
+from typing import Dict, List, Optional
 
 import rospy
-from adm.msg import PlannerStatus
+import yaml
+from adm.msg import ExecuteSkillActionResult, PlannerStatus
 from std_msgs.msg import String
+
+
+def is_stale_target_visit(skill: str, reason: str) -> bool:
+    """The robot stood off from its target and the container was not in view: the target
+    memory gave it was stale (the executor's approach says "no <class> in view to approach")."""
+    return not reason.startswith("preempted") and skill in ("approach", "align_base") \
+        and reason.startswith("no ") and reason.endswith(" in view to approach")
 
 
 class MissionReport:
@@ -18,12 +30,38 @@ class MissionReport:
         self.status: Optional[PlannerStatus] = None
         self.truth: Optional[str] = None
         self.delivered = -1
+        self.failed_skills: Dict[str, int] = collections.Counter()
+        self.stale_target_visits = 0
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
+        rospy.Subscriber("execute_skill/result", ExecuteSkillActionResult, self.on_result)
         if truth_topic:
             rospy.Subscriber(truth_topic, String, self.on_truth)
 
     def on_truth(self, msg: String) -> None:
         self.truth = msg.data
+
+    def on_result(self, msg: ExecuteSkillActionResult) -> None:
+        outcome = msg.result.outcome
+        if outcome.success:
+            return
+        self.failed_skills[f"{outcome.skill}: {outcome.reason}"] += 1
+        if is_stale_target_visit(outcome.skill, outcome.reason):
+            self.stale_target_visits += 1
+
+    def document(self, elapsed: float, wall: float) -> dict:
+        """The summary as data: the planner's counters, the executor's failures and the
+        world's truth (parsed), for the Table III runner."""
+        s = self.status
+        doc = {"complete": s is not None and s.state == "done", "time": round(elapsed, 2),
+               "wall": round(wall, 2), "stale_target_visits": self.stale_target_visits,
+               "failed_skills": dict(self.failed_skills)}
+        if s is not None:
+            doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
+                       planner_calls=s.planner_calls, context_proxy_total=s.context_proxy_total,
+                       replans=dict(zip(s.replan_reasons, s.replan_counts)))
+        if self.truth:
+            doc["truth"] = yaml.safe_load(self.truth)
+        return doc
 
     def on_status(self, msg: PlannerStatus) -> None:
         self.status = msg
@@ -48,6 +86,7 @@ class MissionReport:
             f"proxy {s.last_context_proxy}; total proxy {s.context_proxy_total}",
             f"  tokens: input {s.input_tokens}, output {s.output_tokens}",
             f"  replans by reason: {replans}",
+            f"  stale-target visits {self.stale_target_visits}",
         ] + ([f"  world truth: {self.truth}"] if self.truth else []))
 
 
@@ -57,6 +96,7 @@ def main(argv: List[str]) -> int:
                         help="seconds of ROS time (simulated time under use_sim_time)")
     parser.add_argument("--truth", default="", help="a topic with the world's ground truth "
                         "(std_msgs/String) to print with the summary")
+    parser.add_argument("--json", default="", help="also write the summary to this file")
     args = parser.parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("mission_report")
     report = MissionReport(args.truth)
@@ -69,7 +109,13 @@ def main(argv: List[str]) -> int:
             break
         time.sleep(0.2)
     time.sleep(0.3)  # the last truth message, after the last delivery
-    rospy.loginfo("\n%s", report.summary(rospy.get_time() - start, time.monotonic() - wall_start))
+    elapsed, wall = rospy.get_time() - start, time.monotonic() - wall_start
+    rospy.loginfo("\n%s", report.summary(elapsed, wall))
+    if args.json:
+        # Written aside and renamed: a reader never sees half a document.
+        with open(args.json + ".part", "w", encoding="utf-8") as out:
+            json.dump(report.document(elapsed, wall), out, indent=1, sort_keys=True)
+        os.replace(args.json + ".part", args.json)
     return 0 if report.status is not None and report.status.state == "done" else 1
 
 

@@ -426,6 +426,7 @@ class BulletWorldNode:
 
     def publish_truth(self) -> None:
         truth = {"time": round(self.twin.time, 2), "held": self.twin.held,
+                 "path": round(self.twin.path_length, 2),
                  "delivered": dict(self.twin.delivered),
                  "correct": self.twin.correct_deliveries(),
                  "cans": {n: [round(float(v), 3) for v in self.twin.can_pose(n)[0]]

@@ -1,0 +1,79 @@
+"""The Table III runner's arithmetic and schedules (scripts/twin_study.py), without a twin."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+import twin_study
+
+CONFIG = Path(__file__).resolve().parents[2] / "config" / "twin"
+
+
+def test_wilson_interval_matches_the_papers_table_iii():
+    # The paper: 10 of 20 is 29.9-70.1 %, 20 of 20 is 83.9-100 %.
+    low, high = twin_study.wilson_interval(10, 20)
+    assert (round(100 * low, 1), round(100 * high, 1)) == (29.9, 70.1)
+    low, high = twin_study.wilson_interval(20, 20)
+    assert round(100 * low, 1) == 83.9 and high == pytest.approx(1.0)
+    assert twin_study.wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def load(name: str) -> dict:
+    return yaml.safe_load((CONFIG / name).read_text(encoding="utf-8"))
+
+
+def test_a_seed_has_one_schedule_for_every_method_and_seeds_differ():
+    mission, stations = load("mission.yaml"), load("static_memory.yaml")
+    first = twin_study.seeded_mission(3, mission, stations)
+    assert first == twin_study.seeded_mission(3, mission, stations)
+    assert first["relocations"] != twin_study.seeded_mission(4, mission, stations)["relocations"]
+    assert first["cans"] == mission["cans"] and first["drone"] == mission["drone"]
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_every_push_lands_on_free_floor_away_from_where_the_can_stood(seed):
+    mission, stations = load("mission.yaml"), load("static_memory.yaml")
+    start = {c["name"]: c["position"] for c in mission["cans"]}
+    x0, y0, x1, y1 = mission["arena"]
+    pushes = twin_study.seeded_mission(seed, mission, stations)["relocations"]
+    assert len(pushes) == 2 and len({p["name"] for p in pushes}) == 2
+    assert [p["at"] for p in pushes] == sorted(p["at"] for p in pushes)
+    for push in pushes:
+        x, y = push["to"]
+        assert 30.0 <= push["at"] <= 110.0 and push["name"] != "cup"
+        assert 0.5 - 0.01 <= math.dist((x, y), start[push["name"]]) <= 1.2 + 0.01
+        assert x0 + 0.3 <= x <= x1 - 0.3 and y0 + 0.3 <= y <= y1 - 0.3
+        assert all(math.dist((x, y), s["position"]) > 0.5 for s in stations["stations"])
+        assert all(math.dist((x, y), o[:2]) > 0.35 + o[2] for o in mission["obstacles"])
+
+
+def test_success_is_every_can_in_its_bin_by_the_truth_and_nothing_held():
+    done = {"delivered": 5, "time": 150.0, "stale_target_visits": 1, "context_proxy_total": 900,
+            "truth": {"correct": 5, "held": None, "path": 20.5}}
+    row = twin_study.trial_row("adm", 0, done, 30.0, 5)
+    assert (row["success"], row["completion"], row["path"], row["context"]) == (1, 1.0, 20.5, 900)
+    # The planner says 5/5 but a can fell out of its bin: 4 of 5, a failure.
+    fell = dict(done, truth={"correct": 4, "held": None, "path": 20.5})
+    assert twin_study.trial_row("adm", 0, fell, 30.0, 5)["success"] == 0
+    assert twin_study.trial_row("adm", 0, fell, 30.0, 5)["completion"] == 0.8
+    held = dict(done, truth={"correct": 5, "held": "c1"})
+    assert twin_study.trial_row("adm", 0, held, 30.0, 5)["success"] == 0
+    missing = twin_study.trial_row("static", 0, None, 900.0, 5)
+    assert (missing["success"], missing["report"]) == (0, "missing")
+
+
+def test_the_table_counts_successes_and_averages_only_successful_times():
+    rows = [twin_study.trial_row("static", s, {"time": 100.0 + s, "stale_target_visits": s,
+                                               "context_proxy_total": 1000,
+                                               "truth": {"correct": 5 - s, "held": None,
+                                                         "path": 10.0}}, 1.0, 5)
+            for s in range(2)]
+    (static,) = twin_study.summarize(rows)
+    assert (static["trials"], static["success"], static["success_pct"]) == (2, 1, 50.0)
+    assert static["completion_pct"] == 90.0       # (1.0 + 0.8) / 2
+    assert static["success_time_s"] == 100.0      # the failed trial's time is left out
+    assert static["stale_target_visits"] == 0.5
+    assert static["paper_success_pct"] == 50.0
