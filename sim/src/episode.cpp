@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -137,8 +138,9 @@ class MethodMemory {
   virtual void missing(int /*key*/) {}
   /// The records the planner sees: n_t is their number.
   virtual std::vector<Candidate> present(const Cell& robot, int t) = 0;
-  /// Whether memory changed since the last call in a way that calls for a new plan.
-  virtual bool wantsReplan(int target_key, int held_key) = 0;
+  /// Whether memory changed since the last call in a way that calls for a new plan. The
+  /// plan's targets: the one being fetched, then the plan's later ones.
+  virtual bool wantsReplan(const std::vector<int>& target_keys, int held_key) = 0;
 };
 
 /// ADM: the real adm_memory with the real retrieval (Eq. 3-7) and Affects (rule 11).
@@ -221,14 +223,14 @@ class AdmMemory : public MethodMemory {
     return out;
   }
 
-  bool wantsReplan(int target_key, int held_key) override {
+  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
     std::vector<planner::FieldChange> changes;
     changes.swap(pending_);
     if (changes.empty()) return false;
-    if (target_key < 0 && held_key < 0) return true;  // exploring: any new evidence
+    if (target_keys.empty() && held_key < 0) return true;  // exploring: any new evidence
     const auto held = static_cast<memory::EntityId>(std::max(held_key, 0));
     const planner::Dependencies deps =
-        planner::dependencies(remainingPlan(target_key, held), params_.skills, held);
+        planner::dependencies(remainingPlan(target_keys, held), params_.skills, held);
     const auto confidence = [this](memory::EntityId id) {
       const memory::EntityRecord* r = memory_.record(id);
       return r == nullptr
@@ -240,17 +242,28 @@ class AdmMemory : public MethodMemory {
   }
 
  private:
-  /// The policy's plan for what the robot is doing: fetch the target, or deliver what it holds.
-  planner::Plan remainingPlan(int target_key, memory::EntityId held) const {
-    planner::ExecutionState state;
-    std::vector<planner::ScoredRecord> target;
+  /// The policy's plan for what the robot is doing: deliver what it holds, then fetch each
+  /// target in turn.
+  planner::Plan remainingPlan(const std::vector<int>& target_keys, memory::EntityId held) const {
+    planner::Plan plan;
+    const auto append = [&](const std::vector<planner::ScoredRecord>& target,
+                            const planner::ExecutionState& state) {
+      const planner::Plan part =
+          planner::nearestConfidenceWeighted(target, memory_.staticMemory(), state).plan;
+      plan.insert(plan.end(), part.begin(), part.end());
+    };
     if (held != 0) {
+      planner::ExecutionState state;
       state.held = held;
       if (const auto* r = memory_.record(held)) state.held_class = r->class_name;
-    } else if (const auto* r = memory_.record(static_cast<memory::EntityId>(target_key))) {
-      target.push_back({r->id, r->class_name, r->position, r->status, 1.0, 1.0});
+      append({}, state);
     }
-    return planner::nearestConfidenceWeighted(target, memory_.staticMemory(), state).plan;
+    for (const int key : target_keys) {
+      if (const auto* r = memory_.record(static_cast<memory::EntityId>(key))) {
+        append({{r->id, r->class_name, r->position, r->status, 1.0, 1.0}}, {});
+      }
+    }
+    return plan;
   }
 
   static memory::MemoryConfig config(const AdmParameters& p) {
@@ -343,10 +356,12 @@ class UnfilteredMemory : public MethodMemory {
     }
     return out;
   }
-  bool wantsReplan(int target_key, int held_key) override {
+  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
     const bool added = std::exchange(added_, false);
-    if (target_key < 0) return held_key < 0 && added;
-    return visits_.disproved(records_[static_cast<std::size_t>(target_key)]);
+    if (target_keys.empty()) return held_key < 0 && added;
+    return std::any_of(target_keys.begin(), target_keys.end(), [this](int key) {
+      return visits_.disproved(records_[static_cast<std::size_t>(key)]);
+    });
   }
 
  private:
@@ -392,8 +407,8 @@ class ViewMemory : public MethodMemory {
     return out;
   }
   /// Exploring, plan as soon as something is in view (perception, not memory).
-  bool wantsReplan(int target_key, int held_key) override {
-    return target_key < 0 && held_key < 0 && !view_.empty();
+  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
+    return target_keys.empty() && held_key < 0 && !view_.empty();
   }
 
  private:
@@ -424,11 +439,13 @@ class OracleMemory : public MethodMemory {
     }
     return out;
   }
-  bool wantsReplan(int target, int) override {
-    if (target < 0 || t_ == 0) return false;
+  bool wantsReplan(const std::vector<int>& target_keys, int) override {
+    if (target_keys.empty() || t_ == 0) return false;
     const auto& now = tape_.positions[static_cast<std::size_t>(t_)];
     const auto& before = tape_.positions[static_cast<std::size_t>(t_ - 1)];
-    return now[static_cast<std::size_t>(target)] != before[static_cast<std::size_t>(target)];
+    return std::any_of(target_keys.begin(), target_keys.end(), [&](int c) {
+      return now[static_cast<std::size_t>(c)] != before[static_cast<std::size_t>(c)];
+    });
   }
 
  private:
@@ -515,7 +532,8 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
   bool has_plan = false;
   Candidate target;  // valid while has_target
   bool has_target = false;
-  Cell explore;  // valid while exploring
+  std::deque<Candidate> later_targets;  // the plan's next fetches (a live plan may hold several)
+  Cell explore;                         // valid while exploring
   bool exploring = false;
 
   for (int t = 0; t < s.budget; ++t) {
@@ -545,7 +563,10 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
 
     // Decide: plan exactly when there is none, or when the method's memory asks for it.
     bool replan = !has_plan;
-    const bool memory_wants = memory->wantsReplan(has_target ? target.key : -1, held_key);
+    std::vector<int> target_keys;
+    if (has_target) target_keys.push_back(target.key);
+    for (const auto& later : later_targets) target_keys.push_back(later.key);
+    const bool memory_wants = memory->wantsReplan(target_keys, held_key);
     replan = replan || memory_wants;
     if (replan) {
       ++result.planner_calls;
@@ -554,16 +575,20 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       result.context += 48 + 18 * static_cast<long>(candidates.size());
       has_plan = true;
       exploring = false;
+      later_targets.clear();
       if (held < 0) {
-        int choice = -1;
+        std::vector<int> choices;
         if (chooser != nullptr) {
-          choice = chooser->choose(candidates, robot, t, -1);
-        } else {
-          choice = policyChoice(candidates, statics, robot);
+          choices = chooser->choose(candidates, robot, t, -1);
+        } else if (const int choice = policyChoice(candidates, statics, robot); choice >= 0) {
+          choices = {choice};
         }
-        has_target = choice >= 0;
+        has_target = !choices.empty();
         if (has_target) {
-          target = candidates[static_cast<std::size_t>(choice)];
+          target = candidates[static_cast<std::size_t>(choices.front())];
+          for (std::size_t i = 1; i < choices.size(); ++i) {
+            later_targets.push_back(candidates[static_cast<std::size_t>(choices[i])]);
+          }
         } else {
           explore = memory->exploreTarget(robot, t);  // nothing to fetch: look elsewhere
           exploring = true;
@@ -579,8 +604,13 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
         memory->delivered(held_key, cls, t);
         ++result.delivered;
         held = held_key = -1;
-        has_plan = false;
-        has_target = false;
+        // The plan goes on with its next fetch; without one, the loop plans again.
+        has_target = !later_targets.empty();
+        has_plan = has_target;
+        if (has_target) {
+          target = later_targets.front();
+          later_targets.pop_front();
+        }
       } else {
         robot = stepToward(robot, station);
       }

@@ -1,5 +1,6 @@
 #include "adm/sim/llm_chooser.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -11,6 +12,19 @@ namespace adm::sim {
 namespace {
 using memory::EntityId;
 const char* const* const kClass = kClassNames;
+
+/// The candidates a validated plan fetches, in the plan's order, each once.
+std::vector<int> fetchOrder(const planner::Plan& plan, const std::map<EntityId, int>& index_of) {
+  std::vector<int> order;
+  for (const auto& step : plan) {
+    const auto found = index_of.find(step.entity);
+    if (step.entity == 0 || found == index_of.end()) continue;
+    if (std::find(order.begin(), order.end(), found->second) == order.end()) {
+      order.push_back(found->second);
+    }
+  }
+  return order;
+}
 
 double wallSeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -27,17 +41,13 @@ LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& sc
       max_reasks_(max_reasks),
       health_(health) {}
 
-int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& robot, int step, int) {
+std::vector<int> LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& robot,
+                                    int step, int) {
   auto policy = [&]() {
-    int best = -1;
-    for (std::size_t i = 0; i < candidates.size(); ++i) {
-      if (best < 0 || candidates[i].score > candidates[static_cast<std::size_t>(best)].score) {
-        best = static_cast<int>(i);
-      }
-    }
-    return best;
+    const int best = policyChoice(candidates, statics_, robot);
+    return best < 0 ? std::vector<int>{} : std::vector<int>{best};
   };
-  if (candidates.empty()) return -1;  // nothing to plan over: explore without asking
+  if (candidates.empty()) return {};  // nothing to plan over: explore without asking
   ++totals_.calls;
   // Memory ids start at 1; baseline keys may start at 0.
   std::vector<planner::ScoredRecord> retrieved;
@@ -92,11 +102,10 @@ int LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& rob
     const auto violations = parsed.ok() ? planner::validatePlan(parsed.plan, context)
                                         : std::vector<planner::Violation>{};
     if (parsed.ok() && violations.empty()) {
-      for (const auto& s : parsed.plan) {
-        if (s.entity != 0 && index_of.count(s.entity)) {
-          health_.record(wallSeconds(), false);
-          return index_of[s.entity];
-        }
+      const std::vector<int> fetched = fetchOrder(parsed.plan, index_of);
+      if (!fetched.empty()) {
+        health_.record(wallSeconds(), false);
+        return fetched;
       }
     }
     feedback = parsed.ok() ? planner::describe(violations, parsed.plan) : parsed.errors;

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <numeric>
 
 #include "adm/sim/episode.hpp"
 #include "adm/sim/llm_chooser.hpp"
@@ -108,9 +110,10 @@ TEST(Episode, TheOracleCompletesTheEasyScenario) {
 
 class FirstCandidate : public TargetChooser {
  public:
-  int choose(const std::vector<Candidate>& candidates, const Cell&, int, int) override {
+  std::vector<int> choose(const std::vector<Candidate>& candidates, const Cell&, int,
+                          int) override {
     ++calls;
-    return candidates.empty() ? -1 : 0;
+    return candidates.empty() ? std::vector<int>{} : std::vector<int>{0};
   }
   int calls = 0;
 };
@@ -122,6 +125,36 @@ TEST(Episode, AChooserReplacesThePolicyAtEveryPlanningCall) {
   const EpisodeResult r = runEpisode(s, c.adm, Method::kAdm, makeTape(s, 1), &chooser);
   EXPECT_GT(chooser.calls, 0);
   EXPECT_LE(chooser.calls, r.planner_calls);
+}
+
+/// A plan that fetches every presented record, best score first.
+class WholePlan : public TargetChooser {
+ public:
+  std::vector<int> choose(const std::vector<Candidate>& candidates, const Cell&, int,
+                          int) override {
+    std::vector<int> order(candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return candidates[a].score > candidates[b].score; });
+    return order;
+  }
+};
+
+TEST(Episode, ThePlansLaterFetchesAreExecutedWithoutPlanningAgain) {
+  // S-6 has no relocation: with the oracle, a plan that fetches all six containers is carried
+  // out whole, so the episode plans once per container only when the plan fetches one.
+  const auto c = config();
+  const Scenario& s = c.scenarios.at("S-6");
+  const Tape tape = makeTape(s, 3);
+  FirstCandidate one;
+  WholePlan all;
+  const EpisodeResult single = runEpisode(s, c.adm, Method::kOracle, tape, &one);
+  const EpisodeResult whole = runEpisode(s, c.adm, Method::kOracle, tape, &all);
+  ASSERT_TRUE(single.success);
+  ASSERT_TRUE(whole.success);
+  EXPECT_GE(single.planner_calls, s.containers);
+  EXPECT_LT(whole.planner_calls, single.planner_calls);
+  EXPECT_LE(whole.planner_calls, 1 + whole.failed_actions);  // a failed pick replans
 }
 
 TEST(Episode, CoverageWaypointsDependOnTheStepAlone) {
@@ -152,14 +185,15 @@ TEST(Episode, ThePolicyIsTheProductsBestScoreFirstTiesToTheLowerKey) {
 /// Records what each planning call was shown, and chooses like the policy (best score).
 class Spy : public TargetChooser {
  public:
-  int choose(const std::vector<Candidate>& candidates, const Cell& robot, int t, int) override {
+  std::vector<int> choose(const std::vector<Candidate>& candidates, const Cell& robot, int t,
+                          int) override {
     calls.push_back({robot, t, candidates});
     int best = -1;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (best < 0 || candidates[i].score > candidates[static_cast<std::size_t>(best)].score)
         best = static_cast<int>(i);
     }
-    return best;
+    return best < 0 ? std::vector<int>{} : std::vector<int>{best};
   }
   struct Call {
     Cell robot;

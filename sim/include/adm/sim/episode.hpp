@@ -48,7 +48,9 @@ class CoverageSweep {
 };
 
 /// The planner of every method: choose a target among the presented records by the
-/// attention score, then move, pick, move and place. A hook lets a live LLM choose instead.
+/// attention score, then move, pick, move and place. A hook lets a live LLM choose instead,
+/// and its plan may fetch several entities: the episode follows the whole plan, one target
+/// after another, until the method's replanning rule or a failed pick drops it.
 class TargetChooser {
  public:
   virtual ~TargetChooser() = default;
@@ -61,10 +63,10 @@ class TargetChooser {
     int made = 0;  ///< step of the evidence behind it
   };
 
-  /// Index into candidates of the chosen target, or -1 for none. The query's exposed count
-  /// n_t is candidates.size().
-  virtual int choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
-                     int held_cls) = 0;
+  /// Indices into candidates of the targets the plan fetches, in its order (each once);
+  /// empty for none. The query's exposed count n_t is candidates.size().
+  virtual std::vector<int> choose(const std::vector<Candidate>& candidates, const Cell& robot,
+                                  int step, int held_cls) = 0;
 };
 
 /// The product's policy (planner::nearestConfidenceWeighted, as the planner node runs it)
