@@ -1,7 +1,11 @@
-"""The Table III runner's arithmetic and schedules (scripts/twin_study.py), without a twin."""
+"""The Table III runner (scripts/twin_study.py): its arithmetic and schedules, and one short
+seed per method through the twin."""
 from __future__ import annotations
 
+import csv
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -77,3 +81,23 @@ def test_the_table_counts_successes_and_averages_only_successful_times():
     assert static["success_time_s"] == 100.0      # the failed trial's time is left out
     assert static["stale_target_visits"] == 0.5
     assert static["paper_success_pct"] == 50.0
+
+
+def test_one_short_seed_per_method_runs_through_the_real_graph(tmp_path):
+    """CI's Table III: seed 0 of each method in the twin (synthetic sensors), two at once.
+    Every trial must report, the tables must be written, and the schedule must be the seed's."""
+    script = Path(__file__).resolve().parents[2] / "scripts" / "twin_study.py"
+    run = subprocess.run([sys.executable, str(script), str(tmp_path), "--seeds", "1",
+                          "--timeout", "300", "--port", "11690"],
+                         capture_output=True, text=True, timeout=900, check=False)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    rows = list(csv.DictReader((tmp_path / "trials.csv").open(encoding="utf-8")))
+    assert sorted(r["method"] for r in rows) == ["adm", "static", "unfiltered"]
+    assert all(int(r["context"]) > 0 and float(r["path"]) > 0 for r in rows)
+    table = list(csv.DictReader((tmp_path / "table3.csv").open(encoding="utf-8")))
+    assert [t["method"] for t in table] == ["static", "unfiltered", "adm"]
+    assert (tmp_path / "table3.png").stat().st_size > 10000
+    schedule = yaml.safe_load((tmp_path / "missions" / "seed_0.yaml").read_text(encoding="utf-8"))
+    assert schedule["relocations"] == twin_study.seeded_mission(
+        0, load("mission.yaml"), load("static_memory.yaml"))["relocations"]
+    assert "Table III: 3 trials" in run.stdout
