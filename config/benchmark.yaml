@@ -13,8 +13,13 @@ report_period: 4          # the drone sweeps the arena every 4 steps (a Tello la
 relocation_radius: 2      # a relocated container lands within 2 cells (pushed, not teleported)
 pick_failure: 0.05        # PICK fails with this probability (gripper slip), drawn on the tape
 view_radius: 1            # onboard camera: the robot's cell and its 8 neighbours
-true_confidence: [0.55, 0.95]   # aerial confidence of a real detection, uniform
-false_confidence: [0.30, 0.80]  # aerial confidence of a false report, uniform (it overlaps on purpose)
+# Aerial confidences, uniform. A detector's score does not tell a real report from a false one:
+# in the rendered twin, tello_bridge scored its real reports 0.61-0.81 and its mislocated ones
+# 0.68-0.83, on clean frames. Real Tello video (blur, compression, far and partly seen cans)
+# scores lower, so real reports reach 0.10 below the acceptance threshold: at 0.55, a fifth of
+# them are refused and half of the false ones, and the threshold has something to trade.
+true_confidence: [0.45, 0.95]
+false_confidence: [0.30, 0.80]
 onboard_confidence: 0.95        # onboard detections are verified
 
 # ADM (paper): K = 8, acceptance threshold 0.55, beta = 18 steps.
