@@ -23,6 +23,7 @@
   <arg name="report_json" default="" doc="also write the summary to this file"/>
   <arg name="memory_mode" default="adm" doc="adm, unfiltered or static (Table III)"/>
   <arg name="timeout" default="600" doc="simulated seconds"/>
+  <arg name="stall" default="0" doc="end when no skill finished for this long (0: never)"/>
   <arg name="rviz" default="false"/>
   <arg name="output" default="log"/>
 
@@ -60,6 +61,6 @@
   </include>
 
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" required="true" args="--timeout $(arg timeout) --truth twin/truth --json '$(arg report_json)'"/>
+        output="screen" required="true" args="--timeout $(arg timeout) --stall $(arg stall) --truth twin/truth --json '$(arg report_json)'"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz"/>
 </launch>

@@ -32,6 +32,7 @@ class MissionReport:
         self.delivered = -1
         self.failed_skills: Dict[str, int] = collections.Counter()
         self.stale_target_visits = 0
+        self.stalled = False
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
         rospy.Subscriber("execute_skill/result", ExecuteSkillActionResult, self.on_result)
         if truth_topic:
@@ -54,6 +55,7 @@ class MissionReport:
         s = self.status
         doc = {"complete": s is not None and s.state == "done", "time": round(elapsed, 2),
                "wall": round(wall, 2), "stale_target_visits": self.stale_target_visits,
+               "stalled": self.stalled,
                "failed_skills": dict(self.failed_skills)}
         if s is not None:
             doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
@@ -97,6 +99,9 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--truth", default="", help="a topic with the world's ground truth "
                         "(std_msgs/String) to print with the summary")
     parser.add_argument("--json", default="", help="also write the summary to this file")
+    parser.add_argument("--stall", type=float, default=0.0,
+                        help="end early when no skill has finished for this many seconds of ROS "
+                        "time (0: never): a mission with nothing left to do")
     args = parser.parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("mission_report")
     report = MissionReport(args.truth)
@@ -104,8 +109,16 @@ def main(argv: List[str]) -> int:
     while not rospy.is_shutdown() and rospy.get_time() == 0.0:  # no /clock yet
         time.sleep(0.05)
     start = rospy.get_time()
+    last_skills, last_progress = -1, start
     while not rospy.is_shutdown() and rospy.get_time() - start < args.timeout:
-        if report.status is not None and report.status.state == "done":
+        status = report.status
+        if status is not None and status.state == "done":
+            break
+        if status is not None and status.skills_executed != last_skills:
+            last_skills, last_progress = status.skills_executed, rospy.get_time()
+        if args.stall > 0 and rospy.get_time() - last_progress > args.stall:
+            report.stalled = True
+            rospy.logwarn("mission stalled: no skill finished for %.0f s", args.stall)
             break
         time.sleep(0.2)
     time.sleep(0.3)  # the last truth message, after the last delivery

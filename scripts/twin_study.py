@@ -5,7 +5,7 @@ by default as the paper's arena had. Each seed gets its own relocation schedule,
 every method. Writes trials.csv (one row per trial), table3.csv (per method) and table3.png.
 
 Usage: twin_study.py OUT_DIR [--seeds 20] [--first-seed 0] [--methods static,unfiltered,adm]
-                     [--jobs 2] [--timeout 400] [--sensors synthetic]"""
+                     [--jobs 1] [--timeout 400] [--sensors synthetic]"""
 from __future__ import annotations
 
 import argparse
@@ -26,6 +26,9 @@ import rospkg
 import yaml
 
 METHODS = ("static", "unfiltered", "adm")
+# A trial where no skill finished for this long (simulated s) has nothing left to do: a
+# navigation across the arena takes under 20 s, the planner's watchdog replans after 15.
+STALL = 90.0
 # The paper's Table III (PyBullet, 20 paired seeds per method).
 PAPER = {"static": (50.0, 87.5, 1828), "unfiltered": (100.0, 100.0, 3976),
          "adm": (100.0, 100.0, 1035)}
@@ -119,7 +122,8 @@ def _run_trial(method: str, seed: int, mission_file: Path, out: Path, port: int,
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}", ROS_LOG_DIR=str(logs))
     command = ["roslaunch", "-p", str(port), "adm", "twin.launch", f"sensors:={sensors}",
                f"seed:={seed}", f"mission:={mission_file}", f"memory_mode:={method}",
-               "max_real_time_factor:=0", f"timeout:={timeout}", f"report_json:={report}"]
+               "max_real_time_factor:=0", f"timeout:={timeout}", f"stall:={STALL}",
+               f"report_json:={report}"]
     started = time.monotonic()
     with (logs / "roslaunch.out").open("w", encoding="utf-8") as log:
         try:
@@ -204,7 +208,9 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--methods", default=",".join(METHODS))
-    parser.add_argument("--jobs", type=int, default=2, help="trials at once, each with its master")
+    parser.add_argument("--jobs", type=int, default=1,
+                        help="trials at once, each with its own master; two share the cores, "
+                        "and the control loops' lag in simulated time loses grasps")
     parser.add_argument("--timeout", type=float, default=400.0, help="simulated seconds a trial")
     parser.add_argument("--sensors", default="synthetic", choices=("synthetic", "rendered"))
     parser.add_argument("--mission", type=Path, default=twin_config() / "mission.yaml")
