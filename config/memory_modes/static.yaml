@@ -7,7 +7,7 @@
 memory_server:
   initial_scan: 30.0        # seconds from the first sighting: one lap of the twin's drone; the
                             # synthetic sensors reveal every can by 24 s
-  decay_horizon: 1.0e9
+  decay_horizon: 1.0e+9
 planner:
-  decay_horizon: 1.0e9
+  decay_horizon: 1.0e+9
   k: 64

@@ -4,7 +4,7 @@
 # report or a can's old place stays until the robot's own view shows it empty. The planner
 # is shown every record (K at its limit), and replans at the same decision points as ADM.
 memory_server:
-  decay_horizon: 1.0e9      # seconds: no decay within any mission
+  decay_horizon: 1.0e+9      # seconds: no decay within any mission
 planner:
-  decay_horizon: 1.0e9
+  decay_horizon: 1.0e+9
   k: 64                     # the dynamic_reconfigure maximum: every record of the twin
