@@ -110,6 +110,13 @@ Eigen::Vector2d RosBackendBase::targetNow(const Eigen::Vector2d& seen, const ros
   }
 }
 
+void RosBackendBase::drive(const ApproachCommand& command) {
+  geometry_msgs::Twist cmd;  // zero once done
+  cmd.linear.x = command.vx;
+  cmd.linear.y = command.vy;  // omnidirectional base: yaw stays fixed
+  cmd_vel_pub_.publish(cmd);
+}
+
 bool RosBackendBase::latestIsFresh() const {
   return !recent_detections_.empty() &&
          (ros::Time::now() - recent_detections_.back().first).toSec() <= target_max_age_;
@@ -138,14 +145,10 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
       seen_class = true;
       const ApproachCommand c =
           approachCommand(*target, grasp_distance_, approach_gain_, approach_speed_, 0.02);
+      drive(c);
       if (c.done) {
-        cmd_vel_pub_.publish(stop);
         return {true, true, "target centred " + std::to_string(grasp_distance_) + " m ahead"};
       }
-      geometry_msgs::Twist cmd;
-      cmd.linear.x = c.vx;
-      cmd.linear.y = c.vy;  // omnidirectional base: yaw stays fixed
-      cmd_vel_pub_.publish(cmd);
     }
     rate.sleep();
   }
@@ -388,19 +391,24 @@ double JetroverBackend::gripperPosition() {
   return joints_[gripper_joint_].position;
 }
 
-bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::string& why) {
-  std_msgs::Float64 command;
-  command.data = close ? gripper_closed_ : gripper_open_;
-  const double since = now();
-  gripper_pub_.publish(command);
-  const double done = since + 1.0;  // the servo's travel time
-  while (ros::ok() && now() < done) {
+bool JetroverBackend::settle(double seconds, const Preempted& preempted, std::string& why) {
+  const ros::Time until = ros::Time::now() + ros::Duration(seconds);
+  while (ros::ok() && ros::Time::now() < until) {
     if (preempted()) {
       why = "preempted";
       return false;
     }
     ros::Duration(0.05).sleep();
   }
+  return true;
+}
+
+bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::string& why) {
+  std_msgs::Float64 command;
+  command.data = close ? gripper_closed_ : gripper_open_;
+  const double since = now();
+  gripper_pub_.publish(command);
+  if (!settle(1.0, preempted, why)) return false;  // the servo's travel time
   std::lock_guard<std::mutex> lock(mutex_);
   const auto reading = joints_.find(gripper_joint_);
   if (reading == joints_.end() || reading->second.received < since) {
@@ -412,7 +420,8 @@ bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::strin
 
 bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& since,
                                   std::vector<double>& pre, std::vector<double>& at,
-                                  std::string& why) {
+                                  bool& out_of_reach, std::string& why) {
+  out_of_reach = false;
   if (!arm_geometry_) {
     const auto fixed_pre = arm_poses_.find("pre_grasp"), fixed_at = arm_poses_.find("grasp");
     if (fixed_pre == arm_poses_.end() || fixed_at == arm_poses_.end()) {
@@ -449,6 +458,7 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& 
     std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", grasp_point.x(), grasp_point.y(),
                   grasp_point.z());
     why = "the " + request.entity_class + " at " + where + " is out of the arm's reach";
+    out_of_reach = true;
     return false;
   }
   pre = *pre_joints;
@@ -502,14 +512,8 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
     }
     const ApproachCommand c = approachCommand(inBaseFrame(point, robot.head<2>(), yaw), distance,
                                               approach_gain_, approach_speed_, 0.01);
-    if (c.done) {
-      cmd_vel_pub_.publish(stop);
-      return true;
-    }
-    geometry_msgs::Twist cmd;
-    cmd.linear.x = c.vx;
-    cmd.linear.y = c.vy;  // omnidirectional base: yaw stays fixed
-    cmd_vel_pub_.publish(cmd);
+    drive(c);
+    if (c.done) return true;
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
@@ -551,9 +555,23 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
 SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
   std::string why;
   std::vector<double> pre, at;
-  const ros::Time since = ros::Time::now();
-  if (!gripper(false, preempted, why) || !graspJoints(request, since, pre, at, why) ||
-      !armToJoints("pre_grasp", pre, preempted, why) || !armToJoints("grasp", at, preempted, why) ||
+  bool out_of_reach = false;
+  ros::Time since = ros::Time::now();
+  if (!gripper(false, preempted, why)) return {false, false, why};
+  if (!graspJoints(request, since, pre, at, out_of_reach, why)) {
+    if (!out_of_reach) return {false, false, why};
+    // The base came to rest nearer or farther than the arm reaches (it coasts on after the
+    // approach's last command): centre on the can once more and solve from the new frames.
+    ROS_INFO_STREAM_NAMED("executor", "grasp: " << why << "; centring on it again");
+    const SkillResult centred = centreOnTarget(request, preempted);
+    if (!centred.success) return {false, false, why + "; centring again: " + centred.reason};
+    since = ros::Time::now();
+    if (!settle(grasp_average_window_, preempted, why) ||
+        !graspJoints(request, since, pre, at, out_of_reach, why)) {
+      return {false, false, why};
+    }
+  }
+  if (!armToJoints("pre_grasp", pre, preempted, why) || !armToJoints("grasp", at, preempted, why) ||
       !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
   }

@@ -34,6 +34,8 @@ class RosBackendBase : public SkillBackend {
   /// A target seen in the base frame at `stamp`, in the base frame now: the base moved while
   /// the frame was rendered and processed, and steering on the old position overshoots.
   Eigen::Vector2d targetNow(const Eigen::Vector2d& seen, const ros::Time& stamp);
+  /// One holonomic base command on cmd_vel (approachCommand gives zero once done).
+  void drive(const ApproachCommand& command);
   /// Whether the latest perception/targets is at most ~target_max_age old. Call under mutex_.
   bool latestIsFresh() const;
 
@@ -119,8 +121,11 @@ class JetroverBackend : public RosBackendBase {
   /// The place pose: IK to `slot` (map) from the base's pose now with ~arm_geometry, else
   /// the fixed `place` pose.
   bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints, std::string& why);
+  /// `out_of_reach`: the target was seen, but the arm cannot reach it from here.
   bool graspJoints(const SkillRequest& request, const ros::Time& since, std::vector<double>& pre,
-                   std::vector<double>& at, std::string& why);
+                   std::vector<double>& at, bool& out_of_reach, std::string& why);
+  /// Wait `seconds` of ROS time, standing still; false when preempted.
+  bool settle(double seconds, const Preempted& preempted, std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
   /// has reported no position since the command.
   bool gripper(bool close, const Preempted& preempted, std::string& why);
