@@ -19,7 +19,6 @@ arm_poses:
 station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; footprint_radius below
 place_distance: 0.38           # m: the arm reaches 0.44 m ahead at place_height
 place_height: 0.15             # m: the grasp point over a bin
-release_height: 0.07           # m: lowered in the bin to open, the can's bottom 1 cm up
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm

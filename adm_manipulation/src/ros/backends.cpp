@@ -266,8 +266,6 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("place_distance", place_distance_, place_distance_);
   pnh.param("grasp_height", grasp_height_, grasp_height_);
   pnh.param("place_height", place_height_, place_height_);
-  release_height_ = place_height_;
-  pnh.param("release_height", release_height_, release_height_);
   pnh.param("pre_grasp_back", pre_grasp_back_, pre_grasp_back_);
   pnh.param("pre_grasp_lift", pre_grasp_lift_, pre_grasp_lift_);
   if (pnh.hasParam("arm_geometry")) {
@@ -523,15 +521,15 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
   return false;
 }
 
-bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& over,
-                                  std::vector<double>& down, std::string& why) {
+bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints,
+                                  std::string& why) {
   if (!arm_geometry_) {
     const auto fixed = arm_poses_.find("place");
     if (fixed == arm_poses_.end()) {
       why = "arm pose `place` is missing, and there is no ~arm_geometry";
       return false;
     }
-    over = down = fixed->second;
+    joints = fixed->second;
     return true;
   }
   Eigen::Vector3d robot;
@@ -541,19 +539,16 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
     return false;
   }
   const Eigen::Vector2d in_base = inBaseFrame(slot, robot.head<2>(), yaw);
-  const auto above =
+  const auto solved =
       levelGraspIk(Eigen::Vector3d(in_base.x(), in_base.y(), place_height_), *arm_geometry_);
-  const auto lowered =
-      levelGraspIk(Eigen::Vector3d(in_base.x(), in_base.y(), release_height_), *arm_geometry_);
-  if (!above || !lowered) {
+  if (!solved) {
     char where[64];
     std::snprintf(where, sizeof where, "(%.3f, %.3f)", in_base.x(), in_base.y());
     why =
         std::string("the bin's slot at ") + where + " in the base frame is out of the arm's reach";
     return false;
   }
-  over = *above;
-  down = *lowered;
+  joints = *solved;
   return true;
 }
 
@@ -610,12 +605,9 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std::string why;
-  // Over the slot, then down to ~release_height: a can dropped from the walls' height tips
-  // over, and a can lying in a bin reaches over its wall.
-  std::vector<double> over, down;
-  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, over, down, why) ||
-      !armToJoints("place", over, preempted, why) ||
-      !armToJoints("release", down, preempted, why)) {
+  std::vector<double> place;
+  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, place, why) ||
+      !armToJoints("place", place, preempted, why)) {
     return {false, false, why};
   }
   // The servo stops short of closed only while a can is between the fingers.
@@ -626,8 +618,7 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
                 ", closed on nothing)",
             true};
   }
-  if (!gripper(false, preempted, why) || !armToJoints("place", over, preempted, why) ||
-      !armTo("carry", preempted, why)) {
+  if (!gripper(false, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
   }
   const bool released = std::abs(gripperPosition() - gripper_open_) < release_tolerance_;

@@ -118,10 +118,9 @@ class JetroverBackend : public RosBackendBase {
   /// Translate the base, yaw held, until `point` (map) is `distance` ahead (within 1 cm).
   bool alignOn(const Eigen::Vector2d& point, double distance, const Preempted& preempted,
                std::string& why);
-  /// The place poses, over the slot and lowered to release: IK to `slot` (map) from the
-  /// base's pose now with ~arm_geometry, else the fixed `place` pose for both.
-  bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& over,
-                   std::vector<double>& down, std::string& why);
+  /// The place pose: IK to `slot` (map) from the base's pose now with ~arm_geometry, else
+  /// the fixed `place` pose.
+  bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints, std::string& why);
   /// `out_of_reach`: the target was seen, but the arm cannot reach it from here.
   bool graspJoints(const SkillRequest& request, const ros::Time& since, std::vector<double>& pre,
                    std::vector<double>& at, bool& out_of_reach, std::string& why);
@@ -152,7 +151,6 @@ class JetroverBackend : public RosBackendBase {
   std::optional<ArmGeometry> arm_geometry_;    ///< ~arm_geometry: run-time IK for the grasp
   double grasp_height_ = 0.06;                 ///< m: a standing can's centre
   double place_height_ = 0.15;                 ///< m: the grasp point over a bin (IK place)
-  double release_height_ = 0.15;               ///< m: where it opens (~place_height)
   double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
   double pre_grasp_lift_ = 0.08;               ///< m above it
   std::map<std::string, std::size_t> placed_;  ///< cans this executor released, by station
