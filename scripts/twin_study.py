@@ -191,7 +191,7 @@ def plot(path: Path, table: List[dict]) -> None:
                  zorder=3, label="paper")
     ax_s.set_ylabel("success [%] (Wilson 95%)")
     ax_s.set_ylim(0, 105)
-    ax_s.legend(loc="lower right")
+    ax_s.legend(loc="upper left")
     ax_c.bar(names, [t["context"] or 0 for t in table], color="#dd8452", label="ours")
     ax_c.scatter(names, [t["paper_context"] for t in table], color="k", marker="_", s=400,
                  zorder=3, label="paper")
