@@ -7,14 +7,17 @@ from __future__ import annotations
 
 import math
 import os
+import subprocess
 import sys
 import threading
 import unittest
 
 import actionlib
 import rospy
+import rospkg
 import rostest
 import tf2_ros
+from catkin.find_in_workspaces import find_in_workspaces
 from adm.msg import (EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, Observation,
                      ObservationArray, PlanStep)
 from adm.srv import GetSnapshot
@@ -127,6 +130,31 @@ class FakeJetrover:
 
 
 class JetroverBackend(unittest.TestCase):
+    def test_place_slots_that_are_not_pairs_refuse_the_start_and_say_why(self) -> None:
+        # The devel-space binary itself, with the robot's parameters and a bad ~place_slots.
+        binary = find_in_workspaces(search_dirs=["libexec"], project="adm",
+                                    path="skill_executor", first_match_only=True)[0]
+        config = os.path.join(rospkg.RosPack().get_path("adm"), "config")
+        cases = [([0.0, 0.09], "entry 0 is not an [x, y] pair"),
+                 ([[0.1, 0.0], [0.1, "left"]], "not a number"),
+                 ("centre", "must be a list of [x, y] pairs")]
+        for n, (slots, fragment) in enumerate(cases):
+            ns = f"/bad_slots{n}"
+            subprocess.run(["rosparam", "load", os.path.join(config, "jetrover", "executor.yaml"),
+                            f"{ns}/skill_executor"], check=True)
+            rospy.set_param(f"{ns}/skill_executor/static_memory",
+                            os.path.join(config, "static_memory.yaml"))
+            rospy.set_param(f"{ns}/skill_executor/place_slots", slots)
+            process = subprocess.Popen([binary, f"__ns:={ns}"], stdout=subprocess.PIPE,
+                                       stderr=subprocess.PIPE, text=True, errors="replace")
+            try:
+                _, stderr = process.communicate(timeout=30)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                self.fail(f"place_slots {slots!r}: skill_executor did not exit")
+            self.assertEqual(process.returncode, 1, slots)
+            self.assertIn(fragment, stderr, slots)
+
     def test_fetch_and_deliver(self) -> None:
         rospy.init_node("test_jetrover_backend")
         robot = FakeJetrover()
