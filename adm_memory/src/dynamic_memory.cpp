@@ -305,8 +305,7 @@ void DynamicMemory::replay(const JournalEntry& entry) {
 bool DynamicMemory::sameStateAs(const DynamicMemory& other) const {
   return records_ == other.records_ && reported_ == other.reported_ && statics_ == other.statics_ &&
          first_id_ == other.first_id_ && next_id_ == other.next_id_ && seq_ == other.seq_ &&
-         scan_start_ == other.scan_start_ &&
-         counters_.accepted == other.counters_.accepted &&
+         scan_start_ == other.scan_start_ && counters_.accepted == other.counters_.accepted &&
          counters_.rejected == other.counters_.rejected &&
          counters_.rejected_by_reason == other.counters_.rejected_by_reason;
 }

@@ -34,8 +34,8 @@ struct MemoryConfig {
   /// seconds from the first one, the initial scan, and refused after it; absences and skill
   /// outcomes still apply (the plan's progress). 0: off, memory is dynamic.
   double initial_scan = 0.0;
-  double max_stamp_future = 1.0;       ///< evidence stamped later than now + this is rejected
-  double max_stamp_age = 60.0;         ///< evidence older than now - this is rejected
+  double max_stamp_future = 1.0;  ///< evidence stamped later than now + this is rejected
+  double max_stamp_age = 60.0;    ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};
   /// Verified successes of these skills advance the status (skill name -> new status).
   std::map<std::string, Status> status_skills{{"grasp", Status::kGrasped},
