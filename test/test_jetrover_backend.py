@@ -145,15 +145,17 @@ class JetroverBackend(unittest.TestCase):
             rospy.set_param(f"{ns}/skill_executor/static_memory",
                             os.path.join(config, "static_memory.yaml"))
             rospy.set_param(f"{ns}/skill_executor/place_slots", slots)
+            # rosconsole writes the fatal line to the console stream it picks: read both.
             process = subprocess.Popen([binary, f"__ns:={ns}"], stdout=subprocess.PIPE,
-                                       stderr=subprocess.PIPE, text=True, errors="replace")
+                                       stderr=subprocess.STDOUT, text=True, errors="replace")
             try:
-                _, stderr = process.communicate(timeout=30)
+                output, _ = process.communicate(timeout=30)
             except subprocess.TimeoutExpired:
                 process.kill()
                 self.fail(f"place_slots {slots!r}: skill_executor did not exit")
             self.assertEqual(process.returncode, 1, slots)
-            self.assertIn(fragment, stderr, slots)
+            self.assertIn("refusing to start", output, slots)
+            self.assertIn(fragment, output, slots)
 
     def test_fetch_and_deliver(self) -> None:
         rospy.init_node("test_jetrover_backend")

@@ -7,6 +7,7 @@
 #include <adm/GetSnapshot.h>
 #include <ros/ros.h>
 
+#include <iostream>
 #include <memory>
 
 #include "adm/memory/static_memory.hpp"
@@ -151,6 +152,8 @@ int main(int argc, char** argv) {
     ros::waitForShutdown();
   } catch (const adm::memory::MemoryError& e) {
     ROS_FATAL_STREAM_NAMED("executor", e.what());
+    // On the console too, whatever rosconsole is configured to print.
+    std::cerr << "skill_executor: refusing to start: " << e.what() << std::endl;
     return 1;
   }
   return 0;
