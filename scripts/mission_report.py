@@ -21,8 +21,8 @@ from std_msgs.msg import String
 def is_stale_target_visit(skill: str, reason: str) -> bool:
     """The robot stood off from its target and the container was not in view: the target
     memory gave it was stale (the executor's approach says "no <class> in view to approach")."""
-    return not reason.startswith("preempted") and skill in ("approach", "align_base") \
-        and reason.startswith("no ") and reason.endswith(" in view to approach")
+    return skill in ("approach", "align_base") and reason.startswith("no ") \
+        and reason.endswith(" in view to approach")
 
 
 class MissionReport:
