@@ -90,16 +90,17 @@ def seeded_mission(seed: int, mission: dict, stations: dict, pushes: int = 2) ->
 def trial_row(method: str, seed: int, doc: Optional[dict], wall: float, expected: int) -> dict:
     """One trial's figures. Success: every can in its right bin by the physics' truth and
     nothing held when the planner finished or the time ran out."""
-    truth = (doc or {}).get("truth") or {}
+    doc = doc or {}
+    truth = doc.get("truth") or {}
     correct = int(truth.get("correct", 0))
     success = bool(doc) and correct == expected and truth.get("held") is None
     return {"method": method, "seed": seed, "success": int(success),
             "completion": round(correct / expected, 3) if expected else 0.0,
-            "correct": correct, "planner_delivered": (doc or {}).get("delivered", 0),
-            "time": (doc or {}).get("time", ""), "path": truth.get("path", ""),
-            "stale_target_visits": (doc or {}).get("stale_target_visits", ""),
-            "planner_calls": (doc or {}).get("planner_calls", ""),
-            "context": (doc or {}).get("context_proxy_total", ""), "wall": round(wall, 1),
+            "correct": correct, "planner_delivered": doc.get("delivered", 0),
+            "time": doc.get("time", ""), "path": truth.get("path", ""),
+            "stale_target_visits": doc.get("stale_target_visits", ""),
+            "planner_calls": doc.get("planner_calls", ""),
+            "context": doc.get("context_proxy_total", ""), "wall": round(wall, 1),
             "report": "ok" if doc else "missing"}
 
 
