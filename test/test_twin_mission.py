@@ -9,7 +9,8 @@ not only against what the planner believes.
             the onboard and the aerial path against the truth.
   faults    sensors:=synthetic: right after the first verified grasp the can slips from the
             gripper (the delivery must fail, memory must hear of it, the planner replan);
-            right after the third, joint2 is blocked until the failure it causes arrives.
+            right after the third, joint2 is blocked until the failure it causes arrives;
+            c3 is knocked over at the start and must be grasped lying, from above.
 
 Faults are driven from the executor's outcome log (skill_outcomes/executed), which nothing
 can miss; every other wait is on a monotone count or the final truth."""
@@ -138,6 +139,10 @@ class TwinMission(unittest.TestCase):
         if SCENARIO == "rendered":
             self.assertTrue(self.wait(lambda: rospy.get_time() > 15.0, 120))
             self.fault.publish(String(data="tello_silent 5"))
+        else:
+            # c3 lies on its side from the start, its axis across the robot's way to it.
+            self.assertTrue(self.wait(lambda: self.fault.get_num_connections() > 0, 60))
+            self.fault.publish(String(data="knock_over c3 0.8"))
         done = self.wait(lambda: self.status is not None and self.status.state == "done", 600)
         self.assertTrue(self.wait(lambda: self.truth.get("correct", 0) == 5, 20), self.progress())
         self.assertTrue(done, self.progress())
@@ -151,7 +156,12 @@ class TwinMission(unittest.TestCase):
             self.assertEqual(len(lost), 1, [o.reason for o in outcomes if not o.success])
             blocked = [o for o in outcomes if not o.success and "joint2" in o.reason]
             self.assertGreaterEqual(len(blocked), 1)
-            print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}")
+            from_above = [o for o in outcomes if o.skill == "grasp" and o.success
+                          and "from above" in o.reason]
+            self.assertGreaterEqual(len(from_above), 1, [o.reason for o in outcomes
+                                                         if o.skill == "grasp"])
+            print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}; "
+                  f"knocked over -> {from_above[0].reason}")
         else:
             silent = [t for t, level, _ in levels if level == DiagnosticStatus.ERROR]
             self.assertTrue(silent, "the bridge never reported the silent link")

@@ -106,6 +106,30 @@ std::optional<Eigen::Vector2d> averagedTarget(const std::vector<std::vector<Base
   return sum / count;  // the latest detection itself is among them
 }
 
+std::optional<double> lyingAxisYaw(const Eigen::Quaterniond& orientation) {
+  const Eigen::Vector3d axis = orientation.normalized() * Eigen::Vector3d::UnitZ();
+  if (std::abs(axis.z()) >= std::sqrt(0.5)) return std::nullopt;  // within 45 deg of vertical
+  return std::atan2(axis.y(), axis.x());
+}
+
+std::optional<double> averagedLyingAxis(const std::vector<std::vector<BaseDetection>>& frames,
+                                        const std::string& class_name,
+                                        const Eigen::Vector2d& around, double radius) {
+  int seen = 0, lying = 0;
+  Eigen::Vector2d doubled = Eigen::Vector2d::Zero();
+  for (const auto& frame : frames) {
+    for (const auto& d : frame) {
+      if (d.class_name != class_name || (d.position - around).norm() > radius) continue;
+      ++seen;
+      if (!d.lying_yaw) continue;
+      ++lying;
+      doubled += Eigen::Vector2d(std::cos(2.0 * *d.lying_yaw), std::sin(2.0 * *d.lying_yaw));
+    }
+  }
+  if (2 * lying <= seen) return std::nullopt;
+  return std::atan2(doubled.y(), doubled.x()) / 2.0;
+}
+
 planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d& target,
                              double standoff) {
   const Eigen::Vector2d delta = (target - robot).head<2>();
@@ -151,6 +175,29 @@ std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
                                                         arm.upper + arm.fore * std::cos(elbow));
   const double wrist = M_PI / 2.0 - shoulder - elbow;  // the three pitches sum to level
   std::vector<double> joints = {yaw, shoulder, elbow, wrist, 0.0};
+  for (const double q : joints)
+    if (std::abs(q) > arm.joint_limit) return std::nullopt;
+  return joints;
+}
+
+std::optional<std::vector<double>> topGraspIk(const Eigen::Vector3d& target, double axis_yaw,
+                                              const ArmGeometry& arm) {
+  const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);
+  // The wrist pitch joint straight above the grasp point, in the arm's vertical plane.
+  const double a = std::hypot(target.x() - arm.shoulder_x, target.y());
+  const double b = target.z() + arm.reach - arm.shoulder_z;
+  const double cos_elbow =
+      (a * a + b * b - arm.upper * arm.upper - arm.fore * arm.fore) / (2.0 * arm.upper * arm.fore);
+  if (std::abs(cos_elbow) > 1.0) return std::nullopt;
+  const double elbow = std::acos(cos_elbow);
+  const double shoulder = std::atan2(a, b) - std::atan2(arm.fore * std::sin(elbow),
+                                                        arm.upper + arm.fore * std::cos(elbow));
+  const double wrist = M_PI - shoulder - elbow;  // the three pitches sum to pointing down
+  // Pointing down, the fingers close along yaw + pi/2 - roll; across the axis means along
+  // axis_yaw + pi/2. An axis has no head: the roll is taken within +-pi/2.
+  double roll = std::remainder(yaw - axis_yaw, M_PI);
+  if (roll <= -M_PI / 2.0) roll += M_PI;
+  std::vector<double> joints = {yaw, shoulder, elbow, wrist, roll};
   for (const double q : joints)
     if (std::abs(q) > arm.joint_limit) return std::nullopt;
   return joints;

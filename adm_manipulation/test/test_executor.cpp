@@ -79,6 +79,56 @@ TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {
   EXPECT_FALSE(levelGraspIk({0.10, 0.0, 0.80}, arm));  // straight up, too far
 }
 
+TEST(TopGraspIk, PointsTheGripperDownAndClosesAcrossTheAxis) {
+  // A can lying 0.35 m ahead, its centre 0.035 m up: the wrist pitch joint 0.08 straight above,
+  // a = 0.25 ahead of and b = 0.035 + 0.08 - 0.16 = -0.045 below the shoulder;
+  // cos(elbow) = (0.0625 + 0.002025 - 0.0338) / 0.0338 = 0.9090, elbow 0.4299;
+  // shoulder = atan2(0.25, -0.045) - elbow / 2 = 1.7488 - 0.2149 = 1.5340;
+  // wrist = pi - 1.5340 - 0.4299 = 1.1778.
+  const ArmGeometry arm;
+  auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-4) << i;
+  };
+  // The axis pointing at the robot: the fingers, across the arm's plane, already close across it.
+  near(*topGraspIk({0.35, 0.0, 0.035}, 0.0, arm), {0.0, 1.5340, 0.4299, 1.1778, 0.0});
+  // An axis at yaw 0.3 rolls the wrist by 0 - 0.3; one across the arm's plane by a quarter
+  // turn (-pi/2 and pi/2 are one roll for an axis; pi/2 is kept).
+  EXPECT_NEAR((*topGraspIk({0.35, 0.0, 0.035}, 0.3, arm))[4], -0.3, 1e-9);
+  EXPECT_NEAR((*topGraspIk({0.35, 0.0, 0.035}, M_PI / 2, arm))[4], M_PI / 2, 1e-9);
+  // An axis at yaw pi - 0.3 is the axis at -0.3.
+  EXPECT_NEAR((*topGraspIk({0.35, 0.0, 0.035}, M_PI - 0.3, arm))[4], 0.3, 1e-9);
+  // 8 cm above (the pre-grasp): b = 0.035, cos(elbow) = (0.0625 + 0.001225 - 0.0338) / 0.0338
+  // = 0.8854, elbow 0.4835; shoulder = atan2(0.25, 0.035) - 0.2418 = 1.1899; wrist 1.4681.
+  near(*topGraspIk({0.35, 0.0, 0.115}, 0.0, arm), {0.0, 1.1899, 0.4835, 1.4681, 0.0});
+  EXPECT_FALSE(topGraspIk({0.40, 0.0, 0.035}, 0.0, arm));  // the wrist 0.30 + away: beyond 0.26
+}
+
+TEST(LyingAxisYaw, ReadsTheAxisFromThePosesZ) {
+  EXPECT_FALSE(lyingAxisYaw(Eigen::Quaterniond::Identity()));  // standing
+  // Tipped 30 degrees: still nearer vertical.
+  EXPECT_FALSE(lyingAxisYaw(Eigen::Quaterniond(Eigen::AngleAxisd(0.52, Eigen::Vector3d::UnitY()))));
+  // Tipped a quarter turn about y, the axis lies along x; then turned 1.0 about z.
+  const Eigen::Quaterniond lying(Eigen::AngleAxisd(1.0, Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  ASSERT_TRUE(lyingAxisYaw(lying));
+  EXPECT_NEAR(*lyingAxisYaw(lying), 1.0, 1e-9);
+}
+
+TEST(AveragedLyingAxis, MeansAxesWithoutAHeadWhenMostLie) {
+  // Axes at 0.1 and pi - 0.1 are the axes at +-0.1: their mean is 0, not pi / 2.
+  const std::vector<std::vector<BaseDetection>> frames = {
+      {{"red_can", {0.35, 0.0}, 0.1}, {"red_can", {0.35, 0.40}}},
+      {{"red_can", {0.36, 0.0}, M_PI - 0.1}},
+      {{"red_can", {0.35, 0.01}}, {"blue_can", {0.35, 0.0}, 1.0}}};
+  const auto axis = averagedLyingAxis(frames, "red_can", {0.35, 0.0}, 0.05);
+  ASSERT_TRUE(axis);
+  EXPECT_NEAR(std::remainder(*axis, M_PI), 0.0, 1e-9);
+  // One lying of the two red detections near the target is not most of them.
+  EXPECT_FALSE(averagedLyingAxis({frames[0], frames[2]}, "red_can", {0.35, 0.0}, 0.05));
+  EXPECT_FALSE(averagedLyingAxis({}, "red_can", {0.35, 0.0}, 0.05));
+}
+
 TEST(AveragedTarget, MeansTheRequestedCanOverFrames) {
   // Three frames of a red can seen at x 0.34, 0.36, 0.35 (y 0.01, -0.01, 0.0), with a blue
   // can beside it and, in the first frame, another red can 0.3 m away: the mean is

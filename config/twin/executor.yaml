@@ -2,7 +2,11 @@
 # topics). The twin's arm (sim/urdf/jetrover_twin.urdf) is not the Hiwonder arm, so its
 # geometry and gripper travel differ. The grasp solves IK at run time (levelGraspIk) to the
 # requested class's back-projected detection: pre-grasp 2 cm nearer and 8 cm above, descent
-# to the can's centre height, closure, lift to carry. The named poses are that IK for fixed
+# to the can's centre height, closure, lift to carry. A can lying on its side (the detection's
+# pose has its z axis, the can's axis, horizontal) is grasped from above instead (topGraspIk):
+# the base first closes in on it by odometry to lying_grasp_distance, then the gripper, pointing
+# down, the wrist rolled so the fingers close across the axis, goes 8 cm above it and down to
+# lying_grasp_height. The named poses are that IK for fixed
 # points in base_footprint: pre_grasp (0.33, 0, 0.14) for extend_arm, carry (the lift; 0.10,
 # 0, 0.34: folded back over the deck, behind the camera), place (0.42, 0, 0.15) over the bin
 # that station_standoff leaves 0.42 m ahead, its bottom 1 cm above the walls. The gripper
@@ -12,6 +16,8 @@
 arm_geometry: {shoulder_x: 0.10, shoulder_z: 0.16, upper: 0.13, fore: 0.13, reach: 0.08,
                joint_limit: 2.09}
 grasp_height: 0.06             # m: a standing can's centre
+lying_grasp_height: 0.035      # m: a lying can's axis is 0.033 up; the finger tips clear the floor
+lying_grasp_distance: 0.30     # m: the base closes in on a lying can; from above the arm reaches 0.36
 arm_poses:
   pre_grasp: [0.0, 0.7538, 1.8992, -1.0821, 0.0]
   carry:     [0.0, -1.1294, 1.4223, 1.2779, 0.0]

@@ -8,13 +8,13 @@ import argparse
 import math
 import sys
 import threading
-from typing import List
+from typing import List, Optional
 
 import rospy
 import tf2_ros
 import yaml
 from adm.msg import EntityRecord, MemorySnapshot, Observation, ObservationArray
-from geometry_msgs.msg import Pose2D, TransformStamped, Twist
+from geometry_msgs.msg import Pose2D, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Duration, Empty
 from std_srvs.srv import Trigger, TriggerResponse
@@ -46,6 +46,17 @@ def load_world(mission_path: str, static_path: str, seed: int, speed: float) -> 
     return world
 
 
+def lying_orientation(axis_yaw: Optional[float]) -> Quaternion:
+    """A container's orientation as adm/Observation carries it, its axis as the pose's z:
+    identity while it stands; lying with its axis at `axis_yaw`, a quarter turn about y (z onto
+    x) and then axis_yaw about z."""
+    if axis_yaw is None:
+        return Quaternion(w=1.0)
+    half = math.sqrt(0.5)
+    c, s = math.cos(axis_yaw / 2), math.sin(axis_yaw / 2)
+    return Quaternion(w=c * half, x=-s * half, y=c * half, z=s * half)
+
+
 class SyntheticSensors:
     """Noisy detections straight from the truth of a World: aerial reports (detection rate,
     noise, latency and false reports of its WorldConfig), onboard detections and verified
@@ -62,14 +73,15 @@ class SyntheticSensors:
 
     @staticmethod
     def observation(cls: str, x: float, y: float, confidence: float, source: str,
-                    frame: str, stamp: rospy.Time, absent: bool = False) -> Observation:
+                    frame: str, stamp: rospy.Time, absent: bool = False,
+                    lying_yaw: Optional[float] = None) -> Observation:
         obs = Observation()
         obs.class_name = cls
         obs.pose.header.frame_id = frame
         obs.pose.header.stamp = stamp
         obs.pose.pose.position.x = x
         obs.pose.pose.position.y = y
-        obs.pose.pose.orientation.w = 1.0
+        obs.pose.pose.orientation = lying_orientation(lying_yaw)
         obs.confidence = confidence
         obs.source = source
         obs.sensor_id = "tello_sim" if source == "aerial" else "d435i_sim"
@@ -117,8 +129,10 @@ class SyntheticSensors:
             targets.header.stamp = now
             for c in seen:
                 bx, by = w.to_base(c.x, c.y)
+                axis = None if c.lying_yaw is None else c.lying_yaw - w.yaw
                 targets.observations.append(self.observation(c.cls, bx, by, 0.95, "onboard",
-                                                             self.base_frame, now))
+                                                             self.base_frame, now,
+                                                             lying_yaw=axis))
             self.target.publish(targets)
 
 

@@ -190,10 +190,17 @@ class Twin:
                                                                  physicsClientId=self.client)
         return np.array(position), np.array(orientation)
 
-    def can_lying(self, name: str) -> bool:
+    def can_axis(self, name: str) -> np.ndarray:
         _, q = self.can_pose(name)
-        axis = np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2]
-        return abs(axis[2]) < 0.5
+        return np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)[:, 2]
+
+    def can_lying(self, name: str) -> bool:
+        return abs(self.can_axis(name)[2]) < 0.5
+
+    def lying_axis_yaw(self, name: str) -> Optional[float]:
+        """The yaw of a can's axis in the world while it lies on its side, else None."""
+        axis = self.can_axis(name)
+        return float(math.atan2(axis[1], axis[0])) if self.can_lying(name) else None
 
     def joint_positions(self) -> Dict[str, float]:
         states = pb.getJointStates(self.robot, [self.joints[n] for n in ARM_JOINTS + [GRIPPER_JOINT,

@@ -20,7 +20,7 @@ before any node starts), and it stands in for the robot's drivers with their int
   sim_world's SyntheticSensors.
 
 Each camera is rendered only at the rate its node consumes it. Faults for tests arrive on
-`twin/fault` (std_msgs/String): `slip`, `block_arm JOINT`, `unblock_arm`, `knock_over CAN`,
+`twin/fault` (std_msgs/String): `slip`, `block_arm JOINT`, `unblock_arm`, `knock_over CAN [YAW]`,
 `tello_silent SECONDS`, `light LEVEL`."""
 from __future__ import annotations
 
@@ -248,7 +248,7 @@ class BulletWorldNode:
             except (IndexError, ValueError, KeyError) as error:
                 self.counters["rejected/fault"] += 1
                 rospy.logwarn("bullet_world: fault %r not understood (%s); one of: slip, "
-                              "block_arm JOINT, unblock_arm, knock_over CAN, tello_silent "
+                              "block_arm JOINT, unblock_arm, knock_over CAN [YAW], tello_silent "
                               "SECONDS, light LEVEL", msg.data, error)
                 return
         rospy.logwarn("bullet_world: fault injected: %s", msg.data)
@@ -266,7 +266,7 @@ class BulletWorldNode:
         elif kind == "knock_over":
             if words[1] not in self.twin.cans:
                 raise KeyError(words[1])
-            self.twin.knock_over(words[1])
+            self.twin.knock_over(words[1], float(words[2]) if len(words) > 2 else 0.0)
         elif kind == "tello_silent":
             self.tello_silent_until = self.twin.time + float(words[1])
         elif kind == "light":
@@ -423,6 +423,7 @@ class BulletWorldNode:
                 c.state = "floor"
             position, _ = self.twin.can_pose(c.name)
             c.x, c.y = float(position[0]), float(position[1])
+            c.lying_yaw = self.twin.lying_axis_yaw(c.name)
 
     def publish_truth(self) -> None:
         truth = {"time": round(self.twin.time, 2), "held": self.twin.held,

@@ -17,6 +17,7 @@ class Container:
     reveal_at: float = 0.0     # seconds: before this the drone does not report it
     state: str = "floor"       # floor | held | delivered
     station: str = ""
+    lying_yaw: Optional[float] = None  # the axis's yaw in map while it lies on its side
 
 
 @dataclass

@@ -48,8 +48,10 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
         std::vector<BaseDetection> detections;
         for (const auto& o : msg->observations) {
           if (o.absent || o.pose.header.frame_id != base_frame_) continue;
-          detections.push_back(
-              {o.class_name, Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y)});
+          const auto& q = o.pose.pose.orientation;
+          detections.push_back({o.class_name,
+                                Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y),
+                                lyingAxisYaw(Eigen::Quaterniond(q.w, q.x, q.y, q.z))});
         }
         std::lock_guard<std::mutex> lock(mutex_);
         recent_detections_.emplace_back(msg->header.stamp, std::move(detections));
@@ -265,6 +267,8 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   place_distance_ = station_standoff_;
   pnh.param("place_distance", place_distance_, place_distance_);
   pnh.param("grasp_height", grasp_height_, grasp_height_);
+  pnh.param("lying_grasp_height", lying_grasp_height_, lying_grasp_height_);
+  pnh.param("lying_grasp_distance", lying_grasp_distance_, lying_grasp_distance_);
   pnh.param("place_height", place_height_, place_height_);
   pnh.param("pre_grasp_back", pre_grasp_back_, pre_grasp_back_);
   pnh.param("pre_grasp_lift", pre_grasp_lift_, pre_grasp_lift_);
@@ -418,8 +422,27 @@ bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::strin
   return true;
 }
 
-bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& since,
-                                  std::vector<double>& pre, std::vector<double>& at,
+std::optional<BaseDetection> JetroverBackend::seenTarget(const SkillRequest& request,
+                                                         const ros::Time& since, std::string& why) {
+  std::optional<BaseDetection> target;
+  {
+    // The frames since `since`: the base stands still while the gripper opens.
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<std::vector<BaseDetection>> frames;
+    for (const auto& [stamp, detections] : recent_detections_)
+      if (stamp >= since) frames.push_back(detections);
+    const auto position =
+        latestIsFresh() ? averagedTarget(frames, request.entity_class, 0.05) : std::nullopt;
+    if (position) {
+      target = BaseDetection{request.entity_class, *position,
+                             averagedLyingAxis(frames, request.entity_class, *position, 0.05)};
+    }
+  }
+  if (!target) why = "no " + request.entity_class + " in view to grasp";
+  return target;
+}
+
+bool JetroverBackend::graspJoints(const BaseDetection& target, GraspJoints& joints,
                                   bool& out_of_reach, std::string& why) {
   out_of_reach = false;
   if (!arm_geometry_) {
@@ -428,41 +451,58 @@ bool JetroverBackend::graspJoints(const SkillRequest& request, const ros::Time& 
       why = "arm poses `pre_grasp` and `grasp` are missing, and there is no ~arm_geometry";
       return false;
     }
-    pre = fixed_pre->second;
-    at = fixed_at->second;
+    joints = {fixed_pre->second, fixed_at->second, false};
     return true;
   }
-  std::optional<Eigen::Vector2d> target;
-  {
-    // The frames since the grasp began: the base stands still while the gripper opens.
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<std::vector<BaseDetection>> frames;
-    for (const auto& [stamp, detections] : recent_detections_)
-      if (stamp >= since) frames.push_back(detections);
-    if (latestIsFresh()) target = averagedTarget(frames, request.entity_class, 0.05);
+  std::optional<std::vector<double>> pre_joints, at_joints;
+  Eigen::Vector3d grasp_point;
+  if (target.lying_yaw) {
+    // A can on its side is too low and too long for the level grasp: the fingers come down
+    // on it from straight above and close across its axis.
+    grasp_point = Eigen::Vector3d(target.position.x(), target.position.y(), lying_grasp_height_);
+    pre_joints = topGraspIk(grasp_point + Eigen::Vector3d(0.0, 0.0, pre_grasp_lift_),
+                            *target.lying_yaw, *arm_geometry_);
+    at_joints = topGraspIk(grasp_point, *target.lying_yaw, *arm_geometry_);
+  } else {
+    grasp_point = Eigen::Vector3d(target.position.x(), target.position.y(), grasp_height_);
+    const Eigen::Vector2d outward =
+        (target.position - Eigen::Vector2d(arm_geometry_->shoulder_x, 0.0)).normalized();
+    const Eigen::Vector3d pre_point(grasp_point.x() - pre_grasp_back_ * outward.x(),
+                                    grasp_point.y() - pre_grasp_back_ * outward.y(),
+                                    grasp_point.z() + pre_grasp_lift_);
+    pre_joints = levelGraspIk(pre_point, *arm_geometry_);
+    at_joints = levelGraspIk(grasp_point, *arm_geometry_);
   }
-  if (!target) {
-    why = "no " + request.entity_class + " in view to grasp";
-    return false;
-  }
-  const Eigen::Vector3d grasp_point(target->x(), target->y(), grasp_height_);
-  const Eigen::Vector2d outward =
-      (*target - Eigen::Vector2d(arm_geometry_->shoulder_x, 0.0)).normalized();
-  const Eigen::Vector3d pre_point(grasp_point.x() - pre_grasp_back_ * outward.x(),
-                                  grasp_point.y() - pre_grasp_back_ * outward.y(),
-                                  grasp_point.z() + pre_grasp_lift_);
-  const auto pre_joints = levelGraspIk(pre_point, *arm_geometry_);
-  const auto at_joints = levelGraspIk(grasp_point, *arm_geometry_);
   if (!pre_joints || !at_joints) {
     char where[64];
     std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", grasp_point.x(), grasp_point.y(),
                   grasp_point.z());
-    why = "the " + request.entity_class + " at " + where + " is out of the arm's reach";
+    why = "the " + target.class_name + " at " + where + " is out of the arm's reach";
     out_of_reach = true;
     return false;
   }
-  pre = *pre_joints;
-  at = *at_joints;
+  joints = {*pre_joints, *at_joints, target.lying_yaw.has_value()};
+  return true;
+}
+
+bool JetroverBackend::closeInOnLyingCan(BaseDetection& target, const Preempted& preempted,
+                                        std::string& why) {
+  Eigen::Vector3d robot;
+  double yaw = 0.0;
+  if (!robotPose(robot, yaw)) {
+    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to close in on the can";
+    return false;
+  }
+  const Eigen::Vector2d in_map = robot.head<2>() + Eigen::Rotation2Dd(yaw) * target.position;
+  const double axis_in_map = *target.lying_yaw + yaw;
+  // The pose is read once the base has come to rest: it coasts on after the last command.
+  if (!alignOn(in_map, lying_grasp_distance_, preempted, why) || !settle(0.3, preempted, why) ||
+      !robotPose(robot, yaw)) {
+    why = "closing in on the lying " + target.class_name + ": " + why;
+    return false;
+  }
+  target.position = inBaseFrame(in_map, robot.head<2>(), yaw);
+  target.lying_yaw = axis_in_map - yaw;
   return true;
 }
 
@@ -507,7 +547,7 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
     double yaw = 0.0;
     if (!robotPose(robot, yaw)) {
       cmd_vel_pub_.publish(stop);
-      why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on the bin";
+      why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on";
       return false;
     }
     const ApproachCommand c = approachCommand(inBaseFrame(point, robot.head<2>(), yaw), distance,
@@ -517,7 +557,7 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
-  why = "the base did not align on the bin's slot in time";
+  why = "the base did not align in time";
   return false;
 }
 
@@ -554,31 +594,43 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
 
 SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
   std::string why;
-  std::vector<double> pre, at;
+  GraspJoints joints;
   bool out_of_reach = false;
-  ros::Time since = ros::Time::now();
+  const ros::Time since = ros::Time::now();
   if (!gripper(false, preempted, why)) return {false, false, why};
-  if (!graspJoints(request, since, pre, at, out_of_reach, why)) {
-    if (!out_of_reach) return {false, false, why};
+  auto target = seenTarget(request, since, why);
+  if (!target) return {false, false, why};
+  if (arm_geometry_ && target->lying_yaw) {
+    // From above the arm reaches less far than level, and nearer than the camera sees the
+    // floor: the base closes in on the can's seen position by odometry, yaw held.
+    ROS_INFO_STREAM_NAMED("executor", "grasp: the " << request.entity_class
+                                                    << " lies on its side, axis at yaw "
+                                                    << *target->lying_yaw
+                                                    << " in the base frame; grasping from above");
+    if (!closeInOnLyingCan(*target, preempted, why)) return {false, false, why};
+  }
+  if (!graspJoints(*target, joints, out_of_reach, why)) {
+    if (!out_of_reach || target->lying_yaw) return {false, false, why};
     // The base came to rest nearer or farther than the arm reaches (it coasts on after the
     // approach's last command): centre on the can once more and solve from the new frames.
     ROS_INFO_STREAM_NAMED("executor", "grasp: " << why << "; centring on it again");
     const SkillResult centred = centreOnTarget(request, preempted);
     if (!centred.success) return {false, false, why + "; centring again: " + centred.reason};
-    since = ros::Time::now();
-    if (!settle(grasp_average_window_, preempted, why) ||
-        !graspJoints(request, since, pre, at, out_of_reach, why)) {
-      return {false, false, why};
-    }
+    const ros::Time again = ros::Time::now();
+    if (!settle(grasp_average_window_, preempted, why)) return {false, false, why};
+    target = seenTarget(request, again, why);
+    if (!target || !graspJoints(*target, joints, out_of_reach, why)) return {false, false, why};
   }
-  if (!armToJoints("pre_grasp", pre, preempted, why) || !armToJoints("grasp", at, preempted, why) ||
-      !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
+  if (!armToJoints("pre_grasp", joints.pre, preempted, why) ||
+      !armToJoints("grasp", joints.at, preempted, why) || !gripper(true, preempted, why) ||
+      !armTo("carry", preempted, why)) {
     return {false, false, why};
   }
   const double servo = gripperPosition();
   const bool captured = servo > capture_min_ && servo < capture_max_;
+  const std::string how = joints.from_above ? ", from above (it lay on its side)" : "";
   return {captured, true,
-          captured ? "gripper servo stopped on the can" : "gripper closed on nothing"};
+          (captured ? "gripper servo stopped on the can" : "gripper closed on nothing") + how};
 }
 
 SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {

@@ -85,6 +85,12 @@ class SimBackend : public RosBackendBase {
   ros::ServiceClient grasp_client_, release_client_, place_client_;
 };
 
+/// The arm's way to a can: pre-grasp, then grasp.
+struct GraspJoints {
+  std::vector<double> pre, at;
+  bool from_above = false;  ///< the can lies on its side
+};
+
 /// The JetRover: move_base (TEB) for navigation, RGB-D centering for approach, and the
 /// arm's joint-trajectory controller and gripper servo for grasp and place.
 class JetroverBackend : public RosBackendBase {
@@ -109,10 +115,21 @@ class JetroverBackend : public RosBackendBase {
   /// The same for joint goals computed at run time; `label` names them in `why`.
   bool armToJoints(const std::string& label, const std::vector<double>& goal,
                    const Preempted& preempted, std::string& why);
-  /// The pre-grasp and grasp joints: with ~arm_geometry, inverse kinematics to the requested
-  /// class's detection (back-projected by onboard_detector, base frame) at ~grasp_height,
-  /// the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; without, the fixed
-  /// ~arm_poses pre_grasp and grasp.
+  /// The requested class's detection (back-projected by onboard_detector, base frame),
+  /// averaged over the frames since `since`, and whether it lies on its side; nullopt with
+  /// `why` when none is in view.
+  std::optional<BaseDetection> seenTarget(const SkillRequest& request, const ros::Time& since,
+                                          std::string& why);
+  /// The pre-grasp and grasp joints for `target`: with ~arm_geometry, inverse kinematics to
+  /// it at ~grasp_height, the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; a
+  /// can that lies on its side from straight above at ~lying_grasp_height (topGraspIk), the
+  /// pre-grasp ~pre_grasp_lift above it; without, the fixed ~arm_poses pre_grasp and grasp.
+  /// `out_of_reach`: the target was seen, but the arm cannot reach it from here.
+  bool graspJoints(const BaseDetection& target, GraspJoints& joints, bool& out_of_reach,
+                   std::string& why);
+  /// Translate the base, yaw held, until a lying can seen at `target` is
+  /// ~lying_grasp_distance ahead, and bring `target` into the base frame where it stopped.
+  bool closeInOnLyingCan(BaseDetection& target, const Preempted& preempted, std::string& why);
   /// ~place_slots: a list of [x, y] pairs; anything else refuses the start with a reason.
   static std::vector<Eigen::Vector2d> readSlots(XmlRpc::XmlRpcValue& slots);
   /// Translate the base, yaw held, until `point` (map) is `distance` ahead (within 1 cm).
@@ -121,9 +138,6 @@ class JetroverBackend : public RosBackendBase {
   /// The place pose: IK to `slot` (map) from the base's pose now with ~arm_geometry, else
   /// the fixed `place` pose.
   bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints, std::string& why);
-  /// `out_of_reach`: the target was seen, but the arm cannot reach it from here.
-  bool graspJoints(const SkillRequest& request, const ros::Time& since, std::vector<double>& pre,
-                   std::vector<double>& at, bool& out_of_reach, std::string& why);
   /// Wait `seconds` of ROS time, standing still; false when preempted.
   bool settle(double seconds, const Preempted& preempted, std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
@@ -150,6 +164,8 @@ class JetroverBackend : public RosBackendBase {
   double place_distance_ = 0.35;  ///< m ahead of the base a slot is placed (~station_standoff)
   std::optional<ArmGeometry> arm_geometry_;    ///< ~arm_geometry: run-time IK for the grasp
   double grasp_height_ = 0.06;                 ///< m: a standing can's centre
+  double lying_grasp_height_ = 0.033;          ///< m: the axis of a can on its side
+  double lying_grasp_distance_ = 0.30;         ///< m ahead: the arm reaches 0.36 from above
   double place_height_ = 0.15;                 ///< m: the grasp point over a bin (IK place)
   double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
   double pre_grasp_lift_ = 0.08;               ///< m above it

@@ -85,7 +85,14 @@ planner::Pose2D standoffPose(const Eigen::Vector3d& robot, const Eigen::Vector3d
 struct BaseDetection {
   std::string class_name;
   Eigen::Vector2d position;
+  /// The yaw of the can's axis in the base frame while it lies on its side; nullopt while it
+  /// stands.
+  std::optional<double> lying_yaw = std::nullopt;
 };
+/// The yaw of a can's axis from the orientation of its pose (adm/Observation: the pose's z
+/// axis is the can's axis), or nullopt when that axis is nearer vertical than horizontal: the
+/// can stands.
+std::optional<double> lyingAxisYaw(const Eigen::Quaterniond& orientation);
 /// The approach target: the nearest detection of the requested class (of any class when
 /// none is requested). nullopt when nothing of that class is in view: a closer can of
 /// another class is never taken for it.
@@ -97,6 +104,13 @@ std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& d
 /// does not put the fingers off the can's axis. nullopt when the last frame has none.
 std::optional<Eigen::Vector2d> averagedTarget(const std::vector<std::vector<BaseDetection>>& frames,
                                               const std::string& class_name, double radius);
+
+/// Whether the detections of `class_name` within `radius` of `around` over `frames` show a
+/// can lying on its side: when more than half of them lie, the mean yaw of their axes
+/// (an axis has no head, so the mean is taken of the doubled angles); otherwise nullopt.
+std::optional<double> averagedLyingAxis(const std::vector<std::vector<BaseDetection>>& frames,
+                                        const std::string& class_name,
+                                        const Eigen::Vector2d& around, double radius);
 
 /// One cycle of RGB-D centering: hold yaw and translate so the target sits `distance` ahead
 /// of the base on its x axis. The command is clipped to `max_speed` (m/s).
@@ -126,6 +140,13 @@ struct ArmGeometry {
 /// nullopt when the target is out of reach or a joint would pass its limit.
 std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
                                                 const ArmGeometry& arm);
+
+/// Inverse kinematics with the gripper pointing straight down, for a can lying on its side:
+/// joint1..joint5 that put the grasp point at `target` (base frame), the wrist rolled
+/// (joint5) so the fingers close across the can's axis, whose yaw in the base frame is
+/// `axis_yaw`. nullopt when the target is out of reach or a joint would pass its limit.
+std::optional<std::vector<double>> topGraspIk(const Eigen::Vector3d& target, double axis_yaw,
+                                              const ArmGeometry& arm);
 
 /// Where in a bin the next can goes, in map: the slots (x, y in the station's frame, m) are
 /// used in turn, so a can is not lowered onto one placed before it. No slots: the centre.
