@@ -9,6 +9,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 namespace adm::perception {
@@ -233,9 +234,32 @@ std::vector<Detection> mergeParts(std::vector<Detection> detections,
                         std::max(1.0, total);
     part_of->diameter = std::max(part_of->diameter, d.diameter);
     part_of->confidence = std::max(part_of->confidence, d.confidence);
+    if (d.pixels > part_of->pixels) part_of->axis = d.axis;  // the larger part shows more of it
     part_of->pixels += d.pixels;
   }
   return merged;
+}
+
+Eigen::Vector3d canAxis(const Eigen::Matrix3d& covariance, double elongation) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  const Eigen::Vector3d& values = solver.eigenvalues();  // ascending
+  if (values[2] >= elongation * values[1]) return solver.eigenvectors().col(2);
+  return solver.eigenvectors().col(0);
+}
+
+std::optional<double> lyingAxisYaw(const Eigen::Vector3d& axis, double axis_height,
+                                   const ColourClass& cls) {
+  if (axis.norm() < 1e-9) return std::nullopt;
+  const Eigen::Vector3d unit = axis.normalized();
+  const double halfway = (cls.diameter / 2.0 + cls.height / 2.0) / 2.0;
+  if (std::abs(unit.z()) >= std::sqrt(0.5) || axis_height >= halfway) return std::nullopt;
+  return std::atan2(unit.y(), unit.x());
+}
+
+Eigen::Quaterniond containerOrientation(const std::optional<double>& lying_yaw) {
+  if (!lying_yaw) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(*lying_yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(M_PI / 2.0, Eigen::Vector3d::UnitY()));
 }
 
 double detectionConfidence(double fill, double valid_depth_ratio) {
@@ -301,6 +325,8 @@ std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const 
         reject("no_valid_depth");
         continue;
       }
+      Eigen::Matrix3f covariance;
+      pcl::computeCovarianceMatrixNormalized(inliers, centroid, covariance);
       const Eigen::Vector3d surface = centroid.head<3>().cast<double>();
       const double width = box.width * surface.z() / camera.fx;
       const double height = box.height * surface.z() / camera.fy;
@@ -314,7 +340,8 @@ std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const 
                                             : std::min(width, height);
       const double fill = area / std::max(1.0, static_cast<double>(box.area()));
       out.push_back({cls.name, axisBehindSurface(surface, cls.diameter / 2.0), seen,
-                     detectionConfidence(fill, valid), pixels});
+                     detectionConfidence(fill, valid), pixels,
+                     canAxis(covariance.cast<double>(), config.axis_elongation)});
     }
   }
   return mergeParts(std::move(out), config.classes);

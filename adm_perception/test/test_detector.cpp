@@ -227,5 +227,38 @@ TEST(Merge, PartsOfOneCanBecomeOneDetection) {
   EXPECT_DOUBLE_EQ(merged[2].position.x(), 0.2);
 }
 
+TEST(Axis, AlongTheLongestExtentOrTheRoundEndsNormal) {
+  // A can seen from the side: variances 0.0012 along y (0.12 m long: 0.12^2 / 12), 0.0003 across,
+  // 0.00002 in depth. 0.0012 >= 1.5 * 0.0003: the axis is y.
+  const Eigen::Vector3d side = canAxis(Eigen::Vector3d(0.0003, 0.0012, 0.00002).asDiagonal(), 1.5);
+  EXPECT_NEAR(std::abs(side.y()), 1.0, 1e-9);
+  // Its round end facing the camera: 0.00027 in x and y (r^2 / 4 of a 0.033 m disc), nearly
+  // nothing in depth (z): not elongated, so the axis is the disc's normal, z.
+  const Eigen::Vector3d end =
+      canAxis(Eigen::Vector3d(0.00027, 0.00027, 0.000001).asDiagonal(), 1.5);
+  EXPECT_NEAR(std::abs(end.z()), 1.0, 1e-9);
+}
+
+TEST(Axis, LyingOnlyWithAHorizontalAxisAndALowAxisPoint) {
+  const ColourClass can;  // 0.066 across, 0.12 tall: halfway between 0.033 and 0.06 is 0.0465
+  // Horizontal at yaw 0.5, the axis point 0.033 up: lying, at yaw 0.5 (and an axis has no head).
+  const Eigen::Vector3d across(std::cos(0.5), std::sin(0.5), 0.0);
+  ASSERT_TRUE(lyingAxisYaw(across, 0.033, can));
+  EXPECT_NEAR(*lyingAxisYaw(across, 0.033, can), 0.5, 1e-9);
+  // 40 degrees up from horizontal still lies; 50 does not.
+  EXPECT_TRUE(lyingAxisYaw({std::cos(0.70), 0.0, std::sin(0.70)}, 0.033, can));
+  EXPECT_FALSE(lyingAxisYaw({std::cos(0.87), 0.0, std::sin(0.87)}, 0.033, can));
+  // A flat patch of a standing can cut at the top: horizontal axis, but the point is 0.06 up.
+  EXPECT_FALSE(lyingAxisYaw(across, 0.06, can));
+  EXPECT_FALSE(lyingAxisYaw(Eigen::Vector3d::Zero(), 0.033, can));  // unknown
+}
+
+TEST(Axis, ContainerOrientationPutsZOnTheAxis) {
+  EXPECT_TRUE(containerOrientation(std::nullopt).isApprox(Eigen::Quaterniond::Identity()));
+  // Lying at yaw 1.0: z goes to (cos 1, sin 1, 0).
+  const Eigen::Vector3d z = containerOrientation(1.0) * Eigen::Vector3d::UnitZ();
+  EXPECT_TRUE(z.isApprox(Eigen::Vector3d(std::cos(1.0), std::sin(1.0), 0.0), 1e-12));
+}
+
 }  // namespace
 }  // namespace adm::perception

@@ -11,7 +11,8 @@
 # 0, 0.34: folded back over the deck, behind the camera), place (0.42, 0, 0.15) over the bin
 # that station_standoff leaves 0.42 m ahead, its bottom 1 cm above the walls. The gripper
 # stays level in every pose. deliver moves the base so the bin's next slot is place_distance
-# ahead and solves the place by IK to that slot from where the base stopped, at place_height;
+# ahead and solves the place by IK to that slot from where the base stopped: pre_place_lift
+# above it first, then down to place_height;
 # the named place pose is what extend_arm uses at a bin.
 arm_geometry: {shoulder_x: 0.10, shoulder_z: 0.16, upper: 0.13, fore: 0.13, reach: 0.08,
                joint_limit: 2.09}
@@ -25,6 +26,7 @@ arm_poses:
 station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; footprint_radius below
 place_distance: 0.38           # m: the arm reaches 0.44 m ahead at place_height
 place_height: 0.15             # m: the grasp point over a bin
+pre_place_lift: 0.08           # m: the can comes in this much higher, clear of the walls
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm

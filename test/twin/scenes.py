@@ -35,6 +35,7 @@ class Seen:
     cls: str
     world: np.ndarray  # on the can's axis, map frame
     diameter: float
+    lying_yaw: Optional[float]  # the axis's yaw in map while it lies on its side, else None
 
 
 @dataclass
@@ -83,8 +84,8 @@ def look(twin: Twin, tool: str, candidates: Sequence[Tuple[str, float, float]] =
                                  depth_path, "--world-from-camera", *pose, *asked],
                                 check=True, capture_output=True, text=True)
     out = json.loads(result.stdout)
-    seen = [Seen(d["class"], position + rotation @ np.asarray(d["position"]), d["diameter"])
-            for d in out["detections"]]
+    seen = [Seen(d["class"], position + rotation @ np.asarray(d["position"]), d["diameter"],
+                 d["lying_yaw"]) for d in out["detections"]]
     return Frame(seen, out["rejections"], [a["clearly_empty"] for a in out["absence"]], rgb)
 
 

@@ -8,6 +8,8 @@ found from 1.0 down to 0.1; at 0.05 segmentation breaks the can into fragments t
 the size check, and at 0.02 nothing segments. In neither is the can judged absent."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -49,14 +51,30 @@ def test_upright_cans_are_found_once_each_on_their_axis():
     # radius (that was a +0.3 to +1.5 cm outward bias).
     assert all(len(e) == 1 and e[0] < 0.01 for e in found.values()), found
     assert frame.rejections == []
+    assert [seen.lying_yaw for seen in frame.detections] == [None, None]  # standing
 
 
-@pytest.mark.parametrize("yaw", [0.3, 1.5], ids=["across", "end_on"])
-def test_a_lying_can_passes_the_size_check(yaw):
-    frame, truth = scene([CanSpec("c1", "red_can", 0.6, 0.0, lying=True, yaw=yaw)])
+@pytest.mark.parametrize("yaw", [0.3, 0.8, 1.5, 2.3],
+                         ids=["across", "oblique", "end_on", "oblique_other_way"])
+def test_a_lying_can_passes_the_size_check_and_shows_its_axis(yaw):
+    cans = [CanSpec("c1", "red_can", 0.6, 0.0, lying=True, yaw=yaw)]
+    twin = make_twin(cans)
+    try:
+        axis = twin.lying_axis_yaw("c1")
+        frame = look(twin, TOOL)
+        truth = {"c1": ("red_can", axis_point(twin, "c1"))}
+    finally:
+        twin.close()
     found = errors_by_can(frame, truth)
     # End on, the camera sees the can's end, 6 cm in front of its centre: within 3 cm.
     assert len(found["c1"]) == 1 and found["c1"][0] < 0.03, (found, frame.rejections)
+    # The axis the grasp from above turns the wrist across (an axis has no head). Oblique,
+    # the round end joins the side in the visible surface and pulls the estimate 0.22 rad
+    # off. 0.3 rad is well within the grasp's margin: fingers 0.3 rad off square close on
+    # 0.066 / cos(0.3) = 0.069 m of can, and they open to 0.09 m.
+    seen = frame.detections[0].lying_yaw
+    assert axis is not None and seen is not None, frame.detections
+    assert abs(math.remainder(seen - axis, math.pi)) < 0.3, (seen, axis)
 
 
 def test_a_can_a_third_visible_behind_a_box_is_found():

@@ -269,7 +269,9 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("grasp_height", grasp_height_, grasp_height_);
   pnh.param("lying_grasp_height", lying_grasp_height_, lying_grasp_height_);
   pnh.param("lying_grasp_distance", lying_grasp_distance_, lying_grasp_distance_);
+  pnh.param("grasp_settle", grasp_settle_, grasp_settle_);
   pnh.param("place_height", place_height_, place_height_);
+  pnh.param("pre_place_lift", pre_place_lift_, pre_place_lift_);
   pnh.param("pre_grasp_back", pre_grasp_back_, pre_grasp_back_);
   pnh.param("pre_grasp_lift", pre_grasp_lift_, pre_grasp_lift_);
   if (pnh.hasParam("arm_geometry")) {
@@ -561,15 +563,15 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
   return false;
 }
 
-bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints,
-                                  std::string& why) {
+bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& above,
+                                  std::vector<double>& at, std::string& why) {
   if (!arm_geometry_) {
     const auto fixed = arm_poses_.find("place");
     if (fixed == arm_poses_.end()) {
       why = "arm pose `place` is missing, and there is no ~arm_geometry";
       return false;
     }
-    joints = fixed->second;
+    above = at = fixed->second;
     return true;
   }
   Eigen::Vector3d robot;
@@ -579,16 +581,19 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
     return false;
   }
   const Eigen::Vector2d in_base = inBaseFrame(slot, robot.head<2>(), yaw);
+  const auto over = levelGraspIk(
+      Eigen::Vector3d(in_base.x(), in_base.y(), place_height_ + pre_place_lift_), *arm_geometry_);
   const auto solved =
       levelGraspIk(Eigen::Vector3d(in_base.x(), in_base.y(), place_height_), *arm_geometry_);
-  if (!solved) {
+  if (!over || !solved) {
     char where[64];
     std::snprintf(where, sizeof where, "(%.3f, %.3f)", in_base.x(), in_base.y());
     why =
         std::string("the bin's slot at ") + where + " in the base frame is out of the arm's reach";
     return false;
   }
-  joints = *solved;
+  above = *over;
+  at = *solved;
   return true;
 }
 
@@ -598,19 +603,24 @@ SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted&
   bool out_of_reach = false;
   const ros::Time since = ros::Time::now();
   if (!gripper(false, preempted, why)) return {false, false, why};
-  auto target = seenTarget(request, since, why);
-  if (!target) return {false, false, why};
-  if (arm_geometry_ && target->lying_yaw) {
+  // The fixed poses of an arm without ~arm_geometry aim at no detection.
+  BaseDetection target{request.entity_class, Eigen::Vector2d::Zero()};
+  if (arm_geometry_) {
+    const auto seen = seenTarget(request, since, why);
+    if (!seen) return {false, false, why};
+    target = *seen;
+  }
+  if (target.lying_yaw) {
     // From above the arm reaches less far than level, and nearer than the camera sees the
     // floor: the base closes in on the can's seen position by odometry, yaw held.
     ROS_INFO_STREAM_NAMED("executor", "grasp: the " << request.entity_class
                                                     << " lies on its side, axis at yaw "
-                                                    << *target->lying_yaw
+                                                    << *target.lying_yaw
                                                     << " in the base frame; grasping from above");
-    if (!closeInOnLyingCan(*target, preempted, why)) return {false, false, why};
+    if (!closeInOnLyingCan(target, preempted, why)) return {false, false, why};
   }
-  if (!graspJoints(*target, joints, out_of_reach, why)) {
-    if (!out_of_reach || target->lying_yaw) return {false, false, why};
+  if (!graspJoints(target, joints, out_of_reach, why)) {
+    if (!out_of_reach || target.lying_yaw) return {false, false, why};
     // The base came to rest nearer or farther than the arm reaches (it coasts on after the
     // approach's last command): centre on the can once more and solve from the new frames.
     ROS_INFO_STREAM_NAMED("executor", "grasp: " << why << "; centring on it again");
@@ -618,19 +628,29 @@ SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted&
     if (!centred.success) return {false, false, why + "; centring again: " + centred.reason};
     const ros::Time again = ros::Time::now();
     if (!settle(grasp_average_window_, preempted, why)) return {false, false, why};
-    target = seenTarget(request, again, why);
-    if (!target || !graspJoints(*target, joints, out_of_reach, why)) return {false, false, why};
+    const auto seen = seenTarget(request, again, why);
+    if (!seen) return {false, false, why};
+    target = *seen;
+    if (!graspJoints(target, joints, out_of_reach, why)) return {false, false, why};
   }
+  // The arm counts as there within ~joint_tolerance; it closes that last gap before the
+  // fingers close, or they close off the can's axis.
   if (!armToJoints("pre_grasp", joints.pre, preempted, why) ||
-      !armToJoints("grasp", joints.at, preempted, why) || !gripper(true, preempted, why) ||
-      !armTo("carry", preempted, why)) {
+      !armToJoints("grasp", joints.at, preempted, why) || !settle(grasp_settle_, preempted, why) ||
+      !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
     return {false, false, why};
   }
   const double servo = gripperPosition();
   const bool captured = servo > capture_min_ && servo < capture_max_;
-  const std::string how = joints.from_above ? ", from above (it lay on its side)" : "";
+  char aimed[96] = "";
+  if (arm_geometry_) {
+    std::snprintf(aimed, sizeof aimed, " (aimed at (%.3f, %.3f) in the base frame%s)",
+                  target.position.x(), target.position.y(),
+                  joints.from_above ? ", from above: it lay on its side" : "");
+  }
   return {captured, true,
-          (captured ? "gripper servo stopped on the can" : "gripper closed on nothing") + how};
+          (captured ? "gripper servo stopped on the can" : "gripper closed on nothing") +
+              std::string(aimed)};
 }
 
 SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {
@@ -657,8 +677,11 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std::string why;
-  std::vector<double> place;
-  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, place, why) ||
+  // The can goes in over the walls, then down to ~place_height: swung in at that height
+  // straight from carry, the can would brush the near wall and shift in the fingers.
+  std::vector<double> above, place;
+  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, above, place, why) ||
+      !armToJoints("over the bin", above, preempted, why) ||
       !armToJoints("place", place, preempted, why)) {
     return {false, false, why};
   }

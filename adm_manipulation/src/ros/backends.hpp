@@ -135,9 +135,10 @@ class JetroverBackend : public RosBackendBase {
   /// Translate the base, yaw held, until `point` (map) is `distance` ahead (within 1 cm).
   bool alignOn(const Eigen::Vector2d& point, double distance, const Preempted& preempted,
                std::string& why);
-  /// The place pose: IK to `slot` (map) from the base's pose now with ~arm_geometry, else
-  /// the fixed `place` pose.
-  bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& joints, std::string& why);
+  /// The place poses: with ~arm_geometry, IK to `slot` (map) from the base's pose now,
+  /// ~pre_place_lift above ~place_height and at it; else the fixed `place` pose for both.
+  bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& above, std::vector<double>& at,
+                   std::string& why);
   /// Wait `seconds` of ROS time, standing still; false when preempted.
   bool settle(double seconds, const Preempted& preempted, std::string& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
@@ -167,6 +168,8 @@ class JetroverBackend : public RosBackendBase {
   double lying_grasp_height_ = 0.033;          ///< m: the axis of a can on its side
   double lying_grasp_distance_ = 0.30;         ///< m ahead: the arm reaches 0.36 from above
   double place_height_ = 0.15;                 ///< m: the grasp point over a bin (IK place)
+  double pre_place_lift_ = 0.08;               ///< m above place_height on the way in
+  double grasp_settle_ = 0.3;                  ///< s the arm settles at the grasp before closing
   double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
   double pre_grasp_lift_ = 0.08;               ///< m above it
   std::map<std::string, std::size_t> placed_;  ///< cans this executor released, by station

@@ -146,7 +146,8 @@ class OnboardDetector {
     adm::ObservationArray out;
     out.header.stamp = color->header.stamp;
     auto observation = [&](const std::string& cls, const Eigen::Vector3d& p, double confidence,
-                           bool absent, const std::string& frame) {
+                           bool absent, const std::string& frame,
+                           const Eigen::Quaterniond& orientation) {
       adm::Observation o;
       o.class_name = cls;
       o.pose.header.frame_id = frame;
@@ -154,7 +155,10 @@ class OnboardDetector {
       o.pose.pose.position.x = p.x();
       o.pose.pose.position.y = p.y();
       o.pose.pose.position.z = p.z();
-      o.pose.pose.orientation.w = 1.0;
+      o.pose.pose.orientation.w = orientation.w();
+      o.pose.pose.orientation.x = orientation.x();
+      o.pose.pose.orientation.y = orientation.y();
+      o.pose.pose.orientation.z = orientation.z();
       o.confidence = static_cast<float>(confidence);
       o.source = "onboard";
       o.sensor_id = sensor_id_;
@@ -162,17 +166,28 @@ class OnboardDetector {
       return o;
     };
     std::vector<std::pair<std::string, Eigen::Vector3d>> seen;
-    std::vector<const Detection*> on_floor;
+    std::vector<std::pair<const Detection*, Eigen::Quaterniond>> on_floor;  // in the base frame
+    const Eigen::Quaterniond map_from_base(map_from_camera.linear() *
+                                           base_from_camera.linear().transpose());
     for (const auto& d : detections) {
-      if (!onFloor(base_from_camera * d.position, config_.max_floor_height)) {
+      const Eigen::Vector3d in_base = base_from_camera * d.position;
+      if (!onFloor(in_base, config_.max_floor_height)) {
         count("rejected/off_floor");  // the can in the gripper, or on a shelf
         continue;
       }
-      on_floor.push_back(&d);
+      const auto cls = std::find_if(config_.classes.begin(), config_.classes.end(),
+                                    [&d](const ColourClass& c) { return c.name == d.class_name; });
+      // base_footprint's z is up from the floor: it judges whether the can lies.
+      const auto lying = cls == config_.classes.end()
+                             ? std::nullopt
+                             : lyingAxisYaw(base_from_camera.linear() * d.axis, in_base.z(), *cls);
+      if (lying) count("lying");
+      const Eigen::Quaterniond in_base_orientation = containerOrientation(lying);
+      on_floor.emplace_back(&d, in_base_orientation);
       const Eigen::Vector3d in_map = map_from_camera * d.position;
       seen.emplace_back(d.class_name, in_map);
-      out.observations.push_back(
-          observation(d.class_name, in_map, d.confidence, false, map_frame_));
+      out.observations.push_back(observation(d.class_name, in_map, d.confidence, false, map_frame_,
+                                             map_from_base * in_base_orientation));
     }
     // Verified absence, per candidate of every record: only where a can would be clearly
     // visible (its whole silhouette in view and in range) and the camera sees through it.
@@ -210,7 +225,8 @@ class OnboardDetector {
                             config_.see_through_margin)) {
             continue;
           }
-          out.observations.push_back(observation(r.class_name, spot, 0.9, true, map_frame_));
+          out.observations.push_back(observation(r.class_name, spot, 0.9, true, map_frame_,
+                                                 Eigen::Quaterniond::Identity()));
         }
       }
     }
@@ -224,9 +240,9 @@ class OnboardDetector {
       // Every detection of every class in the base frame: the approach picks its own class.
       adm::ObservationArray targets;
       targets.header.stamp = color->header.stamp;
-      for (const Detection* d : on_floor) {
+      for (const auto& [d, orientation] : on_floor) {
         targets.observations.push_back(observation(d->class_name, base_from_camera * d->position,
-                                                   d->confidence, false, base_frame_));
+                                                   d->confidence, false, base_frame_, orientation));
       }
       target_pub_.publish(targets);
     }

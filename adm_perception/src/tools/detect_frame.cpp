@@ -99,10 +99,20 @@ int main(int argc, char** argv) {
     std::vector<std::string> rejections;
     nlohmann::json out = {{"detections", nlohmann::json::array()}, {"rejections", nullptr}};
     for (const auto& d : detect(bgr, depth_m, camera, config, &rejections)) {
-      out["detections"].push_back({{"class", d.class_name},
-                                   {"position", {d.position.x(), d.position.y(), d.position.z()}},
-                                   {"diameter", d.diameter},
-                                   {"confidence", d.confidence}});
+      nlohmann::json seen = {{"class", d.class_name},
+                             {"position", {d.position.x(), d.position.y(), d.position.z()}},
+                             {"diameter", d.diameter},
+                             {"confidence", d.confidence},
+                             {"lying_yaw", nullptr}};
+      const auto cls = std::find_if(config.classes.begin(), config.classes.end(),
+                                    [&d](const ColourClass& k) { return k.name == d.class_name; });
+      // With the camera's pose in a world whose z is up from the floor: whether it lies.
+      if (posed && cls != config.classes.end()) {
+        const auto lying = lyingAxisYaw(world_from_camera.linear() * d.axis,
+                                        (world_from_camera * d.position).z(), *cls);
+        if (lying) seen["lying_yaw"] = *lying;
+      }
+      out["detections"].push_back(seen);
     }
     out["rejections"] = rejections;
     out["absence"] = nlohmann::json::array();

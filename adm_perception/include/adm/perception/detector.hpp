@@ -1,11 +1,13 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 namespace adm::perception {
@@ -39,6 +41,7 @@ struct DetectorConfig {
   double max_white_gain = 3.0;
   double cut_margin =
       0.03;  ///< metres nearer than a blob's edge that makes a neighbour an occluder
+  double axis_elongation = 1.5;  ///< canAxis: a surface this elongated shows the axis's length
 };
 
 /// Pinhole intrinsics of the aligned colour/depth pair.
@@ -54,6 +57,9 @@ struct Detection {
   double diameter = 0.0;                               ///< the blob's narrower uncut extent, metres
   double confidence = 0.0;
   std::size_t pixels = 0;  ///< of the blob, for merging the parts of one can
+  /// The direction of the can's axis (unit, no head) estimated from its visible surface
+  /// (canAxis); zero when unknown.
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();
 };
 
 /// Which sides of a blob are cut off by the image border or by something nearer the camera
@@ -128,6 +134,26 @@ bool sizeFits(double width, double height, const BlobCuts& cuts, const ColourCla
 /// average pi/4 of the radius nearer the camera than the axis (the mean of sqrt(r^2 - x^2)
 /// over the width), so the axis is that much further along the viewing ray.
 Eigen::Vector3d axisBehindSurface(const Eigen::Vector3d& surface, double radius);
+
+/// The direction of a can's axis from the covariance of its visible surface points: along
+/// the longest extent when the surface is elongated (its largest eigenvalue at least
+/// `elongation` times the next: a can seen from the side, 0.12 m long against 0.066 m
+/// across), else along the flattest direction, the normal of the round end that a lying can
+/// seen end on shows the camera.
+Eigen::Vector3d canAxis(const Eigen::Matrix3d& covariance, double elongation);
+
+/// The yaw of a can's axis while it lies on its side, from that axis and the height of its
+/// axis point above the floor (both in a frame with z up from the floor): lying when the axis
+/// is within 45 degrees of horizontal and the axis point is nearer the floor than halfway
+/// between a lying can's (half its diameter) and a standing one's (half its height). A
+/// standing can cut off at the top or bottom can show a flat patch whose axis looks
+/// horizontal; its axis point stays high. nullopt while it stands or the axis is unknown.
+std::optional<double> lyingAxisYaw(const Eigen::Vector3d& axis, double axis_height,
+                                   const ColourClass& cls);
+
+/// A container's orientation as adm/Observation carries it, its axis as the z axis: the
+/// identity while it stands; lying, a quarter turn about y (z onto x), then `lying_yaw` about z.
+Eigen::Quaterniond containerOrientation(const std::optional<double>& lying_yaw);
 
 /// One detection per can: detections of a class whose axis points lie within one diameter of
 /// each other are parts of one can (split by a highlight, a shadow or a thin occluder) and
