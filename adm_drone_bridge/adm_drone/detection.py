@@ -48,13 +48,44 @@ def load_classes(path: str) -> Tuple[List[ColourClass], float]:
     return classes, float(table.get("size_tolerance", 0.5))
 
 
-def detect_blobs(bgr: np.ndarray, classes: Sequence[ColourClass], min_area: float = 12.0) -> List[Blob]:
-    """Connected regions of each class's colour, larger than min_area pixels."""
+def white_patch_gains(bgr: np.ndarray, share: float = 0.05, max_gain: float = 3.0) -> np.ndarray:
+    """Per-channel (B, G, R) gains by the white-patch rule on the scene's neutral surfaces, as
+    onboard_detector's whitePatchGains: the illuminant is the mean colour of the brightest
+    `share` (by their largest channel) of the less saturated half of the pixels, and each
+    weaker channel is raised to match the strongest, by at most `max_gain`. A warm room then
+    no longer turns a brown object red; under white light the gains stay near 1."""
     hsv = cv2.cvtColor(bgr, cv2.COLOR_BGR2HSV)
+    saturation, value = hsv[..., 1], hsv[..., 2]
+    neutral = saturation <= np.quantile(saturation, 0.5)
+    brightest = neutral & (value >= np.quantile(value[neutral], 1.0 - share))
+    illuminant = bgr[brightest].reshape(-1, 3).mean(axis=0)
+    strongest = illuminant.max()
+    if strongest <= 0:
+        return np.ones(3)
+    with np.errstate(divide="ignore"):
+        return np.where(illuminant > 0, np.minimum(max_gain, strongest / illuminant), max_gain)
+
+
+def adaptive_value_floor(configured: int, bright_level: float, relative: float = 0.3,
+                         minimum: int = 12) -> int:
+    """The V floor to segment with, as onboard_detector's adaptiveValueFloor: the configured
+    one, lowered in a dim scene to `relative` of its bright level (the 90th-percentile V),
+    never below `minimum`."""
+    return min(configured, max(minimum, int(round(relative * bright_level))))
+
+
+def detect_blobs(bgr: np.ndarray, classes: Sequence[ColourClass], min_area: float = 12.0) -> List[Blob]:
+    """Connected regions of each class's colour, larger than min_area pixels, after white
+    balance and with each range's V floor lowered in a dim scene (the onboard detector's
+    rules): a warm room or a dim one would otherwise shift or cut every can's colour."""
+    balanced = np.clip(bgr.astype(np.float32) * white_patch_gains(bgr), 0, 255).astype(np.uint8)
+    hsv = cv2.cvtColor(balanced, cv2.COLOR_BGR2HSV)
+    bright = float(np.quantile(hsv[..., 2], 0.9))
     blobs = []
     for cls in classes:
         mask = np.zeros(hsv.shape[:2], np.uint8)
         for low, high in cls.ranges:
+            low = (low[0], low[1], adaptive_value_floor(int(low[2]), bright))
             mask |= cv2.inRange(hsv, np.array(low, np.uint8), np.array(high, np.uint8))
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         for contour in contours:

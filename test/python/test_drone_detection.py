@@ -6,10 +6,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "adm_drone_bridge"))
-from adm_drone.detection import detect_blobs, ground_point, load_classes, to_ground  # noqa: E402
+from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
+                                 load_classes, to_ground, white_patch_gains)
 
 K = np.array([[250.0, 0, 160], [0, 250.0, 120], [0, 0, 1]])
 R = np.diag([1.0, -1.0, -1.0])      # looking straight down
@@ -99,3 +101,39 @@ def test_tilted_forward_views_localize_upright_cans():
             reasons = {to_ground(b, K, R_map_opt, camera, tolerance)[1]
                        for b in detect_blobs(image, flat)}
             assert reasons == {"wrong_size"}, (pitch, reasons)
+
+
+def test_the_value_floor_drops_in_a_dim_scene_but_not_below_the_minimum():
+    # Bright level 200: 0.3 * 200 = 60 is under the configured 70. Level 100: 30. Level 20:
+    # 6, held at the minimum 12. Bright level 255 leaves the configured 70.
+    assert adaptive_value_floor(70, 200) == 60
+    assert adaptive_value_floor(70, 100) == 30
+    assert adaptive_value_floor(70, 20) == 12
+    assert adaptive_value_floor(70, 255) == 70
+
+
+def test_white_patch_gains_neutralise_a_warm_illuminant():
+    # A grey floor lit warm, (B, G, R) = (100, 150, 200), with a saturated red patch: the
+    # neutral half is the floor, so B is raised 2x and G 4/3 to match R.
+    image = np.full((20, 20, 3), (100, 150, 200), np.uint8)
+    image[:5, :5] = (0, 0, 255)
+    assert white_patch_gains(image) == pytest.approx([2.0, 4.0 / 3.0, 1.0], rel=1e-6)
+    # Under white light the gains stay 1; a channel at 0 is raised by at most 3.
+    assert white_patch_gains(np.full((8, 8, 3), 180, np.uint8)) == pytest.approx([1.0, 1.0, 1.0])
+    assert white_patch_gains(np.full((8, 8, 3), (0, 90, 90), np.uint8))[0] == 3.0
+
+
+def test_a_can_in_dim_warm_light_is_still_found():
+    sys.path.insert(0, str(ROOT / "scripts"))
+    import make_perception_bags as bags
+    classes, tolerance = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
+    # The bag scene at a quarter of its brightness, tinted warm: without the rules, V of the
+    # cans falls under the floor of 70 and nothing segments.
+    dim = np.clip(bags.render().astype(np.float32) * np.array([0.15, 0.22, 0.3]), 0, 255)
+    found = {}
+    for blob in detect_blobs(dim.astype(np.uint8), classes):
+        detection, _ = to_ground(blob, K, R, T, tolerance)
+        if detection is not None:
+            found[detection.cls] = detection
+    assert math.hypot(found["red_can"].x - 0.8, found["red_can"].y - 0.3) < 0.02, found
+    assert math.hypot(found["blue_can"].x - 1.3, found["blue_can"].y - 0.7) < 0.02, found
