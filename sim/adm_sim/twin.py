@@ -120,10 +120,11 @@ class Twin:
         self.held: Optional[str] = None
         self.grasp_constraint: Optional[int] = None
         self.delivered: Dict[str, str] = {}
-        # Cans let go of (released or slipped) and not yet at rest: where and when.
-        self.falling: Dict[str, Tuple[float, np.ndarray]] = {}
-        # Cans that came to rest outside every bin after being let go of, with where.
-        self.missed: List[Tuple[str, np.ndarray, np.ndarray]] = []
+        # Cans let go of (released or slipped) and not yet at rest: where, and the robot's pose.
+        self.falling: Dict[str, Tuple[np.ndarray, Tuple[float, float, float]]] = {}
+        # Cans that came to rest outside every bin after being let go of: the can, where it was
+        # let go of, the robot's pose then, and where it came to rest.
+        self.missed: List[Tuple[str, np.ndarray, Tuple[float, float, float], np.ndarray]] = []
         self.drone = self._make_drone()
         self.drone_pose = (np.zeros(3), 0.0)
         self.set_arm(self.arm_goal, 0.5)
@@ -376,7 +377,7 @@ class Twin:
         if self.grasp_constraint is not None:
             pb.removeConstraint(self.grasp_constraint, physicsClientId=self.client)
             self._collide_with_robot(self.cans[self.held], True)
-            self.falling[self.held] = (self.time, self.can_pose(self.held)[0])
+            self.falling[self.held] = (self.can_pose(self.held)[0], self.robot_pose())
         self.grasp_constraint = None
         self.held = None
 
@@ -396,7 +397,7 @@ class Twin:
                     self.delivered[name] = bin_name
             let_go = self.falling.pop(name, None)
             if let_go is not None and name not in self.delivered:
-                self.missed.append((name, let_go[1], position))
+                self.missed.append((name, let_go[0], let_go[1], position))
 
     def correct_deliveries(self) -> int:
         return sum(1 for name, b in self.delivered.items() if self.bins[b][2] == self.can_class[name])

@@ -493,10 +493,10 @@ class BulletWorldNode:
                 self.reported_deliveries = dict(twin.delivered)
                 self.publish_truth()
             while twin.missed:
-                name, let_go, rest = twin.missed.pop(0)
-                rospy.logwarn("bullet_world: %s (%s), let go of at (%.3f, %.3f, %.3f), came to rest "
-                              "outside every bin at (%.3f, %.3f, %.3f)", name, twin.can_class[name],
-                              *let_go, *rest)
+                name, let_go, robot, rest = twin.missed.pop(0)
+                rospy.logwarn("bullet_world: %s (%s), let go of at (%.3f, %.3f, %.3f) with the robot "
+                              "at (%.3f, %.3f, yaw %.3f), came to rest outside every bin at (%.3f, "
+                              "%.3f, %.3f)", name, twin.can_class[name], *let_go, *robot, *rest)
             if self.rates["diagnostics"].due(t):
                 self.publish_truth()
                 self.publish_diagnostics(stamp, wall_elapsed)

@@ -581,6 +581,10 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
     return false;
   }
   const Eigen::Vector2d in_base = inBaseFrame(slot, robot.head<2>(), yaw);
+  ROS_INFO_STREAM_NAMED("executor", "deliver: the slot is at ("
+                                        << in_base.x() << ", " << in_base.y()
+                                        << ") in the base frame, the base at (" << robot.x() << ", "
+                                        << robot.y() << ", yaw " << yaw << ")");
   const auto over = levelGraspIk(
       Eigen::Vector3d(in_base.x(), in_base.y(), place_height_ + pre_place_lift_), *arm_geometry_);
   const auto solved =
@@ -637,20 +641,29 @@ SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted&
   // fingers close, or they close off the can's axis.
   if (!armToJoints("pre_grasp", joints.pre, preempted, why) ||
       !armToJoints("grasp", joints.at, preempted, why) || !settle(grasp_settle_, preempted, why) ||
-      !gripper(true, preempted, why) || !armTo("carry", preempted, why)) {
+      !gripper(true, preempted, why)) {
     return {false, false, why};
   }
+  // The servo, read at the lift's end, says whether the can came along. A lift that stops
+  // short fails the skill only when the hand is empty: with the can held, the next navigation
+  // stows the arm first (and fails if it cannot).
+  // A can taken from above comes straight up first: swung towards carry from the floor, the
+  // wrist would drive its end into the floor and twist it in the fingers.
+  const bool lifted = (!joints.from_above || armToJoints("lift", joints.pre, preempted, why)) &&
+                      armTo("carry", preempted, why);
   const double servo = gripperPosition();
   const bool captured = servo > capture_min_ && servo < capture_max_;
+  if (!lifted && !captured) return {false, false, why};
   char aimed[96] = "";
   if (arm_geometry_) {
     std::snprintf(aimed, sizeof aimed, " (aimed at (%.3f, %.3f) in the base frame%s)",
                   target.position.x(), target.position.y(),
                   joints.from_above ? ", from above: it lay on its side" : "");
   }
+  const std::string after = lifted ? "" : "; the lift stopped short: " + why;
   return {captured, true,
           (captured ? "gripper servo stopped on the can" : "gripper closed on nothing") +
-              std::string(aimed)};
+              std::string(aimed) + after};
 }
 
 SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {
@@ -693,12 +706,18 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
                 ", closed on nothing)",
             true};
   }
-  if (!gripper(false, preempted, why) || !armTo("carry", preempted, why)) {
-    return {false, false, why};
-  }
+  if (!gripper(false, preempted, why)) return {false, false, why};
+  // Once the servo shows the gripper open over the bin, the can is in: an arm that then does
+  // not get back to carry fails the next navigation (which stows it first), not this delivery.
   const bool released = std::abs(gripperPosition() - gripper_open_) < release_tolerance_;
   if (released) ++placed_[request.station];
-  return {released, true, released ? "gripper opened over the bin" : "gripper did not open"};
+  // Straight up out of the bin first: swung back from low in the bin, the open fingers would
+  // catch the top of the can they let go of and tip it out over the near wall.
+  const bool back = armToJoints("over the bin", above, preempted, why) &&
+                    armTo("carry", preempted, why);
+  const std::string after = back ? "" : "; the arm did not get back to carry: " + why;
+  return {released, true,
+          (released ? "gripper opened over the bin" : "gripper did not open") + after};
 }
 
 SkillResult JetroverBackend::verify(const SkillRequest& request, const Preempted& preempted) {
