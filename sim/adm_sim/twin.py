@@ -72,6 +72,10 @@ class TwinConfig:
     light_colour: Tuple[float, float, float] = (1.0, 1.0, 1.0)  # the illuminant; warm: (1, .75, .45)
     max_speed: float = 0.5             # m/s, the base's limit
     max_turn: float = 1.5              # rad/s
+    # The base stops when no command has come for this long, as ROS base controllers do
+    # (diff_drive_controller's cmd_vel_timeout, 0.5 s): a controller starved of CPU then
+    # cannot leave it driving on its last command.
+    cmd_vel_timeout: float = 0.5       # s of simulated time
 
 
 def _quat_yaw(yaw: float) -> List[float]:
@@ -109,6 +113,11 @@ class Twin:
             pb.changeDynamics(self.robot, self.links[finger], lateralFriction=1.0,
                               physicsClientId=self.client)
         self.velocity = (0.0, 0.0, 0.0)           # body frame vx, vy, wz
+        # Where the base stands while commanded to stand still: its wheel motors hold it, so
+        # the arm's reaction and contacts do not turn or shift it (as they would a box on
+        # frictional feet, by 0.25 rad over one place).
+        self.standing: Optional[Tuple[float, float, float]] = None
+        self.last_command = 0.0
         self.arm_goal = [0.0] * len(ARM_JOINTS)
         self.arm_speed = [1.0] * len(ARM_JOINTS)  # rad/s per joint of the current move
         self.arm_blocked: Dict[str, float] = {}   # joints held where they were (fault)
@@ -226,6 +235,7 @@ class Twin:
             vx, vy = vx * self.config.max_speed / speed, vy * self.config.max_speed / speed
         wz = max(-self.config.max_turn, min(self.config.max_turn, wz))
         self.velocity = (vx, vy, wz)
+        self.last_command = self.time
 
     def set_arm(self, goal: Sequence[float], duration: float) -> None:
         """Move every arm joint to `goal` (radians, clamped to the URDF limits) so that all
@@ -288,6 +298,8 @@ class Twin:
 
     # --- the step ----------------------------------------------------------------------
     def step(self) -> None:
+        if self.time - self.last_command > self.config.cmd_vel_timeout:
+            self.velocity = (0.0, 0.0, 0.0)
         x, y, yaw = self.robot_pose()
         vx, vy, wz = self.velocity
         c, s = math.cos(yaw), math.sin(yaw)
@@ -311,6 +323,7 @@ class Twin:
                                      targetPosition=target, maxVelocity=0.06, force=8.0,
                                      physicsClientId=self.client)
         pb.stepSimulation(physicsClientId=self.client)
+        self._hold_base_if_still()
         moved_x, moved_y, _ = self.robot_pose()
         self.path_length += math.hypot(moved_x - x, moved_y - y)
         self.time += 1.0 / STEP_HZ
@@ -318,6 +331,20 @@ class Twin:
         self._update_grasp()
         if self.steps % 12 == 0:  # 10 Hz is plenty to see a can come to rest in a bin
             self._update_bins()
+
+    def _hold_base_if_still(self) -> None:
+        if any(self.velocity):
+            self.standing = None
+            return
+        x, y, yaw = self.robot_pose()
+        if self.standing is None:
+            self.standing = (x, y, yaw)
+            return
+        if (x, y, yaw) != self.standing:
+            position, _ = pb.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
+            sx, sy, syaw = self.standing
+            pb.resetBasePositionAndOrientation(self.robot, [sx, sy, position[2]], _quat_yaw(syaw),
+                                               physicsClientId=self.client)
 
     def _touching(self, can: int, link: str) -> bool:
         return bool(pb.getContactPoints(self.robot, can, self.links[link], -1,

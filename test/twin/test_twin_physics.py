@@ -27,6 +27,13 @@ def run(twin: Twin, seconds: float) -> None:
         twin.step()
 
 
+def drive_for(twin: Twin, vx: float, vy: float, seconds: float) -> None:
+    """A controller at 20 Hz: the command sent again every 0.05 s for `seconds`."""
+    for _ in range(int(round(seconds * 20))):
+        twin.drive(vx, vy, 0.0)
+        run(twin, 0.05)
+
+
 @pytest.fixture
 def twin():
     world = Twin(TwinConfig(cans=[CanSpec("c1", "red_can", 0.35, 0.0)],
@@ -57,8 +64,7 @@ def test_the_published_principal_point_is_where_the_renderer_puts_the_axis(width
 
 def test_the_base_moves_as_cmd_vel_says(twin):
     run(twin, 0.5)
-    twin.drive(0.0, 0.2, 0.0)  # 0.2 m/s to the left for 1 s: y = 0.2
-    run(twin, 1.0)
+    drive_for(twin, 0.0, 0.2, 1.0)  # 0.2 m/s to the left for 1 s: y = 0.2
     twin.drive(0.0, 0.0, 0.0)
     run(twin, 0.2)
     x, y, yaw = twin.robot_pose()
@@ -66,6 +72,23 @@ def test_the_base_moves_as_cmd_vel_says(twin):
     assert twin.path_length == pytest.approx(0.2, abs=0.01)  # the path is what it drove
     twin.drive(2.0, 0.0, 0.0)  # clamped to max_speed 0.5
     assert twin.velocity == (0.5, 0.0, 0.0)
+
+
+def test_the_base_stops_when_commands_stop_coming(twin):
+    run(twin, 0.5)
+    twin.drive(0.2, 0.0, 0.0)  # one command, then silence: 0.5 s at 0.2 m/s is 0.1 m
+    run(twin, 2.0)
+    assert twin.robot_pose()[0] == pytest.approx(0.1, abs=0.01)
+    assert twin.velocity == (0.0, 0.0, 0.0)
+
+
+def test_a_base_told_to_stand_still_stays_put_while_the_arm_swings(twin):
+    run(twin, 0.5)
+    before = twin.robot_pose()
+    for pose in ("carry", "place", "carry", "place"):  # the arm swings 2.3 rad at the shoulder
+        twin.set_arm(POSES[pose], 0.5)
+        run(twin, 1.0)
+    assert twin.robot_pose() == pytest.approx(before, abs=1e-6)
 
 
 def grasp(twin: Twin) -> None:
@@ -115,8 +138,7 @@ def test_a_can_released_over_a_bin_is_delivered(twin):
     grasp(twin)
     twin.set_arm(POSES["carry"], 1.5)
     run(twin, 2.0)
-    twin.drive(0.25, 0.0, 0.0)  # 3.52 s at 0.25 m/s: 0.88 m, to 0.42 m short of the bin
-    run(twin, 3.52)
+    drive_for(twin, 0.25, 0.0, 3.52)  # 3.52 s at 0.25 m/s: 0.88 m, to 0.42 m short of the bin
     twin.drive(0.0, 0.0, 0.0)
     twin.set_arm(POSES["place"], 1.5)
     run(twin, 2.0)

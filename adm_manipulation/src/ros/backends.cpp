@@ -409,6 +409,16 @@ bool JetroverBackend::settle(double seconds, const Preempted& preempted, std::st
   return true;
 }
 
+bool JetroverBackend::gripperReaches(double goal, double tolerance, const Preempted& preempted) {
+  // A servo's state arrives with the latency of its driver; give it ~arm_settle_time more.
+  const ros::Time until = ros::Time::now() + ros::Duration(arm_settle_time_);
+  std::string why;
+  while (std::abs(gripperPosition() - goal) >= tolerance) {
+    if (ros::Time::now() > until || !settle(0.05, preempted, why)) return false;
+  }
+  return true;
+}
+
 bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::string& why) {
   std_msgs::Float64 command;
   command.data = close ? gripper_closed_ : gripper_open_;
@@ -693,10 +703,18 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   // The can goes in over the walls, then down to ~place_height: swung in at that height
   // straight from carry, the can would brush the near wall and shift in the fingers.
   std::vector<double> above, place;
-  if (!alignOn(slot, place_distance_, preempted, why) || !placeJoints(slot, above, place, why) ||
-      !armToJoints("over the bin", above, preempted, why) ||
-      !armToJoints("place", place, preempted, why)) {
+  // The pose for the IK is read once the base has come to rest (as for a lying can).
+  if (!alignOn(slot, place_distance_, preempted, why) || !settle(0.3, preempted, why) ||
+      !placeJoints(slot, above, place, why) ||
+      !armToJoints("over the bin", above, preempted, why)) {
     return {false, false, why};
+  }
+  std::string lowered;
+  if (!armToJoints("place", place, preempted, why)) {
+    if (preempted()) return {false, false, why};
+    // Something in the bin (a can that did not land on its slot) stops this one on its way
+    // down. It is over the bin's inside already: it is let go of from where it stopped.
+    lowered = "; let go of where it stopped on its way down (" + why + ")";
   }
   // The servo stops short of closed only while a can is between the fingers.
   const double servo = gripperPosition();
@@ -709,15 +727,15 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   if (!gripper(false, preempted, why)) return {false, false, why};
   // Once the servo shows the gripper open over the bin, the can is in: an arm that then does
   // not get back to carry fails the next navigation (which stows it first), not this delivery.
-  const bool released = std::abs(gripperPosition() - gripper_open_) < release_tolerance_;
+  const bool released = gripperReaches(gripper_open_, release_tolerance_, preempted);
   if (released) ++placed_[request.station];
   // Straight up out of the bin first: swung back from low in the bin, the open fingers would
   // catch the top of the can they let go of and tip it out over the near wall.
-  const bool back = armToJoints("over the bin", above, preempted, why) &&
-                    armTo("carry", preempted, why);
+  const bool back =
+      armToJoints("over the bin", above, preempted, why) && armTo("carry", preempted, why);
   const std::string after = back ? "" : "; the arm did not get back to carry: " + why;
   return {released, true,
-          (released ? "gripper opened over the bin" : "gripper did not open") + after};
+          (released ? "gripper opened over the bin" : "gripper did not open") + lowered + after};
 }
 
 SkillResult JetroverBackend::verify(const SkillRequest& request, const Preempted& preempted) {

@@ -145,6 +145,9 @@ class JetroverBackend : public RosBackendBase {
   /// has reported no position since the command.
   bool gripper(bool close, const Preempted& preempted, std::string& why);
   double gripperPosition();
+  /// Whether the gripper servo reports `goal` within `tolerance`, waiting ~arm_settle_time
+  /// for it at most.
+  bool gripperReaches(double goal, double tolerance, const Preempted& preempted);
   double now() const { return ros::Time::now().toSec(); }
 
   std::unique_ptr<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>> move_base_;
