@@ -149,16 +149,13 @@ if(CATKIN_ENABLE_TESTING)
   else()
     message(STATUS "hector_mapping, move_base or teb_local_planner missing: jetrover.launch not checked")
   endif()
-  # twin_mission_faults.test is a scripted twin run, not in the suite: after the slip the
-  # can often lands lying, and the side grasp cannot take a lying can yet (issue 11).
-  # Run it with: rostest adm twin_mission_faults.test
   foreach(rostest_name
       jetrover_backend memory_server_inputs memory_server_restart onboard_detector
       planner_fallback planner_llm planner_policy replay sim_mission_llm tello_bridge
       sim_mission_policy sim_mission_restart sim_mission_memory_down sim_mission_executor_restart
       sim_mission_tf_gap sim_mission_llm_down sim_mission_reset memory_server_hostile
       llm_client_key planner_deadline sim_mission_local_llm sim_mission_pilot
-      tello_driver_compat twin_mission_rendered)
+      tello_driver_compat twin_mission_rendered twin_mission_faults)
     add_rostest(test/${rostest_name}.test)
     expect_test_result(rostest-test_${rostest_name}.xml)
   endforeach()

@@ -697,6 +697,15 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   ROS_INFO_STREAM_NAMED("executor", "deliver: can " << placed_[request.station] + 1 << " of "
                                                     << request.station << " at (" << slot.x()
                                                     << ", " << slot.y() << ")");
+  if (unconfirmed_release_ == request.station &&
+      std::abs(gripperPosition() - gripper_open_) < release_tolerance_) {
+    // The servo's state came late: it shows now that the last release over this bin opened.
+    unconfirmed_release_.reset();
+    ++placed_[request.station];
+    return {true, true,
+            "the gripper servo shows that it opened over " + request.station +
+                " at the last delivery: the can went in then"};
+  }
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std::string why;
@@ -728,7 +737,12 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   // Once the servo shows the gripper open over the bin, the can is in: an arm that then does
   // not get back to carry fails the next navigation (which stows it first), not this delivery.
   const bool released = gripperReaches(gripper_open_, release_tolerance_, preempted);
-  if (released) ++placed_[request.station];
+  if (released) {
+    ++placed_[request.station];
+    unconfirmed_release_.reset();
+  } else {
+    unconfirmed_release_ = request.station;
+  }
   // Straight up out of the bin first: swung back from low in the bin, the open fingers would
   // catch the top of the can they let go of and tip it out over the near wall.
   const bool back =

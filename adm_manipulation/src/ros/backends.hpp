@@ -166,12 +166,15 @@ class JetroverBackend : public RosBackendBase {
   std::string arm_pose_;            ///< the named pose the joints last reached; empty: unknown
   std::vector<Eigen::Vector2d> place_slots_;  ///< ~place_slots, see placeSlot
   double place_distance_ = 0.35;  ///< m ahead of the base a slot is placed (~station_standoff)
-  std::optional<ArmGeometry> arm_geometry_;    ///< ~arm_geometry: run-time IK for the grasp
-  double grasp_height_ = 0.06;                 ///< m: a standing can's centre
-  double lying_grasp_height_ = 0.033;          ///< m: the axis of a can on its side
-  double lying_grasp_distance_ = 0.30;         ///< m ahead: the arm reaches 0.36 from above
-  double place_height_ = 0.15;                 ///< m: the grasp point over a bin (IK place)
-  double pre_place_lift_ = 0.08;               ///< m above place_height on the way in
+  std::optional<ArmGeometry> arm_geometry_;  ///< ~arm_geometry: run-time IK for the grasp
+  double grasp_height_ = 0.06;               ///< m: a standing can's centre
+  double lying_grasp_height_ = 0.033;        ///< m: the axis of a can on its side
+  double lying_grasp_distance_ = 0.30;       ///< m ahead: the arm reaches 0.36 from above
+  double place_height_ = 0.15;               ///< m: the grasp point over a bin (IK place)
+  double pre_place_lift_ = 0.08;             ///< m above place_height on the way in
+  /// The bin over which the gripper was last told to open without the servo showing it
+  /// open in time; the next delivery there reads the servo again before anything else.
+  std::optional<std::string> unconfirmed_release_;
   double grasp_settle_ = 0.3;                  ///< s the arm settles at the grasp before closing
   double pre_grasp_back_ = 0.02;               ///< m nearer the base than the grasp point
   double pre_grasp_lift_ = 0.08;               ///< m above it
