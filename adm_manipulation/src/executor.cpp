@@ -160,47 +160,46 @@ bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
   return false;
 }
 
-std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
-                                                const ArmGeometry& arm) {
-  const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);
-  // The wrist pitch joint, in the arm's vertical plane, from the shoulder.
-  const double a = std::hypot(target.x() - arm.shoulder_x, target.y()) - arm.reach;
-  const double b = target.z() - arm.shoulder_z;
+namespace {
+
+/// The arm's joints when its wrist pitch joint is `a` ahead of and `b` above the shoulder in
+/// the arm's vertical plane (elbow up), the three pitches summing to `pitch_sum` (pitch angles
+/// count from straight up towards the front: pi/2 is level, pi points down), with `yaw` and
+/// `roll`; nullopt out of reach or past a joint limit.
+std::optional<std::vector<double>> armJoints(double yaw, double a, double b, double pitch_sum,
+                                             double roll, const ArmGeometry& arm) {
   const double cos_elbow =
       (a * a + b * b - arm.upper * arm.upper - arm.fore * arm.fore) / (2.0 * arm.upper * arm.fore);
   if (std::abs(cos_elbow) > 1.0) return std::nullopt;
   const double elbow = std::acos(cos_elbow);
-  // Pitch angles count from straight up towards the front.
   const double shoulder = std::atan2(a, b) - std::atan2(arm.fore * std::sin(elbow),
                                                         arm.upper + arm.fore * std::cos(elbow));
-  const double wrist = M_PI / 2.0 - shoulder - elbow;  // the three pitches sum to level
-  std::vector<double> joints = {yaw, shoulder, elbow, wrist, 0.0};
+  std::vector<double> joints = {yaw, shoulder, elbow, pitch_sum - shoulder - elbow, roll};
   for (const double q : joints)
     if (std::abs(q) > arm.joint_limit) return std::nullopt;
   return joints;
 }
 
+}  // namespace
+
+std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
+                                                const ArmGeometry& arm) {
+  const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);
+  // Level, the wrist pitch joint is `reach` nearer the shoulder than the grasp point.
+  const double a = std::hypot(target.x() - arm.shoulder_x, target.y()) - arm.reach;
+  return armJoints(yaw, a, target.z() - arm.shoulder_z, M_PI / 2.0, 0.0, arm);
+}
+
 std::optional<std::vector<double>> topGraspIk(const Eigen::Vector3d& target, double axis_yaw,
                                               const ArmGeometry& arm) {
   const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);
-  // The wrist pitch joint straight above the grasp point, in the arm's vertical plane.
+  // Pointing down, the wrist pitch joint is `reach` straight above the grasp point.
   const double a = std::hypot(target.x() - arm.shoulder_x, target.y());
-  const double b = target.z() + arm.reach - arm.shoulder_z;
-  const double cos_elbow =
-      (a * a + b * b - arm.upper * arm.upper - arm.fore * arm.fore) / (2.0 * arm.upper * arm.fore);
-  if (std::abs(cos_elbow) > 1.0) return std::nullopt;
-  const double elbow = std::acos(cos_elbow);
-  const double shoulder = std::atan2(a, b) - std::atan2(arm.fore * std::sin(elbow),
-                                                        arm.upper + arm.fore * std::cos(elbow));
-  const double wrist = M_PI - shoulder - elbow;  // the three pitches sum to pointing down
-  // Pointing down, the fingers close along yaw + pi/2 - roll; across the axis means along
+  // The fingers then close along yaw + pi/2 - roll; across the axis means along
   // axis_yaw + pi/2. An axis has no head: the roll is taken within +-pi/2.
   double roll = std::remainder(yaw - axis_yaw, M_PI);
   if (roll <= -M_PI / 2.0) roll += M_PI;
-  std::vector<double> joints = {yaw, shoulder, elbow, wrist, roll};
-  for (const double q : joints)
-    if (std::abs(q) > arm.joint_limit) return std::nullopt;
-  return joints;
+  return armJoints(yaw, a, target.z() + arm.reach - arm.shoulder_z, M_PI, roll, arm);
 }
 
 Eigen::Vector2d placeSlot(const std::vector<Eigen::Vector2d>& slots, std::size_t placed_before,
