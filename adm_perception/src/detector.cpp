@@ -240,6 +240,12 @@ std::vector<Detection> mergeParts(std::vector<Detection> detections,
   return merged;
 }
 
+const ColourClass* findClass(const DetectorConfig& config, const std::string& name) {
+  for (const auto& c : config.classes)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
 Eigen::Vector3d canAxis(const Eigen::Matrix3d& covariance, double elongation) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
   const Eigen::Vector3d& values = solver.eigenvalues();  // ascending

@@ -175,10 +175,9 @@ class OnboardDetector {
         count("rejected/off_floor");  // the can in the gripper, or on a shelf
         continue;
       }
-      const auto cls = std::find_if(config_.classes.begin(), config_.classes.end(),
-                                    [&d](const ColourClass& c) { return c.name == d.class_name; });
+      const ColourClass* cls = findClass(config_, d.class_name);
       // base_footprint's z is up from the floor: it judges whether the can lies.
-      const auto lying = cls == config_.classes.end()
+      const auto lying = cls == nullptr
                              ? std::nullopt
                              : lyingAxisYaw(base_from_camera.linear() * d.axis, in_base.z(), *cls);
       if (lying) count("lying");
@@ -210,10 +209,8 @@ class OnboardDetector {
                 return s.first == r.class_name && (s.second - spot).head<2>().norm() < 0.15;
               });
           if (detected) continue;
-          const auto cls =
-              std::find_if(config_.classes.begin(), config_.classes.end(),
-                           [&r](const ColourClass& c) { return c.name == r.class_name; });
-          if (cls == config_.classes.end()) continue;  // no colour to look for: never absent
+          const ColourClass* cls = findClass(config_, r.class_name);
+          if (cls == nullptr) continue;  // no colour to look for: never absent
           // The can stands with its centroid at the candidate's height (on the floor: half
           // its height; an aerial report says 0, the floor).
           const Eigen::Vector3d base(spot.x(), spot.y(), std::max(0.0, spot.z() - cls->height / 2));

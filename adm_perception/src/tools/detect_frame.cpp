@@ -104,10 +104,9 @@ int main(int argc, char** argv) {
                              {"diameter", d.diameter},
                              {"confidence", d.confidence},
                              {"lying_yaw", nullptr}};
-      const auto cls = std::find_if(config.classes.begin(), config.classes.end(),
-                                    [&d](const ColourClass& k) { return k.name == d.class_name; });
+      const ColourClass* cls = findClass(config, d.class_name);
       // With the camera's pose in a world whose z is up from the floor: whether it lies.
-      if (posed && cls != config.classes.end()) {
+      if (posed && cls != nullptr) {
         const auto lying = lyingAxisYaw(world_from_camera.linear() * d.axis,
                                         (world_from_camera * d.position).z(), *cls);
         if (lying) seen["lying_yaw"] = *lying;
@@ -118,9 +117,8 @@ int main(int argc, char** argv) {
     out["absence"] = nlohmann::json::array();
     const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
     for (const auto& c : candidates) {
-      const auto cls = std::find_if(config.classes.begin(), config.classes.end(),
-                                    [&c](const ColourClass& k) { return k.name == c.cls; });
-      if (cls == config.classes.end()) throw std::invalid_argument("unknown class " + c.cls);
+      const ColourClass* cls = findClass(config, c.cls);
+      if (cls == nullptr) throw std::invalid_argument("unknown class " + c.cls);
       std::vector<Eigen::Vector3d> points;
       for (const auto& p : silhouettePoints({c.x, c.y, 0.0}, world_from_camera.translation(),
                                             cls->diameter / 2.0, cls->height)) {

@@ -70,6 +70,9 @@ struct BlobCuts {
   bool vertical() const { return top || bottom; }
 };
 
+/// The class of that name in the table, or nullptr.
+const ColourClass* findClass(const DetectorConfig& config, const std::string& name);
+
 /// Read the class table. Throws std::runtime_error naming the key.
 DetectorConfig loadDetectorConfig(const std::string& path);
 
