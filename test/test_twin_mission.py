@@ -32,6 +32,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
 
 SCENARIO = "rendered"
+SILENCE = 5.0  # s the Tello link is silent in the rendered scenario
 
 
 class TwinMission(unittest.TestCase):
@@ -138,7 +139,8 @@ class TwinMission(unittest.TestCase):
         self.assertTrue(self.wait(lambda: rospy.get_time() > 0, 60), "no /clock")
         if SCENARIO == "rendered":
             self.assertTrue(self.wait(lambda: rospy.get_time() > 15.0, 120))
-            self.fault.publish(String(data="tello_silent 5"))
+            silenced_at = rospy.get_time()
+            self.fault.publish(String(data=f"tello_silent {SILENCE}"))
         else:
             # c3 lies on its side from the start, its axis across the robot's way to it.
             self.assertTrue(self.wait(lambda: self.fault.get_num_connections() > 0, 60))
@@ -163,11 +165,19 @@ class TwinMission(unittest.TestCase):
             print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}; "
                   f"knocked over -> {from_above[0].reason}")
         else:
-            silent = [t for t, level, _ in levels if level == DiagnosticStatus.ERROR]
-            self.assertTrue(silent, "the bridge never reported the silent link")
+            # The link is silent from silenced_at for SILENCE s; the bridge says so within its
+            # ~frame_timeout (1 s) and its 0.5 s watchdog.
+            window = (silenced_at, silenced_at + SILENCE + 2.0)
+            errors = [(round(t, 1), p) for t, level, p in levels if level == DiagnosticStatus.ERROR]
+            silent = [t for t, _ in errors if window[0] <= t <= window[1]]
+            self.assertTrue(silent, f"the bridge never reported the silent link {window}: {errors}")
+            before = max(p for t, _, p in levels if t <= max(silent))
             after = [p for t, level, p in levels if t > max(silent) and level == DiagnosticStatus.OK]
-            self.assertTrue(after and after[-1] > max(p for t, _, p in levels if t <= max(silent)),
-                            "no aerial report after the link came back")
+            self.assertTrue(after and max(after) > before,
+                            f"no aerial report after the link came back at {window[1] - 2.0:.1f} s "
+                            f"({before} observations published before it; stale link at {errors})")
+            print(f"tello_bridge: stale link at {[t for t, _ in errors]} s, the silence "
+                  f"{window[0]:.1f}-{window[0] + SILENCE:.1f} s")
             for source, errors in self.localization_errors().items():
                 self.assertTrue(errors, f"no {source} observation")
                 errors.sort()

@@ -1,6 +1,8 @@
 """tello_bridge: Tello camera frames -> colour detections -> ground-plane projection with the
 drone camera pose from TF -> observations with source `aerial`. A watchdog reports stale
-frames or pose on /diagnostics and then publishes nothing; memory decay handles the rest.
+frames (none received for ~frame_timeout) or a stale pose (the camera's newest transform in TF
+older than ~pose_timeout) on /diagnostics, and then nothing is published; memory decay
+handles the rest. Frames are processed at up to ~max_rate a second (FrameSchedule).
 
 The common driver (anqixu/tello_driver) publishes `image_raw` as rgb8 through cv_bridge with a
 zero stamp, an empty frame_id and no camera_info. For it: `~camera_info_url` names a
@@ -24,6 +26,7 @@ from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
 from adm_drone.detection import detect_blobs, load_classes, to_ground
+from adm_drone.schedule import FrameSchedule
 
 ENCODINGS = {"bgr8": False, "rgb8": True}
 
@@ -57,8 +60,8 @@ class TelloBridge:
                           self.info.height)
         self.restamp_logged = False
         self.last_frame = rospy.Time(0)
-        self.last_pose = rospy.Time(0)
-        self.last_processed = rospy.Time(0)
+        self.camera_frame_seen: Optional[str] = None  # the TF frame of the newest frame
+        self.schedule = FrameSchedule(self.max_rate)
         self.counters: Dict[str, int] = {"frames": 0, "published": 0, "restamped": 0,
                                          "rate_limited": 0, "dropped": 0}
         self.last_seq: Optional[int] = None
@@ -83,9 +86,20 @@ class TelloBridge:
                 self.info = msg
 
     def stale(self, now: rospy.Time) -> Optional[str]:
-        if (now - self.last_frame).to_sec() > self.frame_timeout:
+        """Why the link is stale at `now`, or None. The pose's age is that of the camera's
+        newest transform in TF, so it does not depend on how many frames were processed."""
+        with self.lock:
+            last_frame, frame = self.last_frame, self.camera_frame_seen
+        if frame is None or (now - last_frame).to_sec() > self.frame_timeout:
             return "stale frames"
-        if (now - self.last_pose).to_sec() > self.pose_timeout:
+        try:
+            newest = self.tf_buffer.lookup_transform(self.map_frame, frame, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException):
+            return "stale pose"
+        # A chain of static transforms (a fixed camera) has no stamp and never goes stale.
+        if not newest.header.stamp.is_zero() and \
+                (now - newest.header.stamp).to_sec() > self.pose_timeout:
             return "stale pose"
         return None
 
@@ -107,12 +121,14 @@ class TelloBridge:
             self.restamp_logged = True
             rospy.loginfo("tello_bridge: image_raw carries no stamp (as tello_driver publishes "
                           "it): frames are stamped on receipt")
+        frame = msg.header.frame_id or (info.header.frame_id if info else "") or self.camera_frame
+        with self.lock:
+            self.camera_frame_seen = frame
         # Rate limit: a Tello streams 30 fps; memory needs a few reports a second.
-        if (stamp - self.last_processed).to_sec() < 1.0 / self.max_rate:
+        if not self.schedule.take(stamp.to_sec()):
             with self.lock:
                 self.counters["rate_limited"] += 1
             return
-        self.last_processed = stamp
         if info is None:
             self.reject("no_camera_info")
             return
@@ -122,7 +138,6 @@ class TelloBridge:
         if (info.width, info.height) != (msg.width, msg.height):
             self.reject("size_mismatch")
             return
-        frame = msg.header.frame_id or info.header.frame_id or self.camera_frame
         try:
             transform = self.tf_buffer.lookup_transform(self.map_frame, frame, stamp,
                                                         rospy.Duration(self.tf_timeout))
@@ -131,8 +146,6 @@ class TelloBridge:
             self.reject("no_pose")
             rospy.logwarn_throttle(5.0, f"tello_bridge: no camera pose: {error}")
             return
-        with self.lock:
-            self.last_pose = transform.header.stamp
         if self.stale(now) is not None:
             return
         image = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, : msg.width * 3]
@@ -169,8 +182,8 @@ class TelloBridge:
 
     def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()
+        problem = self.stale(now)
         with self.lock:
-            problem = self.stale(now)
             values = [KeyValue(k, str(v)) for k, v in sorted(self.counters.items())]
         status = DiagnosticStatus(name="tello_bridge: link", hardware_id=self.sensor_id,
                                   level=DiagnosticStatus.ERROR if problem else DiagnosticStatus.OK,
@@ -186,7 +199,7 @@ def main(argv: List[str] = sys.argv) -> int:
     rospy.init_node("tello_bridge")
     try:
         TelloBridge()
-    except CalibrationError as error:
+    except (CalibrationError, ValueError) as error:  # a bad calibration file or parameter
         print(f"tello_bridge: refusing to start: {error}", file=sys.stderr)
         rospy.logfatal("tello_bridge: refusing to start: %s", error)
         return 1

@@ -10,7 +10,6 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "adm_drone_bridge"))
 from adm_drone.calibration import CalibrationError, load_calibration  # noqa: E402
 
 GOOD = ROOT / "test" / "fixtures" / "tello_synthetic_calibration.yaml"

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "adm_drone_bridge"))
 from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
                                  load_classes, to_ground, white_patch_gains)
 
