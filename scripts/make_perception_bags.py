@@ -8,7 +8,7 @@ a depth image of the wrong size, frames after the TF stops).
 
 tello_synthetic.bag: a downward-looking Tello camera 1.5 m above the floor with known
 intrinsics and TF, two cans at known poses, a red object of the wrong size, and the bad
-inputs the bridge must skip (a frame before any camera_info, one with the wrong size, frames
+inputs the bridge must skip (a frame before any camera_info, two with the wrong size, frames
 after the TF stops, then no frames at all for the watchdog)."""
 from __future__ import annotations
 
@@ -95,7 +95,8 @@ def write_tello(path: Path) -> None:
             if i < 30:  # TF stops after 2.9 s: the last frames have no pose
                 bag.write("/tf", tf_msg(stamp), stamp)
                 bag.write("/tello/camera_info", info_msg(stamp), stamp)
-            frame = small if i == 15 else good
+            # Two frames in a row of the wrong size: one of them falls in a 5 Hz slot.
+            frame = small if i in (15, 16) else good
             bag.write("/tello/image_raw", image_msg(frame, stamp), stamp)
         # two more seconds of silence for the watchdog
         bag.write("/tf", tf_msg(rospy.Time(START + 2.95)), rospy.Time(START + 5.5))
