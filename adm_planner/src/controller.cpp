@@ -79,6 +79,16 @@ void RecedingHorizon::expectStatus(EntityId entity, Status status) {
   expected_[entity].insert(status);
 }
 
+void RecedingHorizon::expectOutcomesOf(const Step& step, EntityId held) {
+  const SkillSignature* skill = skills_.find(step.skill);
+  if (step.entity != 0) expectStatus(step.entity, Status::kFailed);
+  if (skill != nullptr && skill->effect == Effect::kPick)
+    expectStatus(step.entity, Status::kGrasped);
+  if (skill != nullptr && skill->effect == Effect::kPlace && held != 0) {
+    expectStatus(held, Status::kDelivered);
+  }
+}
+
 void RecedingHorizon::retireExpectations(const std::map<EntityId, Status>& memory_status) {
   for (auto it = expected_.begin(); it != expected_.end();) {
     const auto shown = memory_status.find(it->first);

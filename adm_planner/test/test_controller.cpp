@@ -101,6 +101,19 @@ TEST_F(ControllerTest, UnrelatedAndExpectedChangesDoNotReplan) {
   EXPECT_EQ(loop_.decide().action, Action::kPreempt);
 }
 
+TEST_F(ControllerTest, ADispatchedStepExpectsTheStatusesItMayBring) {
+  loop_.expectOutcomesOf(step("navigate", 1), 0);
+  EXPECT_EQ(loop_.expectations().at(1), (std::set<Status>{Status::kFailed}));
+  loop_.expectOutcomesOf(step("grasp", 1), 0);
+  EXPECT_EQ(loop_.expectations().at(1), (std::set<Status>{Status::kFailed, Status::kGrasped}));
+  loop_.expectOutcomesOf(step("deliver", 0, "bin_red"), 1);
+  EXPECT_EQ(loop_.expectations().at(1),
+            (std::set<Status>{Status::kFailed, Status::kGrasped, Status::kDelivered}));
+  EXPECT_EQ(loop_.expectations().size(), 1u);                // a station is no entity
+  loop_.expectOutcomesOf(step("deliver", 0, "bin_red"), 0);  // nothing held: nothing to deliver
+  EXPECT_EQ(loop_.expectations().size(), 1u);
+}
+
 TEST_F(ControllerTest, OnlyChangesThePlanReadsOrExpectsNeedFreshValues) {
   EXPECT_FALSE(loop_.needsValues({{1, Field::kPose}}, 0));  // no plan yet
   givePlan();

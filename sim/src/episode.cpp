@@ -2,15 +2,16 @@
 
 #include <algorithm>
 #include <climits>
-#include <deque>
-#include <limits>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <set>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "adm/memory/dynamic_memory.hpp"
-#include "adm/planner/affects.hpp"
+#include "adm/planner/controller.hpp"
 #include "adm/planner/policy.hpp"
 #include "adm/planner/retrieval.hpp"
 
@@ -121,13 +122,16 @@ class VisitMap {
   std::vector<int> empty_since_;
 };
 
-/// What a method remembers between steps, what it shows the planner, when it asks for a new
-/// plan and where it explores. The policy, the executor, the onboard view and the tape are
-/// the same for all methods (docs/benchmark.md, "Methods").
+/// The controller's entity id of a method's record key (keys start at 0; 0 is no entity).
+memory::EntityId entityOf(int key) { return static_cast<memory::EntityId>(key) + 1; }
+
+/// What a method remembers between steps, what it shows the planner, what it reports as
+/// changed and where it explores. The policy, the receding-horizon controller, the executor,
+/// the onboard view and the tape are the same for all methods (docs/benchmark.md, "Methods").
 class MethodMemory {
  public:
   virtual ~MethodMemory() = default;
-  /// Where to look when nothing is presented.
+  /// Where to look while the controller waits for evidence (nothing to fetch).
   virtual Cell exploreTarget(const Cell& robot, int t) = 0;
   virtual void report(const Report& r, int t) = 0;
   virtual void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) = 0;
@@ -138,12 +142,25 @@ class MethodMemory {
   virtual void missing(int /*key*/) {}
   /// The records the planner sees: n_t is their number.
   virtual std::vector<Candidate> present(const Cell& robot, int t) = 0;
-  /// Whether memory changed since the last call in a way that calls for a new plan. The
-  /// plan's targets: the one being fetched, then the plan's later ones.
-  virtual bool wantsReplan(const std::vector<int>& target_keys, int held_key) = 0;
+  /// The statuses and decayed confidences the controller judges changes with. Only ADM has
+  /// either; for the others a record is there until it is not.
+  virtual planner::MemoryView values(int /*t*/) const { return {}; }
+  /// The statuses alone: what retiring expectations needs after each outcome.
+  virtual std::map<memory::EntityId, memory::Status> statuses() const { return {}; }
+  /// The change set since the last call, in controller ids: what this method's memory says
+  /// changed. The controller replans when it meets D(P) of the plan, or on any change while
+  /// it waits for evidence.
+  std::vector<planner::FieldChange> takeChanges() { return std::exchange(changes_, {}); }
+
+ protected:
+  void changed(int key, memory::Field field) { changes_.push_back({entityOf(key), field}); }
+
+ private:
+  std::vector<planner::FieldChange> changes_;
 };
 
-/// ADM: the real adm_memory with the real retrieval (Eq. 3-7) and Affects (rule 11).
+/// ADM: the real adm_memory with the real retrieval (Eq. 3-7); its change sets go to the
+/// controller as memory_server's go to the planner node.
 class AdmMemory : public MethodMemory {
  public:
   AdmMemory(const Scenario& s, const AdmParameters& p, const Tape& tape)
@@ -185,13 +202,7 @@ class AdmMemory : public MethodMemory {
   }
 
   std::vector<Candidate> present(const Cell& robot, int t) override {
-    std::vector<planner::MemoryRecord> records;
-    records.reserve(memory_.records().size());
-    for (const auto& r : memory_.records()) {
-      const memory::Candidate* best = r.belief.best();
-      records.push_back({r.id, r.class_name, r.position, r.status, best ? best->support : 0.0,
-                         r.belief.stamp(), r.station_id});
-    }
+    const std::vector<planner::MemoryRecord> records = plannerRecords();
     planner::RetrievalConfig config;
     config.k = params_.k;
     config.sigma_min = params_.sigma_min;
@@ -223,47 +234,38 @@ class AdmMemory : public MethodMemory {
     return out;
   }
 
-  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
-    std::vector<planner::FieldChange> changes;
-    changes.swap(pending_);
-    if (changes.empty()) return false;
-    if (target_keys.empty() && held_key < 0) return true;  // exploring: any new evidence
-    const auto held = static_cast<memory::EntityId>(std::max(held_key, 0));
-    const planner::Dependencies deps =
-        planner::dependencies(remainingPlan(target_keys, held), params_.skills, held);
-    const auto confidence = [this](memory::EntityId id) {
-      const memory::EntityRecord* r = memory_.record(id);
-      return r == nullptr
-                 ? 0.0
-                 : memory::plannerEstimate(r->belief, r->belief.stamp(), params_.decay_horizon)
-                       .confidence;
-    };
-    return planner::affects(changes, deps, confidence, params_.sigma_min);
+  /// As the planner node builds its view: each record's status and decayed sigma-bar now.
+  planner::MemoryView values(int t) const override {
+    planner::MemoryView view;
+    view.sigma_min = params_.sigma_min;
+    view.status = statuses();
+    planner::MemoryRecord record;  // the fields decayedConfidence reads
+    for (const auto& r : memory_.records()) {
+      const memory::Candidate* best = r.belief.best();
+      record.support = best ? best->support : 0.0;
+      record.stamp = r.belief.stamp();
+      view.confidence[entityOf(static_cast<int>(r.id))] =
+          planner::decayedConfidence(record, t, params_.decay_horizon);
+    }
+    return view;
+  }
+
+  std::map<memory::EntityId, memory::Status> statuses() const override {
+    std::map<memory::EntityId, memory::Status> out;
+    for (const auto& r : memory_.records()) out[entityOf(static_cast<int>(r.id))] = r.status;
+    return out;
   }
 
  private:
-  /// The policy's plan for what the robot is doing: deliver what it holds, then fetch each
-  /// target in turn.
-  planner::Plan remainingPlan(const std::vector<int>& target_keys, memory::EntityId held) const {
-    planner::Plan plan;
-    const auto append = [&](const std::vector<planner::ScoredRecord>& target,
-                            const planner::ExecutionState& state) {
-      const planner::Plan part =
-          planner::nearestConfidenceWeighted(target, memory_.staticMemory(), state).plan;
-      plan.insert(plan.end(), part.begin(), part.end());
-    };
-    if (held != 0) {
-      planner::ExecutionState state;
-      state.held = held;
-      if (const auto* r = memory_.record(held)) state.held_class = r->class_name;
-      append({}, state);
+  std::vector<planner::MemoryRecord> plannerRecords() const {
+    std::vector<planner::MemoryRecord> records;
+    records.reserve(memory_.records().size());
+    for (const auto& r : memory_.records()) {
+      const memory::Candidate* best = r.belief.best();
+      records.push_back({r.id, r.class_name, r.position, r.status, best ? best->support : 0.0,
+                         r.belief.stamp(), r.station_id});
     }
-    for (const int key : target_keys) {
-      if (const auto* r = memory_.record(static_cast<memory::EntityId>(key))) {
-        append({{r->id, r->class_name, r->position, r->status, 1.0, 1.0}}, {});
-      }
-    }
-    return plan;
+    return records;
   }
 
   static memory::MemoryConfig config(const AdmParameters& p) {
@@ -286,6 +288,10 @@ class AdmMemory : public MethodMemory {
     return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
   }
 
+  void forward(const std::vector<planner::FieldChange>& changes) {
+    for (const auto& c : changes) changed(static_cast<int>(c.entity), c.field);
+  }
+
   void observe(int cls, const Cell& cell, double confidence, const char* source, int stamp,
                bool absent, int now) {
     memory::Observation obs;
@@ -295,10 +301,10 @@ class AdmMemory : public MethodMemory {
     obs.source = source;
     obs.absent = absent;
     obs.stamp = stamp;
-    const auto result = memory_.observe(obs, now);
-    pending_.insert(pending_.end(), result.changes.begin(), result.changes.end());
+    forward(memory_.observe(obs, now).changes);
   }
 
+  /// The outcome's own effects reach the controller too: it expects them (expectOutcomesOf).
   void outcome(const char* skill, int key, bool success, const std::string& station, int t) {
     memory::SkillOutcome o;
     o.skill = skill;
@@ -307,8 +313,7 @@ class AdmMemory : public MethodMemory {
     o.success = success;
     o.verified = true;
     o.stamp = t;
-    memory_.applyOutcome(o, t);
-    pending_.clear();  // the expected effect of our own action is no surprise
+    forward(memory_.applyOutcome(o, t).changes);
   }
 
   AdmParameters params_;
@@ -316,14 +321,12 @@ class AdmMemory : public MethodMemory {
   VisitMap visits_;  ///< for exploration only; absence lives in memory_
   Cell stations_[2];
   memory::DynamicMemory memory_;
-  std::vector<planner::FieldChange> pending_;
 };
 
 /// Unfiltered dynamic memory: every accepted report is its own record, never decayed,
 /// filtered or bounded; onboard sightings are appended when a container comes into view, and
-/// the view's empty cells supersede the records behind them. It replans at decision points
-/// (no plan; exploring and a new record arrived) and when its target is superseded, not on
-/// every report.
+/// the view's empty cells supersede the records behind them. A new record and a superseded
+/// one are its changes, not every report.
 class UnfilteredMemory : public MethodMemory {
  public:
   UnfilteredMemory(const Scenario& s, double threshold)
@@ -331,9 +334,7 @@ class UnfilteredMemory : public MethodMemory {
   Cell exploreTarget(const Cell& robot, int) override { return visits_.leastRecentlySeen(robot); }
   void report(const Report& r, int) override {
     if (r.confidence < threshold_) return;
-    records_.push_back(
-        {static_cast<int>(records_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
-    added_ = true;
+    add({static_cast<int>(records_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
   }
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
     visits_.view(seen, cells, t);
@@ -341,44 +342,47 @@ class UnfilteredMemory : public MethodMemory {
     for (const auto& s : seen) {
       now.insert(s.container);
       if (in_view_.count(s.container)) continue;
-      records_.push_back(
-          {static_cast<int>(records_.size()), s.cls, s.cell, onboard_confidence_, 0.0, t});
-      added_ = true;
+      add({static_cast<int>(records_.size()), s.cls, s.cell, onboard_confidence_, 0.0, t});
     }
     in_view_ = now;
+    for (const auto& r : records_) {
+      if (!superseded_[static_cast<std::size_t>(r.key)] && visits_.disproved(r)) {
+        superseded_[static_cast<std::size_t>(r.key)] = true;
+        changed(r.key, memory::Field::kStatus);
+      }
+    }
   }
   std::vector<Candidate> present(const Cell& robot, int) override {
     std::vector<Candidate> out;
     for (const auto& r : records_) {
-      if (visits_.disproved(r)) continue;
+      if (superseded_[static_cast<std::size_t>(r.key)]) continue;
       out.push_back(r);
       out.back().score = score(r.confidence, robot, r.cell);
     }
     return out;
   }
-  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
-    const bool added = std::exchange(added_, false);
-    if (target_keys.empty()) return held_key < 0 && added;
-    return std::any_of(target_keys.begin(), target_keys.end(), [this](int key) {
-      return visits_.disproved(records_[static_cast<std::size_t>(key)]);
-    });
-  }
 
  private:
+  void add(const Candidate& record) {
+    records_.push_back(record);
+    superseded_.push_back(false);
+    changed(record.key, memory::Field::kPose);
+  }
+
   double threshold_;
   double onboard_confidence_;
   VisitMap visits_;
   std::vector<Candidate> records_;
+  std::vector<bool> superseded_;  ///< by key: a later empty view of its cell
   std::set<int> in_view_;
-  bool added_ = false;
 };
 
 /// No memory: only what is in view now, no report at all. Static memory: the same, plus the
 /// initial scan, never revised; a scan entry the robot delivered or found missing is done
 /// (the plan's progress, not a revision), one whose pick slipped is tried again. What is in
 /// view is acted on and never stored. Neither remembers where it has been: both explore by
-/// the step-indexed coverage sweep, and both replan at decision points only (no plan, or
-/// exploring with something in view).
+/// the step-indexed coverage sweep. The only change either reports is a container coming
+/// into view (perception, not memory): it ends the wait for evidence, and no plan reads it.
 class ViewMemory : public MethodMemory {
  public:
   ViewMemory(const Scenario& s, bool keep_initial_scan)
@@ -388,11 +392,19 @@ class ViewMemory : public MethodMemory {
     if (!keep_scan_ || t != 0) return;
     scan_.push_back({static_cast<int>(scan_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
   }
+  /// A container keeps its key while it stays in view; one that comes into view again is a
+  /// new sighting with a new key: without memory, nothing says it is the one seen before.
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>&, int t) override {
-    view_.clear();  // what is in view now is acted on, never stored
+    std::map<int, int> in_view;  // container -> key
+    view_.clear();               // what is in view now is acted on, never stored
     for (const auto& s : seen) {
-      view_.push_back({1000000 + s.container, s.cls, s.cell, onboard_confidence_, 0.0, t});
+      const auto kept = in_view_.find(s.container);
+      const int key = kept != in_view_.end() ? kept->second : next_view_key_++;
+      if (kept == in_view_.end()) changed(key, memory::Field::kPose);
+      in_view[s.container] = key;
+      view_.push_back({key, s.cls, s.cell, onboard_confidence_, 0.0, t});
     }
+    in_view_ = std::move(in_view);
   }
   void delivered(int key, int, int) override { done_.insert(key); }
   void picked(int key, int) override { done_.insert(key); }
@@ -406,20 +418,19 @@ class ViewMemory : public MethodMemory {
     for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
     return out;
   }
-  /// Exploring, plan as soon as something is in view (perception, not memory).
-  bool wantsReplan(const std::vector<int>& target_keys, int held_key) override {
-    return target_keys.empty() && held_key < 0 && !view_.empty();
-  }
 
  private:
   CoverageSweep sweep_;
   bool keep_scan_;
   double onboard_confidence_;
   std::vector<Candidate> scan_, view_;
-  std::set<int> done_;  ///< scan entries attempted: delivered, or found missing
+  std::map<int, int> in_view_;   ///< container -> key of its sighting
+  int next_view_key_ = 1000000;  ///< sightings' keys, clear of the scan's
+  std::set<int> done_;           ///< scan entries attempted: delivered, or found missing
 };
 
-/// The oracle: the true positions of every container still on the floor.
+/// The oracle: the true positions of every container still on the floor; a container that
+/// moved is its change.
 class OracleMemory : public MethodMemory {
  public:
   OracleMemory(const Scenario& s, const Tape& tape, const std::vector<bool>& on_floor)
@@ -428,7 +439,12 @@ class OracleMemory : public MethodMemory {
   void report(const Report&, int) override {}
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
     visits_.view(seen, cells, t);
-    t_ = t;
+    if (t == 0) return;
+    const auto& now = tape_.positions[static_cast<std::size_t>(t)];
+    const auto& before = tape_.positions[static_cast<std::size_t>(t - 1)];
+    for (std::size_t c = 0; c < floor_.size(); ++c) {
+      if (floor_[c] && now[c] != before[c]) changed(static_cast<int>(c), memory::Field::kPose);
+    }
   }
   std::vector<Candidate> present(const Cell& robot, int t) override {
     std::vector<Candidate> out;
@@ -439,26 +455,143 @@ class OracleMemory : public MethodMemory {
     }
     return out;
   }
-  bool wantsReplan(const std::vector<int>& target_keys, int) override {
-    if (target_keys.empty() || t_ == 0) return false;
-    const auto& now = tape_.positions[static_cast<std::size_t>(t_)];
-    const auto& before = tape_.positions[static_cast<std::size_t>(t_ - 1)];
-    return std::any_of(target_keys.begin(), target_keys.end(), [&](int c) {
-      return now[static_cast<std::size_t>(c)] != before[static_cast<std::size_t>(c)];
-    });
-  }
 
  private:
   const Tape& tape_;
   const std::vector<bool>& floor_;
   VisitMap visits_;
-  int t_ = 0;
 };
 
 Cell stepToward(const Cell& from, const Cell& to) {
   if (from.x != to.x) return {from.x + (to.x > from.x ? 1 : -1), from.y};
   if (from.y != to.y) return {from.x, from.y + (to.y > from.y ? 1 : -1)};
   return from;
+}
+
+/// How far a skill got in one step.
+struct SkillProgress {
+  bool acted = false;  ///< it used the step's one unit-cost action
+  bool finished = false;
+  bool success = true;
+  std::string why;  ///< why it failed
+};
+
+/// The grid world and the robot in it, with the executor that carries out the plan's skills
+/// one unit-cost action per step (MOVE, PICK, PLACE), as skill_executor does on the robot.
+class GridExecutor {
+ public:
+  GridExecutor(const Scenario& s, const Tape& tape, std::vector<bool>& on_floor,
+               MethodMemory& memory, EpisodeResult& result)
+      : s_(s),
+        tape_(tape),
+        memory_(memory),
+        result_(result),
+        on_floor_(on_floor),
+        picked_at_(on_floor.size(), INT_MAX) {}
+
+  const Cell& robot() const { return robot_; }
+  /// The container index in the gripper and its memory key, or -1.
+  int held() const { return held_; }
+  memory::EntityId heldEntity() const { return held_key_ >= 0 ? entityOf(held_key_) : 0; }
+  bool pickedBefore(int container, int t) const {
+    return picked_at_[static_cast<std::size_t>(container)] <= t;
+  }
+  void explore(const Cell& toward) { robot_ = stepToward(robot_, toward); }
+
+  /// One step of `step`; `planned` holds the records the plan names, as they were shown.
+  SkillProgress perform(const planner::Step& step,
+                        const std::map<memory::EntityId, Candidate>& planned, int t) {
+    if (step.skill == "navigate") {
+      const Cell goal = step.entity != 0 ? planned.at(step.entity).cell : station(step.station);
+      if (robot_ == goal) return {false, true, true, ""};
+      robot_ = stepToward(robot_, goal);
+      return {true, robot_ == goal, true, ""};
+    }
+    if (step.skill == "approach") return {false, true, true, ""};  // a cell has no standoff
+    if (step.skill == "grasp") return pick(planned.at(step.entity), t);
+    if (step.skill == "deliver") return place(step.station, t);
+    return {false, true, false, "the grid has no skill " + step.skill};
+  }
+
+ private:
+  Cell station(const std::string& id) const {
+    for (int c = 0; c < 2; ++c) {
+      if (id == kStationNames[c]) return tape_.stations[c];
+    }
+    throw std::invalid_argument("the grid has no station " + id);
+  }
+
+  SkillProgress pick(const Candidate& target, int t) {
+    const auto& positions = tape_.positions[static_cast<std::size_t>(t)];
+    int found = -1;
+    for (std::size_t c = 0; c < on_floor_.size(); ++c) {
+      if (on_floor_[c] && positions[c] == robot_ && tape_.classes[c] == target.cls) {
+        found = static_cast<int>(c);
+        break;
+      }
+    }
+    if (found < 0) {
+      ++result_.stale_visits;  // a visit: the robot is at the cell and the can is not
+      ++result_.failed_actions;
+      memory_.missing(target.key);
+      return {true, true, false, "nothing of its class at the cell"};
+    }
+    if (tape_.pick_draws[static_cast<std::size_t>(t)] < s_.pick_failure) {
+      ++result_.failed_actions;
+      memory_.pickFailed(target.key, t);
+      return {true, true, false, "the pick slipped"};
+    }
+    held_ = found;
+    held_key_ = target.key;
+    on_floor_[static_cast<std::size_t>(found)] = false;
+    picked_at_[static_cast<std::size_t>(found)] = t;
+    memory_.picked(target.key, t);
+    return {true, true, true, ""};
+  }
+
+  SkillProgress place(const std::string& station_id, int t) {
+    if (held_ < 0) return {true, true, false, "nothing held"};
+    const int cls = tape_.classes[static_cast<std::size_t>(held_)];
+    if (robot_ != tape_.stations[cls] || station_id != kStationNames[cls]) {
+      return {true, true, false, "not at the station of the held class"};
+    }
+    memory_.delivered(held_key_, cls, t);
+    ++result_.delivered;
+    held_ = held_key_ = -1;
+    return {true, true, true, ""};
+  }
+
+  const Scenario& s_;
+  const Tape& tape_;
+  MethodMemory& memory_;
+  EpisodeResult& result_;
+  Cell robot_{0, 0};
+  int held_ = -1;                ///< container index in the gripper
+  int held_key_ = -1;            ///< its memory key
+  std::vector<bool>& on_floor_;  ///< by container; the oracle reads it too
+  std::vector<int> picked_at_;
+};
+
+/// The plan for what a planning call chose, made by the product's policy: deliver what is
+/// held, else fetch each chosen record in turn (navigate, approach, grasp, navigate, deliver).
+planner::Plan planFor(const std::vector<Candidate>& chosen, const GridExecutor& world,
+                      const Tape& tape, const memory::StaticMemory& statics) {
+  planner::ExecutionState state;
+  state.robot_position = Eigen::Vector3d(world.robot().x, world.robot().y, 0);
+  if (world.held() >= 0) {
+    state.held = world.heldEntity();
+    state.held_class = kClassNames[tape.classes[static_cast<std::size_t>(world.held())]];
+    return planner::nearestConfidenceWeighted({}, statics, state).plan;
+  }
+  planner::Plan plan;
+  for (const auto& c : chosen) {
+    const planner::ScoredRecord record{
+        entityOf(c.key),           kClassNames[c.cls], Eigen::Vector3d(c.cell.x, c.cell.y, 0),
+        memory::Status::kObserved, c.confidence,       c.score};
+    const planner::Plan part = planner::nearestConfidenceWeighted({record}, statics, state).plan;
+    plan.insert(plan.end(), part.begin(), part.end());
+  }
+  return plan;
 }
 
 }  // namespace
@@ -502,7 +635,6 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
                          const Tape& tape, TargetChooser* chooser) {
   const auto n = static_cast<std::size_t>(s.containers);
   std::vector<bool> on_floor(n, true);
-  std::vector<int> picked_at(n, INT_MAX);
   std::unique_ptr<MethodMemory> memory;
   switch (method) {
     case Method::kAdm:
@@ -526,15 +658,53 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
   EpisodeResult result;
   result.steps = s.budget;
   result.path.reserve(static_cast<std::size_t>(s.budget));
-  Cell robot{0, 0};
-  int held = -1;      // container index in the gripper
-  int held_key = -1;  // its memory key
-  bool has_plan = false;
-  Candidate target;  // valid while has_target
-  bool has_target = false;
-  std::deque<Candidate> later_targets;  // the plan's next fetches (a live plan may hold several)
-  Cell explore;                         // valid while exploring
-  bool exploring = false;
+  GridExecutor world(s, tape, on_floor, *memory, result);
+  // The planner node's loop: the same controller, fed memory's change sets and the skills'
+  // outcomes, decides when to plan, dispatch and preempt.
+  planner::RecedingHorizon loop(adm.skills);
+  std::map<memory::EntityId, Candidate> planned;  // the records the plan names, as shown
+  bool exploring = false;                         // nothing to fetch: look elsewhere
+  Cell explore;
+
+  const auto passChanges = [&](int t) {
+    const std::vector<planner::FieldChange> changes = memory->takeChanges();
+    if (changes.empty()) return;
+    planner::MemoryView view;  // values only when the changes meet the plan, as in the node
+    if (loop.needsValues(changes, world.heldEntity())) view = memory->values(t);
+    view.held = world.heldEntity();
+    loop.onChanges(changes, view);
+  };
+  const auto finish = [&](bool success, const std::string& why, int t) {
+    passChanges(t);  // the outcome's effect on memory arrives first, as memory_server's does
+    loop.onOutcome(success, why);
+    loop.retireExpectations(memory->statuses());
+  };
+  const auto plan = [&](int t) {
+    ++result.planner_calls;
+    const std::vector<Candidate> candidates = memory->present(world.robot(), t);
+    result.exposed_total += static_cast<long>(candidates.size());
+    result.context += 48 + 18 * static_cast<long>(candidates.size());
+    std::vector<Candidate> chosen;
+    if (world.held() < 0) {
+      if (chooser != nullptr) {
+        for (const int i : chooser->choose(candidates, world.robot(), t, -1)) {
+          chosen.push_back(candidates[static_cast<std::size_t>(i)]);
+        }
+      } else if (const int i = policyChoice(candidates, statics, world.robot()); i >= 0) {
+        chosen.push_back(candidates[static_cast<std::size_t>(i)]);
+      }
+    }
+    planned.clear();
+    for (const auto& c : chosen) planned[entityOf(c.key)] = c;
+    planner::Plan next = planFor(chosen, world, tape, statics);
+    exploring = next.empty();
+    if (exploring) {
+      loop.planRejected("nothing presented to fetch");
+      explore = memory->exploreTarget(world.robot(), t);
+    } else {
+      loop.setPlan(std::move(next));
+    }
+  };
 
   for (int t = 0; t < s.budget; ++t) {
     const auto& positions = tape.positions[static_cast<std::size_t>(t)];
@@ -543,9 +713,10 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
     }
     for (const auto& r : tape.arrivals[static_cast<std::size_t>(t)]) {
       // The drone cannot have seen a container the robot had already picked up.
-      if (r.container >= 0 && picked_at[static_cast<std::size_t>(r.container)] <= r.made) continue;
+      if (r.container >= 0 && world.pickedBefore(r.container, r.made)) continue;
       memory->report(r, t);
     }
+    const Cell robot = world.robot();
     std::vector<Sighting> seen;
     std::vector<Cell> cells;
     for (int x = robot.x - s.view_radius; x <= robot.x + s.view_radius; ++x) {
@@ -560,94 +731,34 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       }
     }
     memory->view(seen, cells, t);
+    passChanges(t);
 
-    // Decide: plan exactly when there is none, or when the method's memory asks for it.
-    bool replan = !has_plan;
-    std::vector<int> target_keys;
-    if (has_target) target_keys.push_back(target.key);
-    for (const auto& later : later_targets) target_keys.push_back(later.key);
-    const bool memory_wants = memory->wantsReplan(target_keys, held_key);
-    replan = replan || memory_wants;
-    if (replan) {
-      ++result.planner_calls;
-      std::vector<Candidate> candidates = memory->present(robot, t);
-      result.exposed_total += static_cast<long>(candidates.size());
-      result.context += 48 + 18 * static_cast<long>(candidates.size());
-      has_plan = true;
-      exploring = false;
-      later_targets.clear();
-      if (held < 0) {
-        std::vector<int> choices;
-        if (chooser != nullptr) {
-          choices = chooser->choose(candidates, robot, t, -1);
-        } else if (const int choice = policyChoice(candidates, statics, robot); choice >= 0) {
-          choices = {choice};
+    // Decide and act until the step's one action is spent or the loop waits. Skills that need
+    // no action (approach, a navigation already there) finish at once; the bound only guards
+    // against a loop that never settles.
+    bool acted = false;
+    for (int decision = 0; decision < 16 && !acted; ++decision) {
+      const planner::Decision d = loop.decide(t);
+      if (d.action == planner::Decision::Action::kReplan) {
+        plan(t);
+      } else if (d.action == planner::Decision::Action::kDispatch) {
+        loop.expectOutcomesOf(loop.next(), world.heldEntity());
+      } else if (d.action == planner::Decision::Action::kPreempt) {
+        finish(false, "preempted: " + d.why, t);  // stopped where it was, no action spent
+      } else if (d.action == planner::Decision::Action::kWait && loop.inFlight()) {
+        const SkillProgress p = world.perform(loop.next(), planned, t);
+        acted = p.acted;
+        if (p.finished) finish(p.success, loop.next().skill + " failed: " + p.why, t);
+      } else {
+        if (exploring && d.action == planner::Decision::Action::kWait) {
+          if (world.robot() == explore) explore = memory->exploreTarget(world.robot(), t);
+          world.explore(explore);
+          acted = true;
         }
-        has_target = !choices.empty();
-        if (has_target) {
-          target = candidates[static_cast<std::size_t>(choices.front())];
-          for (std::size_t i = 1; i < choices.size(); ++i) {
-            later_targets.push_back(candidates[static_cast<std::size_t>(choices[i])]);
-          }
-        } else {
-          explore = memory->exploreTarget(robot, t);  // nothing to fetch: look elsewhere
-          exploring = true;
-        }
+        break;
       }
     }
-
-    // Act: one unit-cost action.
-    if (held >= 0) {
-      const int cls = tape.classes[static_cast<std::size_t>(held)];
-      const Cell station = tape.stations[cls];
-      if (robot == station) {
-        memory->delivered(held_key, cls, t);
-        ++result.delivered;
-        held = held_key = -1;
-        // The plan goes on with its next fetch; without one, the loop plans again.
-        has_target = !later_targets.empty();
-        has_plan = has_target;
-        if (has_target) {
-          target = later_targets.front();
-          later_targets.pop_front();
-        }
-      } else {
-        robot = stepToward(robot, station);
-      }
-    } else if (has_target) {
-      if (robot != target.cell) {
-        robot = stepToward(robot, target.cell);
-      } else {
-        int found = -1;
-        for (std::size_t c = 0; c < n; ++c) {
-          if (on_floor[c] && positions[c] == robot && tape.classes[c] == target.cls) {
-            found = static_cast<int>(c);
-            break;
-          }
-        }
-        if (found < 0) {
-          ++result.stale_visits;  // a visit: the robot is at the cell and the can is not
-          ++result.failed_actions;
-          memory->missing(target.key);
-          has_plan = false;
-        } else if (tape.pick_draws[static_cast<std::size_t>(t)] < s.pick_failure) {
-          ++result.failed_actions;
-          memory->pickFailed(target.key, t);
-          has_plan = false;
-        } else {
-          held = found;
-          held_key = target.key;
-          on_floor[static_cast<std::size_t>(found)] = false;
-          picked_at[static_cast<std::size_t>(found)] = t;
-          memory->picked(target.key, t);
-        }
-        has_target = false;
-      }
-    } else if (exploring) {
-      robot = stepToward(robot, explore);
-      if (robot == explore) has_plan = false;
-    }
-    result.path.push_back(robot);
+    result.path.push_back(world.robot());
     if (result.delivered == s.containers) {
       result.success = true;
       result.steps = t + 1;

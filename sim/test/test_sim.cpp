@@ -182,6 +182,80 @@ TEST(Episode, ThePolicyIsTheProductsBestScoreFirstTiesToTheLowerKey) {
   EXPECT_EQ(policyChoice({}, statics, Cell{0, 0}), -1);
 }
 
+/// A hand-made 5 x 5 world of one red container, stations red (4, 0) and blue (4, 4), no
+/// aerial report, picks that never slip: `where(t)` is the container's cell at step t.
+Tape oneContainerTape(int budget, Cell (*where)(int)) {
+  Tape tape;
+  tape.classes = {0};
+  tape.stations[0] = {4, 0};
+  tape.stations[1] = {4, 4};
+  for (int t = 0; t < budget; ++t) tape.positions.push_back({where(t)});
+  tape.arrivals.assign(static_cast<std::size_t>(budget), {});
+  tape.pick_draws.assign(static_cast<std::size_t>(budget), 1.0);
+  return tape;
+}
+
+Scenario oneContainerScenario(int budget) {
+  Scenario s;
+  s.containers = 1;
+  s.grid = 5;
+  s.budget = budget;
+  s.view_radius = 1;
+  return s;
+}
+
+TEST(Controller, ExploringWithoutNewEvidencePlansNoMoreAndTheFirstSightingPlansOnce) {
+  // no_memory from (0, 0), the container at (4, 2). Worked by hand:
+  //   t 0  plan (call 1): nothing in view -> rejected; explore towards the sweep's (1, 1)
+  //   t 1-4  (1, 0) (1, 1), waits at (1, 1) until t 3 moves the sweep to (4, 1): (2, 1) (3, 1)
+  //   t 5  from (3, 1) the container comes into view: the wait ends, plan (call 2), navigate
+  //        (4, 1); t 6 (4, 2); t 7 approach (no action) and grasp; t 8-9 navigate (4, 1)
+  //        (4, 0); t 10 deliver. The old loop planned again at every waypoint reached.
+  const auto c = config();
+  const Scenario s = oneContainerScenario(40);
+  const Tape tape = oneContainerTape(40, [](int) { return Cell{4, 2}; });
+  const EpisodeResult r = runEpisode(s, c.adm, Method::kNoMemory, tape);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.planner_calls, 2);
+  EXPECT_EQ(r.steps, 11);
+  const std::vector<Cell> path = {{1, 0}, {1, 1}, {1, 1}, {2, 1}, {3, 1}, {4, 1},
+                                  {4, 2}, {4, 2}, {4, 1}, {4, 0}, {4, 0}};
+  EXPECT_EQ(r.path, path);
+  EXPECT_EQ(r.context, 48 * 2 + 18 * 1);  // the first call was shown nothing
+}
+
+TEST(Controller, AChangeUnderTheNavigationInFlightPreemptsItAndReplans) {
+  // The oracle goes for the container at (3, 0); at t 2 it moves to (3, 2). Worked by hand:
+  //   t 0  plan (call 1), navigate (1, 0); t 1 (2, 0)
+  //   t 2  the move is a pose change of the plan's entity: preempt, plan (call 2), navigate
+  //        (3, 0); t 3 (3, 1); t 4 (3, 2); t 5 grasp; t 6-8 navigate (4, 2) (4, 1) (4, 0);
+  //        t 9 deliver.
+  const auto c = config();
+  const Scenario s = oneContainerScenario(30);
+  const Tape tape = oneContainerTape(30, [](int t) { return t < 2 ? Cell{3, 0} : Cell{3, 2}; });
+  const EpisodeResult r = runEpisode(s, c.adm, Method::kOracle, tape);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.planner_calls, 2);
+  EXPECT_EQ(r.steps, 10);
+  EXPECT_EQ(r.stale_visits, 0);  // it never went to the empty cell
+  const std::vector<Cell> path = {{1, 0}, {2, 0}, {3, 0}, {3, 1}, {3, 2},
+                                  {3, 2}, {4, 2}, {4, 1}, {4, 0}, {4, 0}};
+  EXPECT_EQ(r.path, path);
+}
+
+TEST(Controller, WithoutThatChangeTheSameMoveMakesAStaleVisit) {
+  // no_memory reports no move of a container it saw (perception, not memory): with the
+  // container in view from the start at (1, 1) and moving to (2, 2) at t 1, it picks at the
+  // empty (1, 1) (a stale visit), replans, and sees it at (2, 2).
+  const auto c = config();
+  const Scenario s = oneContainerScenario(30);
+  const Tape tape = oneContainerTape(30, [](int t) { return t < 1 ? Cell{1, 1} : Cell{2, 2}; });
+  const EpisodeResult r = runEpisode(s, c.adm, Method::kNoMemory, tape);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.stale_visits, 1);
+  EXPECT_EQ(r.planner_calls, 2);
+}
+
 /// Records what each planning call was shown, and chooses like the policy (best score).
 class Spy : public TargetChooser {
  public:

@@ -598,18 +598,11 @@ void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lo
 }
 
 void PlannerNode::dispatch(const Step& step) {
-  const SkillSignature* skill = skills_.find(step.skill);
   EntityId held = 0;
   for (const auto& [id, r] : records_) {
     if (r.status == Status::kGrasped) held = id;
   }
-  if (step.entity != 0) loop_->expectStatus(step.entity, Status::kFailed);
-  if (skill != nullptr && skill->effect == Effect::kPick) {
-    loop_->expectStatus(step.entity, Status::kGrasped);
-  }
-  if (skill != nullptr && skill->effect == Effect::kPlace && held != 0) {
-    loop_->expectStatus(held, Status::kDelivered);
-  }
+  loop_->expectOutcomesOf(step, held);
   adm::ExecuteSkillGoal goal;
   goal.step = toMessage(step);
   current_skill_ = step.skill;

@@ -51,6 +51,9 @@ class RecedingHorizon {
   /// (assignment, grasp, delivery, failure) and must not trigger a replan. The first change
   /// set that shows it consumes it; retireExpectations drops it when its step ends.
   void expectStatus(EntityId entity, Status status);
+  /// The statuses dispatching `step` may bring, with `held` in the gripper: its entity may
+  /// fail; a pick grasps it; a place delivers what is held.
+  void expectOutcomesOf(const Step& step, EntityId held);
   /// A step ended and memory now shows `memory_status`: expectations that memory already
   /// shows stay until their change set arrives (it may still be in transit); the others can
   /// no longer come from our own action, so a later change to them is a real surprise.
