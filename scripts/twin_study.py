@@ -5,7 +5,12 @@ by default as the paper's arena had. Each seed gets its own relocation schedule,
 every method. Writes trials.csv (one row per trial), table3.csv (per method) and table3.png.
 
 Usage: twin_study.py OUT_DIR [--seeds 20] [--first-seed 0] [--methods static,unfiltered,adm]
-                     [--jobs 1] [--timeout 400] [--sensors synthetic]"""
+                     [--jobs 2] [--max-rtf 5] [--timeout 400] [--sensors synthetic]
+
+Two trials at once, each capped at 5x real time, use the two cores better than one trial
+uncapped: with no cap bullet_world starves the control loops, which then lag in simulated time
+and the missions take longer in it (6 trials: 161 s wall at 2 x 4x, 143 s at 2 x 6x, against
+37 s a trial alone uncapped)."""
 from __future__ import annotations
 
 import argparse
@@ -105,17 +110,17 @@ def trial_row(method: str, seed: int, doc: Optional[dict], wall: float, expected
 
 
 def run_trial(method: str, seed: int, mission_file: Path, out: Path, ports: "queue.Queue[int]",
-              timeout: float, sensors: str) -> Tuple[Optional[dict], float]:
+              timeout: float, sensors: str, max_rtf: float) -> Tuple[Optional[dict], float]:
     """One trial on a ROS master of its own (a free port from `ports`, returned after)."""
     port = ports.get()
     try:
-        return _run_trial(method, seed, mission_file, out, port, timeout, sensors)
+        return _run_trial(method, seed, mission_file, out, port, timeout, sensors, max_rtf)
     finally:
         ports.put(port)
 
 
 def _run_trial(method: str, seed: int, mission_file: Path, out: Path, port: int, timeout: float,
-               sensors: str) -> Tuple[Optional[dict], float]:
+               sensors: str, max_rtf: float) -> Tuple[Optional[dict], float]:
     report = out / "trials" / f"{method}_{seed}.json"
     report.unlink(missing_ok=True)
     logs = out / "logs" / f"{method}_{seed}"
@@ -123,7 +128,7 @@ def _run_trial(method: str, seed: int, mission_file: Path, out: Path, port: int,
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}", ROS_LOG_DIR=str(logs))
     command = ["roslaunch", "-p", str(port), "adm", "twin.launch", f"sensors:={sensors}",
                f"seed:={seed}", f"mission:={mission_file}", f"memory_mode:={method}",
-               "max_real_time_factor:=0", f"timeout:={timeout}", f"stall:={STALL}",
+               f"max_real_time_factor:={max_rtf}", f"timeout:={timeout}", f"stall:={STALL}",
                f"report_json:={report}"]
     started = time.monotonic()
     with (logs / "roslaunch.out").open("w", encoding="utf-8") as log:
@@ -209,9 +214,12 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--seeds", type=int, default=20)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--methods", default=",".join(METHODS))
-    parser.add_argument("--jobs", type=int, default=1,
-                        help="trials at once, each with its own master; two share the cores, "
-                        "and the control loops' lag in simulated time loses grasps")
+    parser.add_argument("--jobs", type=int, default=2,
+                        help="trials at once, each with its own master")
+    parser.add_argument("--max-rtf", type=float, default=5.0,
+                        help="cap on each trial's real-time factor (0: as fast as it runs); "
+                        "trials at once need one, or bullet_world starves the control loops "
+                        "and they lag in simulated time")
     parser.add_argument("--timeout", type=float, default=400.0, help="simulated seconds a trial")
     parser.add_argument("--sensors", default="synthetic", choices=("synthetic", "rendered"))
     parser.add_argument("--mission", type=Path, default=twin_config() / "mission.yaml")
@@ -219,9 +227,10 @@ def main(argv: List[str]) -> int:
     args = parser.parse_args(argv[1:])
     methods = [m for m in args.methods.split(",") if m]
     unknown = [m for m in methods if m not in METHODS]
-    if unknown or args.seeds < 1 or args.jobs < 1 or not args.timeout > 0:
+    if unknown or args.seeds < 1 or args.jobs < 1 or not args.timeout > 0 or \
+            not args.max_rtf >= 0:
         parser.error(f"methods must be among {', '.join(METHODS)} (not {unknown}); "
-                     "--seeds, --jobs and --timeout must be positive")
+                     "--seeds, --jobs and --timeout must be positive, --max-rtf not negative")
     mission = yaml.safe_load(args.mission.read_text(encoding="utf-8"))
     stations = yaml.safe_load((twin_config() / "static_memory.yaml").read_text(encoding="utf-8"))
     expected = len([c for c in mission["cans"] if c["class"] != "brown_cup"])
@@ -239,7 +248,8 @@ def main(argv: List[str]) -> int:
         ports.put(args.port + job)
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = {pool.submit(run_trial, method, seed, args.out / "missions" / f"seed_{seed}.yaml",
-                               args.out, ports, args.timeout, args.sensors): (seed, method)
+                               args.out, ports, args.timeout, args.sensors, args.max_rtf):
+                   (seed, method)
                    for seed, method in trials}
         for future in concurrent.futures.as_completed(futures):
             seed, method = futures[future]
@@ -257,7 +267,8 @@ def main(argv: List[str]) -> int:
     write_csv(args.out / "table3.csv", table)
     plot(args.out / "table3.png", table)
     print(f"Table III: {len(trials)} trials in {time.monotonic() - started:.0f} s wall "
-          f"({args.jobs} at once)")
+          f"({args.jobs} at once, real-time factor "
+          f"{'uncapped' if args.max_rtf == 0 else f'at most {args.max_rtf:g}'})")
     for t in table:
         print(f"  {t['method']:<10} success {t['success_pct']}% "
               f"[{t['wilson_low_pct']}, {t['wilson_high_pct']}] (paper {t['paper_success_pct']}), "
