@@ -68,7 +68,9 @@ UpdateResult DynamicMemory::observe(const Observation& obs, Time now) {
 }
 
 UpdateResult DynamicMemory::observeAccepted(const Observation& obs) {
-  const auto hit = indexFor(obs.class_name).nearest(obs.position, config_.association_radius);
+  const auto hit = startsOwnRecord(obs, config_)
+                       ? std::nullopt
+                       : indexFor(obs.class_name).nearest(obs.position, config_.association_radius);
   if (!hit) {
     // A new record is pruned like any candidate: too little support never becomes one.
     if (config_.sources.at(obs.source).weight * obs.confidence < config_.prune_threshold) {

@@ -59,6 +59,12 @@ bool afterInitialScan(const Observation& obs, std::optional<Time> scan_start,
   return obs.stamp > *scan_start + config.initial_scan;
 }
 
+bool startsOwnRecord(const Observation& obs, const MemoryConfig& config) {
+  if (!config.keep_reports_apart || obs.absent) return false;
+  const auto source = config.sources.find(obs.source);
+  return source != config.sources.end() && source->second.remote;
+}
+
 std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq) {
   if (!last || seq <= *last) return 0;
   return static_cast<std::uint64_t>(seq) - *last - 1;

@@ -46,6 +46,27 @@ class MemoryTest : public ::testing::Test {
   DynamicMemory memory{MemoryConfig{}, statics()};
 };
 
+TEST(UnfilteredMemoryMode, KeepsEveryReportAsItsOwnRecord) {
+  // Two aerial reports 5 cm apart are one record by Eq. 3 and two in the unfiltered mode; an
+  // onboard sighting beside them verifies the nearest (the second, at 1.05) and adds none.
+  MemoryConfig config;
+  config.keep_reports_apart = true;
+  DynamicMemory memory(config, statics());
+  const UpdateResult first = memory.observe(seen("can", 1.0, 1.0, 0.9, 10.0), 10.0);
+  const UpdateResult second = memory.observe(seen("can", 1.05, 1.0, 0.9, 11.0), 11.0);
+  ASSERT_TRUE(first.accepted && second.accepted);
+  EXPECT_NE(first.entity, second.entity);
+  EXPECT_EQ(memory.records().size(), 2u);
+  const UpdateResult onboard = memory.observe(seen("can", 1.06, 1.0, 0.95, 12.0, "onboard"), 12.0);
+  EXPECT_EQ(onboard.entity, second.entity);
+  EXPECT_EQ(memory.records().size(), 2u);
+
+  DynamicMemory associating(MemoryConfig{}, statics());
+  associating.observe(seen("can", 1.0, 1.0, 0.9, 10.0), 10.0);
+  associating.observe(seen("can", 1.05, 1.0, 0.9, 11.0), 11.0);
+  EXPECT_EQ(associating.records().size(), 1u);
+}
+
 TEST(StaticMemoryMode, TakesSightingsDuringTheInitialScanOnly) {
   // initial_scan 30 s: the scan begins with the first sighting (t 10) and ends at t 40. A
   // sighting at 40 is inside, one at 40.5 is refused and counted; the can found missing at

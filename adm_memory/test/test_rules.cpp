@@ -213,6 +213,20 @@ TEST(ScreenStamp, BoundsAStampByMaxFutureAndMaxAge) {
   EXPECT_EQ(screenStamp(39.5, config, 100.0), Rejection::kStampTooOld);
 }
 
+TEST(StartsOwnRecord, OnlyRemoteReportsInTheUnfilteredMode) {
+  MemoryConfig config;  // aerial is remote, onboard local
+  Observation obs;
+  obs.source = "aerial";
+  EXPECT_FALSE(startsOwnRecord(obs, config));  // the mode is off: Eq. 3 associates
+  config.keep_reports_apart = true;
+  EXPECT_TRUE(startsOwnRecord(obs, config));
+  obs.source = "onboard";
+  EXPECT_FALSE(startsOwnRecord(obs, config));  // the robot's own view verifies the nearest
+  obs.source = "aerial";
+  obs.absent = true;
+  EXPECT_FALSE(startsOwnRecord(obs, config));  // an absence removes, it never creates
+}
+
 TEST(AfterInitialScan, RefusesSightingsPastTheScanOnly) {
   MemoryConfig config;
   Observation obs;

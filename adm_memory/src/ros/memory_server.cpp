@@ -83,6 +83,7 @@ bool MemoryServer::readParameters() {
   pnh_.param("prune_threshold", config_.prune_threshold, config_.prune_threshold);
   pnh_.param("station_radius", config_.station_radius, config_.station_radius);
   pnh_.param("initial_scan", config_.initial_scan, config_.initial_scan);
+  pnh_.param("keep_reports_apart", config_.keep_reports_apart, config_.keep_reports_apart);
   int max_candidates = static_cast<int>(config_.max_candidates);
   pnh_.param("max_candidates", max_candidates, max_candidates);
   config_.max_candidates = static_cast<std::size_t>(std::max(0, max_candidates));

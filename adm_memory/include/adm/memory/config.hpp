@@ -34,6 +34,10 @@ struct MemoryConfig {
   /// seconds from the first one, the initial scan, and refused after it; absences and skill
   /// outcomes still apply (the plan's progress). 0: off, memory is dynamic.
   double initial_scan = 0.0;
+  /// The unfiltered-dynamic baseline (Wang et al. 2026): every accepted remote report is a
+  /// record of its own, never merged with another, so the history grows with each report.
+  /// Local (onboard) evidence and absences still apply to the nearest record. false: off.
+  bool keep_reports_apart = false;
   double max_stamp_future = 1.0;  ///< evidence stamped later than now + this is rejected
   double max_stamp_age = 60.0;    ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};

@@ -32,6 +32,10 @@ std::uint64_t seqGap(std::optional<std::uint32_t> last, std::uint32_t seq);
 bool afterInitialScan(const Observation& obs, std::optional<Time> scan_start,
                       const MemoryConfig& config);
 
+/// The unfiltered-dynamic baseline: whether an accepted observation starts a record of its
+/// own instead of being associated (Eq. 3). Only remote reports do, and only in that mode.
+bool startsOwnRecord(const Observation& obs, const MemoryConfig& config);
+
 /// Rule 4: a local observation at or above the verified threshold resets the belief.
 bool isVerifiedObservation(const Observation& obs, const MemoryConfig& config);
 
