@@ -195,13 +195,14 @@ Tape oneContainerTape(int budget, Cell (*where)(int)) {
   return tape;
 }
 
-Scenario oneContainerScenario(int budget) {
+/// One episode of `method` in that world (5 x 5, view radius 1) for `budget` steps.
+EpisodeResult runOneContainer(Method method, int budget, Cell (*where)(int)) {
   Scenario s;
   s.containers = 1;
   s.grid = 5;
   s.budget = budget;
   s.view_radius = 1;
-  return s;
+  return runEpisode(s, config().adm, method, oneContainerTape(budget, where));
 }
 
 TEST(Controller, ExploringWithoutNewEvidencePlansNoMoreAndTheFirstSightingPlansOnce) {
@@ -211,10 +212,7 @@ TEST(Controller, ExploringWithoutNewEvidencePlansNoMoreAndTheFirstSightingPlansO
   //   t 5  from (3, 1) the container comes into view: the wait ends, plan (call 2), navigate
   //        (4, 1); t 6 (4, 2); t 7 approach (no action) and grasp; t 8-9 navigate (4, 1)
   //        (4, 0); t 10 deliver. The old loop planned again at every waypoint reached.
-  const auto c = config();
-  const Scenario s = oneContainerScenario(40);
-  const Tape tape = oneContainerTape(40, [](int) { return Cell{4, 2}; });
-  const EpisodeResult r = runEpisode(s, c.adm, Method::kNoMemory, tape);
+  const EpisodeResult r = runOneContainer(Method::kNoMemory, 40, [](int) { return Cell{4, 2}; });
   ASSERT_TRUE(r.success);
   EXPECT_EQ(r.planner_calls, 2);
   EXPECT_EQ(r.steps, 11);
@@ -230,10 +228,9 @@ TEST(Controller, AChangeUnderTheNavigationInFlightPreemptsItAndReplans) {
   //   t 2  the move is a pose change of the plan's entity: preempt, plan (call 2), navigate
   //        (3, 0); t 3 (3, 1); t 4 (3, 2); t 5 grasp; t 6-8 navigate (4, 2) (4, 1) (4, 0);
   //        t 9 deliver.
-  const auto c = config();
-  const Scenario s = oneContainerScenario(30);
-  const Tape tape = oneContainerTape(30, [](int t) { return t < 2 ? Cell{3, 0} : Cell{3, 2}; });
-  const EpisodeResult r = runEpisode(s, c.adm, Method::kOracle, tape);
+  const EpisodeResult r = runOneContainer(Method::kOracle, 30, [](int t) {
+    return t < 2 ? Cell{3, 0} : Cell{3, 2};
+  });
   ASSERT_TRUE(r.success);
   EXPECT_EQ(r.planner_calls, 2);
   EXPECT_EQ(r.steps, 10);
@@ -247,10 +244,9 @@ TEST(Controller, WithoutThatChangeTheSameMoveMakesAStaleVisit) {
   // no_memory reports no move of a container it saw (perception, not memory): with the
   // container in view from the start at (1, 1) and moving to (2, 2) at t 1, it picks at the
   // empty (1, 1) (a stale visit), replans, and sees it at (2, 2).
-  const auto c = config();
-  const Scenario s = oneContainerScenario(30);
-  const Tape tape = oneContainerTape(30, [](int t) { return t < 1 ? Cell{1, 1} : Cell{2, 2}; });
-  const EpisodeResult r = runEpisode(s, c.adm, Method::kNoMemory, tape);
+  const EpisodeResult r = runOneContainer(Method::kNoMemory, 30, [](int t) {
+    return t < 1 ? Cell{1, 1} : Cell{2, 2};
+  });
   ASSERT_TRUE(r.success);
   EXPECT_EQ(r.stale_visits, 1);
   EXPECT_EQ(r.planner_calls, 2);

@@ -50,7 +50,8 @@ class CoverageSweep {
 /// The planner of every method: choose a target among the presented records by the
 /// attention score, then move, pick, move and place. A hook lets a live LLM choose instead,
 /// and its plan may fetch several entities: the episode follows the whole plan, one target
-/// after another, until the method's replanning rule or a failed pick drops it.
+/// after another, until the receding-horizon controller drops it (a failed skill, or a
+/// change of the method's memory that meets D(P)).
 class TargetChooser {
  public:
   virtual ~TargetChooser() = default;
