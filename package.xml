@@ -46,6 +46,7 @@
   <exec_depend>rviz</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbag</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>  <!-- bullet_world publishes /tf itself -->
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-jsonschema</exec_depend>
 

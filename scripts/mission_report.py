@@ -105,9 +105,11 @@ def main(argv: List[str]) -> int:
     args = parser.parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("mission_report")
     report = MissionReport(args.truth)
-    wall_start = time.monotonic()
     while not rospy.is_shutdown() and rospy.get_time() == 0.0:  # no /clock yet
         time.sleep(0.05)
+    # The real-time factor is the mission's: both clocks start at the first /clock, after the
+    # simulator has loaded its world.
+    wall_start = time.monotonic()
     start = rospy.get_time()
     last_skills, last_progress = -1, start
     while not rospy.is_shutdown() and rospy.get_time() - start < args.timeout:

@@ -42,6 +42,7 @@ from geometry_msgs.msg import Point, PoseStamped, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState, LaserScan
+from tf2_msgs.msg import TFMessage
 from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
@@ -126,16 +127,19 @@ class BulletWorldNode:
         if self.sensors_mode == "synthetic":
             self.world = self._synthetic_world(statics)
             self.synthetic = SyntheticSensors(self.world, self.base_frame)
-        # Synchronous (queue_size None): a queued rospy publisher sleeps(0) per subscriber on
-        # every publish, and /clock goes to every node 120 times a simulated second. rospy
-        # warns about any publisher without a queue; this one has none on purpose.
+        # The streams published many times a simulated second go out synchronously
+        # (queue_size None): a queued rospy publisher hands each message to a thread per
+        # subscriber and sleeps(0) for it, and that switching cost more than the physics
+        # (py-spy, synthetic mission: /tf at 50 Hz 15 % of the loop, /clock 22 %). /tf is
+        # tf2_ros.TransformBroadcaster's own topic and message, published the same way. rospy
+        # warns about a publisher without a queue; these have none on purpose.
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", SyntaxWarning)
             self.clock = rospy.Publisher("/clock", Clock, queue_size=None)
-        self.tf = tf2_ros.TransformBroadcaster()
+            self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=None)
+            self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=None)
+            self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=None)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
-        self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=10)
-        self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=5)
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         self.color_pub = rospy.Publisher("camera/color/image_raw", Image, queue_size=2)
         self.depth_pub = rospy.Publisher("camera/aligned_depth_to_color/image_raw", Image, queue_size=2)
@@ -303,7 +307,7 @@ class BulletWorldNode:
             pose.pose.position.x, pose.pose.position.y, pose.pose.position.z = position
             pose.pose.orientation = drone.transform.rotation
             self.mocap_pub.publish(pose)
-        self.tf.sendTransform(transforms)
+        self.tf_pub.publish(TFMessage(transforms=transforms))
 
     def publish_joints(self, stamp: rospy.Time) -> None:
         positions = self.twin.joint_positions()
@@ -381,7 +385,7 @@ class BulletWorldNode:
 
     def publish_markers(self, stamp: rospy.Time) -> None:
         """The drone and the floor its camera sees (the frustum's corners on z = 0), for rviz."""
-        position, yaw = self.twin.drone_pose
+        position, yaw = self.flight.pose(self.twin.time)
         body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
                          [0.0, 0.0, 1.0]])
         R = body @ self.tello_mount_rotation()
@@ -459,7 +463,8 @@ class BulletWorldNode:
                     rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
                 else:
                     rospy.loginfo("bullet_world: %s not pushed: it is held or in a bin", name)
-            twin.set_drone(*self.flight.pose(twin.time))
+            if self.synthetic is None:  # the drone's body is only seen in the renders
+                twin.set_drone(*self.flight.pose(twin.time))
             twin.step()
             self.counters["steps"] += 1
             stamp = self.stamp()
@@ -474,7 +479,8 @@ class BulletWorldNode:
                 self.publish_markers(stamp)
             if self.rates["joints"].due(t):
                 self.publish_joints(stamp)
-            if self.rates["scan"].due(t):
+            # Ray casting costs 6 % of the loop, and in the twin only rviz reads the scan.
+            if self.rates["scan"].due(t) and self.scan_pub.get_num_connections() > 0:
                 self.publish_scan(stamp)
             if self.synthetic is not None:
                 if self.rates["sensors"].due(t):
