@@ -174,10 +174,10 @@ class TwinMission(unittest.TestCase):
             before = max(p for t, _, p in levels if t <= max(silent))
             after = [p for t, level, p in levels if t > max(silent) and level == DiagnosticStatus.OK]
             self.assertTrue(after and max(after) > before,
-                            f"no aerial report after the link came back at {window[1] - 2.0:.1f} s "
+                            f"no aerial report after the link came back at {silenced_at + SILENCE:.1f} s "
                             f"({before} observations published before it; stale link at {errors})")
             print(f"tello_bridge: stale link at {[t for t, _ in errors]} s, the silence "
-                  f"{window[0]:.1f}-{window[0] + SILENCE:.1f} s")
+                  f"{silenced_at:.1f}-{silenced_at + SILENCE:.1f} s")
             for source, errors in self.localization_errors().items():
                 self.assertTrue(errors, f"no {source} observation")
                 errors.sort()

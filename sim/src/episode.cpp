@@ -476,6 +476,15 @@ struct SkillProgress {
   std::string why;  ///< why it failed
 };
 
+/// The skill ended well; `acted`: it used the step's action on the way.
+SkillProgress succeeded(bool acted) { return {acted, true, true, ""}; }
+/// The skill goes on next step, having used this one's action.
+SkillProgress underway() { return {true, false, true, ""}; }
+/// The skill ended badly, for `why`; `acted`: it used the step's action trying.
+SkillProgress failed(const std::string& why, bool acted = true) {
+  return {acted, true, false, why};
+}
+
 /// The grid world and the robot in it, with the executor that carries out the plan's skills
 /// one unit-cost action per step (MOVE, PICK, PLACE), as skill_executor does on the robot.
 class GridExecutor {
@@ -503,14 +512,14 @@ class GridExecutor {
                         const std::map<memory::EntityId, Candidate>& planned, int t) {
     if (step.skill == "navigate") {
       const Cell goal = step.entity != 0 ? planned.at(step.entity).cell : station(step.station);
-      if (robot_ == goal) return {false, true, true, ""};
+      if (robot_ == goal) return succeeded(false);
       robot_ = stepToward(robot_, goal);
-      return {true, robot_ == goal, true, ""};
+      return robot_ == goal ? succeeded(true) : underway();
     }
-    if (step.skill == "approach") return {false, true, true, ""};  // a cell has no standoff
+    if (step.skill == "approach") return succeeded(false);  // a cell has no standoff
     if (step.skill == "grasp") return pick(planned.at(step.entity), t);
     if (step.skill == "deliver") return place(step.station, t);
-    return {false, true, false, "the grid has no skill " + step.skill};
+    return failed("the grid has no skill " + step.skill, false);
   }
 
  private:
@@ -534,31 +543,31 @@ class GridExecutor {
       ++result_.stale_visits;  // a visit: the robot is at the cell and the can is not
       ++result_.failed_actions;
       memory_.missing(target.key);
-      return {true, true, false, "nothing of its class at the cell"};
+      return failed("nothing of its class at the cell");
     }
     if (tape_.pick_draws[static_cast<std::size_t>(t)] < s_.pick_failure) {
       ++result_.failed_actions;
       memory_.pickFailed(target.key, t);
-      return {true, true, false, "the pick slipped"};
+      return failed("the pick slipped");
     }
     held_ = found;
     held_key_ = target.key;
     on_floor_[static_cast<std::size_t>(found)] = false;
     picked_at_[static_cast<std::size_t>(found)] = t;
     memory_.picked(target.key, t);
-    return {true, true, true, ""};
+    return succeeded(true);
   }
 
   SkillProgress place(const std::string& station_id, int t) {
-    if (held_ < 0) return {true, true, false, "nothing held"};
+    if (held_ < 0) return failed("nothing held");
     const int cls = tape_.classes[static_cast<std::size_t>(held_)];
     if (robot_ != tape_.stations[cls] || station_id != kStationNames[cls]) {
-      return {true, true, false, "not at the station of the held class"};
+      return failed("not at the station of the held class");
     }
     memory_.delivered(held_key_, cls, t);
     ++result_.delivered;
     held_ = held_key_ = -1;
-    return {true, true, true, ""};
+    return succeeded(true);
   }
 
   const Scenario& s_;
