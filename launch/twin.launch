@@ -13,6 +13,7 @@
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
   <arg name="max_real_time_factor" default="10.0" doc="0: as fast as the CPU allows"/>
+  <arg name="clock_rate" default="60.0" doc="Hz of /clock; must divide the physics' 120 Hz"/>
   <arg name="d435_width" default="424"/>
   <arg name="d435_height" default="240"/>
   <!-- Each camera is rendered at the rate its node consumes it (render cost on one core:
@@ -37,6 +38,7 @@
     <param name="sensors" value="$(arg sensors)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="max_real_time_factor" value="$(arg max_real_time_factor)"/>
+    <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="d435_width" value="$(arg d435_width)"/>
     <param name="d435_height" value="$(arg d435_height)"/>
     <param name="d435_rate" value="$(arg d435_rate)"/>

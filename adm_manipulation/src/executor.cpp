@@ -241,6 +241,14 @@ std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eig
   return std::nullopt;
 }
 
+std::optional<std::string> firstSilentJoint(const std::vector<std::string>& names,
+                                            const JointReadings& readings) {
+  for (const auto& name : names) {
+    if (readings.count(name) == 0) return name;
+  }
+  return std::nullopt;
+}
+
 bool jointsReached(const std::vector<std::string>& names, const std::vector<double>& goal,
                    const JointReadings& readings, double since, double tolerance,
                    std::string& why) {

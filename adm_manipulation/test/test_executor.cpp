@@ -263,6 +263,16 @@ TEST(JointsReached, NeedsAFreshReadingOfEveryJointWithinTolerance) {
   EXPECT_FALSE(jointsReached(names, goal, readings, 10.0, 0.05, why));
 }
 
+TEST(FirstSilentJoint, NamesTheFirstJointThatNeverReported) {
+  const std::vector<std::string> names = {"joint1", "joint2", "r_joint"};
+  JointReadings readings = {{"joint1", {0.0, 1.0}}};
+  EXPECT_EQ(firstSilentJoint(names, readings), std::optional<std::string>("joint2"));
+  readings["joint2"] = {0.3, 1.0};
+  EXPECT_EQ(firstSilentJoint(names, readings), std::optional<std::string>("r_joint"));
+  readings["r_joint"] = {0.0, 0.0};  // an old reading still counts: the servo is there
+  EXPECT_FALSE(firstSilentJoint(names, readings));
+}
+
 TEST(ExecuteSkill, DispatchesByNameAndReportsPreemption) {
   Recorder backend;
   SkillRequest request;

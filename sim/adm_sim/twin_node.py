@@ -71,6 +71,15 @@ class Rate:
         return True
 
 
+def steps_per_tick(clock_rate: float) -> int:
+    """Physics steps per /clock tick; the clock's rate must divide STEP_HZ."""
+    steps = STEP_HZ / clock_rate if clock_rate > 0 else 0.0
+    if steps < 1 or abs(steps - round(steps)) > 1e-9:
+        raise ValueError(f"~clock_rate must divide the physics' {STEP_HZ:.0f} Hz "
+                         f"(120, 60, 40, 30 ...), not {clock_rate:g}")
+    return int(round(steps))
+
+
 def quaternion_from_matrix(R: np.ndarray) -> Tuple[float, float, float, float]:
     w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2.0
     x = math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])) / 2.0, R[2, 1] - R[1, 2])
@@ -111,7 +120,14 @@ class BulletWorldNode:
                            int(rospy.get_param("~d435_height", 240)), D435_VFOV_DEG, near=0.1,
                            far=6.0)
         self.tello = Camera(960, 720, TELLO_VFOV_DEG, near=0.1, far=8.0)
-        self.rates = {"clock": Rate(STEP_HZ), "tf": Rate(50.0), "joints": Rate(30.0),
+        # The graph sees the world on clock ticks: every tick advances the physics by
+        # STEP_HZ / clock_rate steps, then publishes /clock and what is due, so that nothing is
+        # stamped ahead of the clock. A clock coarser than the physics is what Gazebo does
+        # (100 Hz /clock, pub_clock_frequency, over 1 kHz physics): /clock goes to every node,
+        # and its fan-out cost as much as the physics at 120 Hz.
+        clock_rate = float(rospy.get_param("~clock_rate", 60.0))
+        self.steps_per_tick = steps_per_tick(clock_rate)
+        self.rates = {"tf": Rate(50.0), "joints": Rate(30.0),
                       "scan": Rate(float(rospy.get_param("~scan_rate", 10.0))),
                       "d435": Rate(float(rospy.get_param("~d435_rate", 6.0))),
                       "tello": Rate(float(rospy.get_param("~tello_rate", 5.0))),
@@ -463,15 +479,13 @@ class BulletWorldNode:
                     rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
                 else:
                     rospy.loginfo("bullet_world: %s not pushed: it is held or in a bin", name)
-            if self.synthetic is None:  # the drone's body is only seen in the renders
-                twin.set_drone(*self.flight.pose(twin.time))
-            twin.step()
-            self.counters["steps"] += 1
+            for _ in range(self.steps_per_tick):
+                if self.synthetic is None:  # the drone's body is only seen in the renders
+                    twin.set_drone(*self.flight.pose(twin.time))
+                twin.step()
+            self.counters["steps"] += self.steps_per_tick
             stamp = self.stamp()
             t = twin.time
-            # /clock every step: its fan-out to every node, not the physics (0.24 ms a step),
-            # bounds the real-time factor, but a coarser clock (40 Hz measured) breaks the
-            # arm's and the gripper's timing.
             self.clock.publish(Clock(clock=stamp))
             if self.rates["tf"].due(t):
                 self.publish_tf(stamp)

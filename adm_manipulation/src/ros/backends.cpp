@@ -77,6 +77,13 @@ bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {
   }
 }
 
+bool RosBackendBase::ready(std::string& why) {
+  std::string error;
+  if (tf_buffer_.canTransform(map_frame_, base_frame_, ros::Time(0), &error)) return true;
+  why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + "): " + error;
+  return false;
+}
+
 std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request,
                                                        std::string& why) {
   if (request.pose) return *request.pose;
@@ -306,6 +313,18 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
           joints_[msg->name[i]] = {msg->position[i], received};
         }
       });
+}
+
+bool JetroverBackend::ready(std::string& why) {
+  if (!RosBackendBase::ready(why)) return false;
+  std::vector<std::string> servos = arm_joints_;
+  servos.push_back(gripper_joint_);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (const auto silent = firstSilentJoint(servos, joints_)) {
+    why = "no servo state of " + *silent + " in joint_states";
+    return false;
+  }
+  return true;
 }
 
 SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempted& preempted) {

@@ -23,6 +23,8 @@ namespace adm::manipulation {
 class RosBackendBase : public SkillBackend {
  public:
   RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  /// Ready once tf has the robot's pose (map -> base).
+  bool ready(std::string& why) override;
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
@@ -96,6 +98,8 @@ struct GraspJoints {
 class JetroverBackend : public RosBackendBase {
  public:
   JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  /// Ready once localized and every arm joint and the gripper servo have reported.
+  bool ready(std::string& why) override;
   SkillResult navigate(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult approach(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;

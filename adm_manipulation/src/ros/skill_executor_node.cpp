@@ -53,8 +53,21 @@ class SkillExecutorNode {
     // Every outcome also goes on a topic: for logs, rqt and bags (replay.launch feeds it to
     // memory). Memory itself takes it through the service, to confirm it before the goal ends.
     executed_pub_ = nh_.advertise<adm::SkillOutcome>("skill_outcomes/executed", 10);
+    backend_name_ = backend;
+  }
+
+  /// Takes goals once the backend is ready, as move_base waits for its transform before it
+  /// starts: a skill sent before the robot is localized would only fail. In the twin the
+  /// graph starts under a clock that already runs at many times real time.
+  void startWhenReady() {
+    std::string why;
+    while (ros::ok() && !backend_->ready(why)) {
+      ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "executor", "skill_executor waiting: " << why);
+      ros::WallDuration(0.02).sleep();
+    }
     server_.start();
-    ROS_INFO_STREAM_NAMED("executor", "skill_executor ready with the " << backend << " backend");
+    ROS_INFO_STREAM_NAMED("executor",
+                          "skill_executor ready with the " << backend_name_ << " backend");
   }
 
  private:
@@ -136,6 +149,7 @@ class SkillExecutorNode {
   actionlib::SimpleActionServer<adm::ExecuteSkillAction> server_;
   memory::StaticMemory statics_;
   std::unique_ptr<SkillBackend> backend_;
+  std::string backend_name_;
   ros::ServiceClient snapshot_;
   ros::ServiceClient apply_;
   ros::Publisher executed_pub_;
@@ -149,6 +163,7 @@ int main(int argc, char** argv) {
     adm::manipulation::SkillExecutorNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::AsyncSpinner spinner(2);  // the action callback blocks; subscriptions keep flowing
     spinner.start();
+    node.startWhenReady();
     ros::waitForShutdown();
   } catch (const adm::memory::MemoryError& e) {
     ROS_FATAL_STREAM_NAMED("executor", e.what());

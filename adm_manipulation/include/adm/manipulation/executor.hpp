@@ -43,6 +43,12 @@ using Preempted = std::function<bool()>;
 class SkillBackend {
  public:
   virtual ~SkillBackend() = default;
+  /// Whether the robot can take a skill now (localized, its servos reporting); otherwise
+  /// `why` says what it still waits for. The executor takes goals only once it can.
+  virtual bool ready(std::string& why) {
+    why.clear();
+    return true;
+  }
   virtual SkillResult navigate(const SkillRequest& request, const Preempted& preempted) = 0;
   virtual SkillResult approach(const SkillRequest& request, const Preempted& preempted) = 0;
   virtual SkillResult grasp(const SkillRequest& request, const Preempted& preempted) = 0;
@@ -187,6 +193,10 @@ struct JointReading {
   double received = 0.0;  ///< when it was measured (its stamp), on the clock of `since`
 };
 using JointReadings = std::map<std::string, JointReading>;
+
+/// The first joint of `names` that has never reported a position, or nullopt when all have.
+std::optional<std::string> firstSilentJoint(const std::vector<std::string>& names,
+                                            const JointReadings& readings);
 
 /// Whether every joint of `names` reports a position within `tolerance` of its goal, from a
 /// reading received at or after `since` (a reading from before the command proves nothing).
