@@ -18,6 +18,8 @@
        doc="calibration file of the Tello camera (camera_info_manager format); empty: tello/camera_info"/>
   <arg name="tello_machine" default="" doc="machine tag that runs the Tello bridge"/>
   <arg name="tello_max_rate" default="5.0" doc="Hz of Tello frames the bridge processes"/>
+  <arg name="gripper_frame" default="gripper_base"
+       doc="the gripper's TF frame: the Tello bridge does not report the can the robot carries"/>
   <arg name="output" default="log"/>
   <arg name="memory_mode" default="adm"
        doc="adm, or a baseline of Table III: unfiltered or static (config/memory_modes)"/>
@@ -56,6 +58,7 @@
     <param name="camera_info_url" value="$(arg tello_camera_info_url)"/>
     <param name="camera_frame" value="tello_camera"/>
     <param name="max_rate" value="$(arg tello_max_rate)"/>
+    <param name="gripper_frame" value="$(arg gripper_frame)"/>
   </node>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
     <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>

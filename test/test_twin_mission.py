@@ -6,7 +6,9 @@ not only against what the planner believes.
   rendered  sensors:=rendered: onboard_detector and tello_bridge on rendered images. The
             Tello link goes silent for 5 s at 15 s of simulated time; the bridge must say so
             on /diagnostics and report again afterwards. Prints the localization errors of
-            the onboard and the aerial path against the truth.
+            the onboard and the aerial path against the truth, and checks that no aerial
+            report is of a can that is not there (the one in the gripper, projected to the
+            floor).
   faults    sensors:=synthetic: right after the first verified grasp the can slips from the
             gripper (the delivery must fail, memory must hear of it, the planner replan);
             right after the third, joint2 is blocked until the failure it causes arrives;
@@ -111,11 +113,12 @@ class TwinMission(unittest.TestCase):
             before = [t for t in truths if t["time"] <= stamp]
             if not before:
                 continue
-            truth = before[-1]
+            # The truths just before and just after: a can pushed in between is at either.
+            bracket = before[-1:] + [t for t in truths if t["time"] > stamp][:1]
             # Cans in a bin count: seeing one there is a correct observation (memory
             # refuses it as inside_station).
-            cans = [c for name, c in truth["cans"].items() if classes.get(name) == cls
-                    and name != truth["held"]]
+            cans = [c for truth in bracket for name, c in truth["cans"].items()
+                    if classes.get(name) == cls and name != truth["held"]]
             if cans:
                 errors[source].append(min(math.hypot(c[0] - x, c[1] - y) for c in cans))
         return errors
@@ -186,6 +189,10 @@ class TwinMission(unittest.TestCase):
                       f"{100 * errors[int(0.9 * (len(errors) - 1))]:.1f} cm, max "
                       f"{100 * errors[-1]:.1f} cm")
                 self.assertLess(statistics.median(errors), 0.05)
+            # The drone sees the can in the gripper; projected to the floor it would be a
+            # can up to half a metre from any (the bridge drops it: rejected/in_gripper).
+            self.assertLess(max(self.localization_errors()["aerial"]), 0.25,
+                            "an aerial report of a can that is not there")
         print(f"twin mission ({SCENARIO}): {self.status.delivered}/{self.status.total} delivered, "
               f"{self.truth['correct']} in the right bin by the physics' truth, "
               f"{self.status.skills_executed} skills, {rospy.get_time():.0f} s simulated")

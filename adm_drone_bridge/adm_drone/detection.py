@@ -116,6 +116,17 @@ def ground_point(u: float, v: float, K: np.ndarray, R: np.ndarray, t: np.ndarray
     return t + s * direction if s > 0 else None
 
 
+def ray_passes_near(origin: np.ndarray, direction: np.ndarray, point: np.ndarray,
+                    radius: float) -> bool:
+    """Whether the ray from `origin` along `direction` passes within `radius` of `point`, in
+    front of the origin."""
+    unit = direction / np.linalg.norm(direction)
+    along = float((point - origin) @ unit)
+    if along <= 0.0:
+        return False
+    return float(np.linalg.norm(point - origin - along * unit)) <= radius
+
+
 def expected_silhouette_diameter(diameter: float, height: float, tilt: float) -> float:
     """The diameter of the disc with the area of an upright cylinder seen `tilt` radians from
     straight down: its top, an ellipse of area pi/4 d^2 cos(tilt), and its side, d h sin(tilt).

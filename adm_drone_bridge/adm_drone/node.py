@@ -25,7 +25,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
-from adm_drone.detection import detect_blobs, load_classes, to_ground
+from adm_drone.detection import (detect_blobs, load_classes, pixel_ray, ray_passes_near,
+                                 to_ground)
 from adm_drone.schedule import FrameSchedule
 
 ENCODINGS = {"bgr8": False, "rgb8": True}
@@ -49,6 +50,13 @@ class TelloBridge:
         self.tf_timeout = float(rospy.get_param("~tf_timeout", 0.1))
         self.sensor_id = rospy.get_param("~sensor_id", "tello0")
         self.camera_frame = rospy.get_param("~camera_frame", "tello_camera")
+        # The drone sees the can the robot carries; projected to the floor it lands up to
+        # half a metre past the gripper, a can that is not there. A blob whose line of sight
+        # passes within ~gripper_radius of the gripper's frame is that can: the can's centre
+        # is up to 0.07 m along the fingers from it, and the blob's centroid up to its half
+        # height (0.06 m) from the centre. Empty frame: no check.
+        self.gripper_frame = rospy.get_param("~gripper_frame", "")
+        self.gripper_radius = float(rospy.get_param("~gripper_radius", 0.2))
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
         self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
@@ -158,9 +166,16 @@ class TelloBridge:
         q, p = transform.transform.rotation, transform.transform.translation
         R = quaternion_matrix(q.x, q.y, q.z, q.w)
         t = np.array([p.x, p.y, p.z])
+        gripper = self.gripper_position(stamp)
         out = ObservationArray()
         out.header.stamp = stamp
         for blob in detect_blobs(np.ascontiguousarray(image), self.classes):
+            if gripper is not None and ray_passes_near(t, R @ pixel_ray(blob.u, blob.v, K),
+                                                       gripper, self.gripper_radius):
+                with self.lock:  # expected while the robot carries a can: counted, not logged
+                    self.counters["rejected/in_gripper"] = \
+                        self.counters.get("rejected/in_gripper", 0) + 1
+                continue
             detection, reason = to_ground(blob, K, R, t, self.size_tolerance)
             if detection is None:
                 self.reject(reason)
@@ -179,6 +194,24 @@ class TelloBridge:
             self.pub.publish(out)
             with self.lock:
                 self.counters["published"] += len(out.observations)
+
+    def gripper_position(self, stamp: rospy.Time) -> Optional[np.ndarray]:
+        """The robot's gripper in the map at `stamp` (its newest pose if TF has none then), or
+        None without ~gripper_frame or its transform."""
+        if not self.gripper_frame:
+            return None
+        for at in (stamp, rospy.Time(0)):
+            try:
+                p = self.tf_buffer.lookup_transform(self.map_frame, self.gripper_frame,
+                                                    at).transform.translation
+                return np.array([p.x, p.y, p.z])
+            except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                    tf2_ros.ConnectivityException) as error:
+                problem = error
+        rospy.logwarn_throttle(10.0, f"tello_bridge: no gripper pose ({self.map_frame} -> "
+                                     f"{self.gripper_frame}): a can the robot carries may be "
+                                     f"reported as one on the floor: {problem}")
+        return None
 
     def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()

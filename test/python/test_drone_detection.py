@@ -10,7 +10,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
-                                 load_classes, to_ground, white_patch_gains)
+                                 load_classes, pixel_ray, ray_passes_near, to_ground,
+                                 white_patch_gains)
 
 K = np.array([[250.0, 0, 160], [0, 250.0, 120], [0, 0, 1]])
 R = np.diag([1.0, -1.0, -1.0])      # looking straight down
@@ -27,6 +28,24 @@ def test_a_pixel_off_centre_by_hand():
     assert np.allclose(ground_point(210, 120, K, R, T), [1.3, 0.5, 0.0])
     # v = 120 + 25: optical y is map -y, so 0.15 m towards -y
     assert np.allclose(ground_point(160, 145, K, R, T), [1.0, 0.35, 0.0])
+
+
+def test_a_line_of_sight_through_the_gripper_is_the_held_can():
+    # The drone at (1, 0.5, 1.5) looking straight down; the gripper holds a can 0.34 m up at
+    # (1.3, 0.5): 1.16 m below the camera and 0.3 m across. Pixel u = 160 + du has the map
+    # ray (du / 250, 0, -1), so du = 250 * 0.3 / 1.16 = 64.66 px looks through the gripper.
+    gripper = np.array([1.3, 0.5, 0.34])
+    du = 250 * 0.3 / 1.16
+    assert ray_passes_near(T, R @ pixel_ray(160 + du, 120, K), gripper, 0.1)
+    # Projected to the floor, that blob is a can at x = 1 + 1.5 * 0.3 / 1.16 = 1.388, which
+    # is not there.
+    assert np.allclose(ground_point(160 + du, 120, K, R, T), [1.388, 0.5, 0.0], atol=1e-3)
+    # 40 px further out the ray passes 1.16 * 40 / 250 = 0.186 m beside the gripper at its
+    # height, 0.186 * cos(atan(104.66 / 250)) = 0.171 m from it: another can.
+    assert not ray_passes_near(T, R @ pixel_ray(160 + du + 40, 120, K), gripper, 0.1)
+    assert ray_passes_near(T, R @ pixel_ray(160 + du + 40, 120, K), gripper, 0.175)
+    # A gripper behind the camera is never on its line of sight.
+    assert not ray_passes_near(T, -(R @ pixel_ray(160 + du, 120, K)), gripper, 0.1)
 
 
 def test_a_ray_above_the_horizon_has_no_ground_point():
