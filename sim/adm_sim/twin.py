@@ -25,6 +25,15 @@ MAX_GRIP_TRAVEL = 0.030  # m: fingers that closed further hold a chord too thin 
 BIN_HALF = 0.15  # m from a bin's centre to its walls' centre line: three cans side by side
 
 
+def steps_per_tick(clock_rate: float) -> int:
+    """Physics steps per /clock tick of bullet_world; the clock's rate must divide STEP_HZ."""
+    steps = STEP_HZ / clock_rate if clock_rate > 0 else 0.0
+    if steps < 1 or abs(steps - round(steps)) > 1e-9:
+        raise ValueError(f"~clock_rate must divide the physics' {STEP_HZ:.0f} Hz "
+                         f"(120, 60, 40, 30 ...), not {clock_rate:g}")
+    return int(round(steps))
+
+
 @dataclass
 class CanSpec:
     name: str

@@ -49,7 +49,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from adm_sim.node import SyntheticSensors
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
-                          CanSpec, Twin, TwinConfig)
+                          CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
 from adm_sim.world import Container, Station, World, WorldConfig
 
@@ -69,15 +69,6 @@ class Rate:
             return False
         self.next = max(self.next + self.period, t)
         return True
-
-
-def steps_per_tick(clock_rate: float) -> int:
-    """Physics steps per /clock tick; the clock's rate must divide STEP_HZ."""
-    steps = STEP_HZ / clock_rate if clock_rate > 0 else 0.0
-    if steps < 1 or abs(steps - round(steps)) > 1e-9:
-        raise ValueError(f"~clock_rate must divide the physics' {STEP_HZ:.0f} Hz "
-                         f"(120, 60, 40, 30 ...), not {clock_rate:g}")
-    return int(round(steps))
 
 
 def quaternion_from_matrix(R: np.ndarray) -> Tuple[float, float, float, float]:
@@ -539,7 +530,11 @@ def main(argv: List[str] = sys.argv) -> int:
         mission = yaml.safe_load(f)
     with open(rospy.get_param("~static_memory"), encoding="utf-8") as f:
         statics = yaml.safe_load(f)
-    node = BulletWorldNode(mission, statics, rospy.get_param("~urdf"))
+    try:
+        node = BulletWorldNode(mission, statics, rospy.get_param("~urdf"))
+    except ValueError as error:
+        rospy.logfatal("bullet_world: %s", error)
+        return 2
     rospy.loginfo("bullet_world: PyBullet DIRECT at %.0f Hz, %d cans, %s sensors, at most %.0fx "
                   "real time", STEP_HZ, len(node.twin.cans), node.sensors_mode, node.max_rtf)
     node.spin()

@@ -11,7 +11,7 @@ import pybullet as pb
 import pytest
 import yaml
 
-from adm_sim.twin import Camera, CanSpec, Twin, TwinConfig
+from adm_sim.twin import Camera, CanSpec, Twin, TwinConfig, steps_per_tick
 from adm_sim.twin_flight import DroneFlight
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -172,3 +172,12 @@ def test_the_drone_hovers_then_flies_straight():
     assert list(position) == [2, 0, 2]
     position, _ = flight.pose(11.0 + 1.0)  # the loop repeats
     assert list(position) == [0, 0, 2]
+
+
+def test_the_clock_ticks_every_whole_number_of_physics_steps():
+    assert steps_per_tick(120.0) == 1
+    assert steps_per_tick(60.0) == 2   # the default: one tick per 16.7 ms
+    assert steps_per_tick(40.0) == 3
+    for rate in (50.0, 240.0, 0.0, -60.0):  # 2.4 steps; half a step; no clock
+        with pytest.raises(ValueError, match="must divide"):
+            steps_per_tick(rate)
