@@ -20,7 +20,8 @@ confidence_tolerance: 0.05
 prune_threshold: 0.05
 max_candidates: 8
 # A container seen within this distance of a station (bin) is one already delivered there,
-# not a candidate to pick up: the twin's bins are 0.24 m squares.
+# not a candidate to pick up. A circle: the twin's bins are 0.29 m squares inside, whose
+# corners are 0.2 m from the centre.
 station_radius: 0.15
 # Stamp window, seconds relative to the node's clock.
 max_stamp_future: 1.0
