@@ -181,7 +181,8 @@ class TwinMission(unittest.TestCase):
                             f"({before} observations published before it; stale link at {errors})")
             print(f"tello_bridge: stale link at {[t for t, _ in errors]} s, the silence "
                   f"{silenced_at:.1f}-{silenced_at + SILENCE:.1f} s")
-            for source, errors in self.localization_errors().items():
+            localization = self.localization_errors()
+            for source, errors in localization.items():
                 self.assertTrue(errors, f"no {source} observation")
                 errors.sort()
                 print(f"twin localization, {source}: {len(errors)} observations, median "
@@ -191,7 +192,7 @@ class TwinMission(unittest.TestCase):
                 self.assertLess(statistics.median(errors), 0.05)
             # The drone sees the can in the gripper; projected to the floor it would be a
             # can up to half a metre from any (the bridge drops it: rejected/in_gripper).
-            self.assertLess(max(self.localization_errors()["aerial"]), 0.25,
+            self.assertLess(max(localization["aerial"]), 0.25,
                             "an aerial report of a can that is not there")
         print(f"twin mission ({SCENARIO}): {self.status.delivered}/{self.status.total} delivered, "
               f"{self.truth['correct']} in the right bin by the physics' truth, "

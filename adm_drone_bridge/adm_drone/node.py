@@ -83,10 +83,11 @@ class TelloBridge:
                          queue_size=1, buff_size=2 ** 24)
         rospy.Timer(rospy.Duration(0.5), self.watchdog)
 
-    def reject(self, reason: str) -> None:
+    def reject(self, reason: str, warn: bool = True) -> None:
         with self.lock:
             self.counters["rejected/" + reason] = self.counters.get("rejected/" + reason, 0) + 1
-        rospy.logwarn_throttle(5.0, f"tello_bridge: skipped a frame ({reason})")
+        if warn:
+            rospy.logwarn_throttle(5.0, f"tello_bridge: skipped a frame ({reason})")
 
     def on_info(self, msg: CameraInfo) -> None:
         with self.lock:
@@ -172,9 +173,7 @@ class TelloBridge:
         for blob in detect_blobs(np.ascontiguousarray(image), self.classes):
             if gripper is not None and ray_passes_near(t, R @ pixel_ray(blob.u, blob.v, K),
                                                        gripper, self.gripper_radius):
-                with self.lock:  # expected while the robot carries a can: counted, not logged
-                    self.counters["rejected/in_gripper"] = \
-                        self.counters.get("rejected/in_gripper", 0) + 1
+                self.reject("in_gripper", warn=False)  # expected while the robot carries a can
                 continue
             detection, reason = to_ground(blob, K, R, t, self.size_tolerance)
             if detection is None:
