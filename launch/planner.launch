@@ -31,5 +31,6 @@
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
     <param name="system_prompt" value="$(find adm)/config/llm_system_prompt.txt"/>
     <param name="api_key_file" value="$(arg api_key_file)"/>
+    <param name="planner_backend" value="$(arg backend)"/>
   </node>
 </launch>

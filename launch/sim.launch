@@ -15,6 +15,7 @@
   <arg name="respawn_delay_memory" default="0.5"/>
   <arg name="respawn_executor" default="false"/>
   <arg name="report" default="true" doc="print the mission summary and end the launch"/>
+  <arg name="report_json" default="" doc="also write the summary to this file"/>
   <arg name="timeout" default="300"/>
   <arg name="rviz" default="false"/>
   <arg name="output" default="log"/>
@@ -47,7 +48,7 @@
     <param name="robot_speed" value="$(arg robot_speed)"/>
   </node>
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" required="true" args="--timeout $(arg timeout)"/>
+        output="screen" args="--end-launch --timeout $(arg timeout) --json '$(arg report_json)'"/>
   <node unless="$(eval record == '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /tf /observations/aerial /observations/onboard /skill_outcomes/executed"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -1,13 +1,18 @@
 #!/usr/bin/python3
 """Follow a mission on planner/status, log its progress, and print a summary when it is
 complete or the time limit passes; --json also writes it as a document (the Table III
-runner reads it). Exit status 0 only for a completed mission."""
+runner and scripts/adm read it). Exit status 0 only for a completed mission.
+
+With --end-launch it then ends the roslaunch that started it as Ctrl-C would (SIGINT to its
+parent), so that a finished mission shuts the graph down cleanly instead of through a
+required node's death; the outcome is in the summary and the --json document."""
 from __future__ import annotations
 
 import argparse
 import collections
 import json
 import os
+import signal
 import sys
 import time
 from typing import Dict, List, Optional
@@ -33,6 +38,7 @@ class MissionReport:
         self.failed_skills: Dict[str, int] = collections.Counter()
         self.stale_target_visits = 0
         self.stalled = False
+        self.ended_by = ""
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
         rospy.Subscriber("execute_skill/result", ExecuteSkillActionResult, self.on_result)
         if truth_topic:
@@ -55,7 +61,7 @@ class MissionReport:
         s = self.status
         doc = {"complete": s is not None and s.state == "done", "time": round(elapsed, 2),
                "wall": round(wall, 2), "stale_target_visits": self.stale_target_visits,
-               "stalled": self.stalled,
+               "stalled": self.stalled, "ended_by": self.ended_by,
                "failed_skills": dict(self.failed_skills)}
         if s is not None:
             doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
@@ -77,7 +83,8 @@ class MissionReport:
             return "mission: no planner status received"
         replans = ", ".join(f"{r} {c}" for r, c in zip(s.replan_reasons, s.replan_counts)) or "none"
         return "\n".join([
-            f"mission {'complete' if s.state == 'done' else 'NOT complete'}: delivered {s.delivered}/{s.total}",
+            f"mission {'complete' if s.state == 'done' else 'NOT complete'}: delivered {s.delivered}/{s.total}"
+            + ("" if s.state == "done" else f" ({self.ended_by})"),
             f"  skills executed {s.skills_executed}, time {elapsed:.1f} s"
             + (f" simulated in {wall:.1f} s wall ({elapsed / wall:.1f}x real time)"
                if rospy.get_param("/use_sim_time", False) and wall > 0 else ""),
@@ -99,6 +106,8 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--truth", default="", help="a topic with the world's ground truth "
                         "(std_msgs/String) to print with the summary")
     parser.add_argument("--json", default="", help="also write the summary to this file")
+    parser.add_argument("--end-launch", action="store_true",
+                        help="when done, end the roslaunch that started this node (SIGINT)")
     parser.add_argument("--stall", type=float, default=0.0,
                         help="end early when no skill has finished for this many seconds of ROS "
                         "time (0: never): a mission with nothing left to do")
@@ -120,9 +129,13 @@ def main(argv: List[str]) -> int:
             last_skills, last_progress = status.skills_executed, rospy.get_time()
         if args.stall > 0 and rospy.get_time() - last_progress > args.stall:
             report.stalled = True
+            report.ended_by = f"stalled: no skill finished for {args.stall:.0f} s"
             rospy.logwarn("mission stalled: no skill finished for %.0f s", args.stall)
             break
         time.sleep(0.2)
+    if not report.ended_by and (report.status is None or report.status.state != "done"):
+        report.ended_by = ("shut down before the end" if rospy.is_shutdown() else
+                           f"time limit of {args.timeout:.0f} s passed")
     time.sleep(0.3)  # the last truth message, after the last delivery
     elapsed, wall = rospy.get_time() - start, time.monotonic() - wall_start
     rospy.loginfo("\n%s", report.summary(elapsed, wall))
@@ -131,7 +144,18 @@ def main(argv: List[str]) -> int:
         with open(args.json + ".part", "w", encoding="utf-8") as out:
             json.dump(report.document(elapsed, wall), out, indent=1, sort_keys=True)
         os.replace(args.json + ".part", args.json)
-    return 0 if report.status is not None and report.status.state == "done" else 1
+    complete = report.status is not None and report.status.state == "done"
+    if args.end_launch and not rospy.is_shutdown():
+        end_parent_launch()
+        return 0
+    return 0 if complete else 1
+
+
+def end_parent_launch() -> None:
+    """Ask the roslaunch that started this node to shut down, as Ctrl-C would, and wait for
+    it to stop this node with the rest of the graph."""
+    os.kill(os.getppid(), signal.SIGINT)
+    rospy.spin()
 
 
 if __name__ == "__main__":

@@ -34,6 +34,15 @@ def read_api_key(path: str) -> Optional[str]:
         return f.read().strip() or None
 
 
+def missing_key_warning(planner_backend: str, base_url: str, api_key: Optional[str]) -> str:
+    """What to tell a user whose chosen backend will be refused for want of a key, or "" when
+    the key is there, the server needs none (a local one), or the planner calls no LLM."""
+    if planner_backend not in BACKEND_APIS or api_key or "api.openai.com" not in base_url:
+        return ""
+    return (f"backend {planner_backend} needs an API key for {base_url}: set OPENAI_API_KEY, "
+            "or pass api_key_file:=PATH (a file of mode 0600; roslaunch logs the environment)")
+
+
 class LlmClientNode:
     def __init__(self) -> None:
         schema_path = rospy.get_param("~plan_schema")
@@ -66,9 +75,10 @@ class LlmClientNode:
         wire.dialects_to_try("chat", self.base.dialect)  # refuse an unknown dialect at start
         if rospy.has_param("~api_key"):
             rospy.logwarn("~api_key is ignored: use ~api_key_file or OPENAI_API_KEY")
-        if not self.api_key and "api.openai.com" in self.base.base_url:
-            rospy.logwarn("OPENAI_API_KEY is not set; requests to %s will be refused",
-                          self.base.base_url)
+        warning = missing_key_warning(rospy.get_param("~planner_backend", "openai_responses"),
+                                      self.base.base_url, self.api_key)
+        if warning:
+            rospy.logwarn(warning)
         self.lock = threading.Lock()
         self.clients: Dict[str, PlanClient] = {}  # per backend: each remembers its dialect
         self.usage = Usage()
