@@ -47,6 +47,7 @@ catkin_python_setup()
 # The contracts of the whole graph live in adm_msgs/; their namespace is adm/.
 set(ADM_MSGS_DIR ${PROJECT_NAME}_msgs)
 add_message_files(DIRECTORY ${ADM_MSGS_DIR}/msg FILES
+  AerialSweep.msg
   Candidate.msg
   EntityRecord.msg
   FieldChange.msg

@@ -10,8 +10,16 @@ use_distance: true         # Eq. 6 distance term (false: ablation)
 skill_profile: default     # a profile of config/skills.yaml
 map_frame: map
 robot_frame: base_link
-expected_entities: 0       # containers the mission must deliver (0: unknown, never done)
+# Completion is from state (adm/planner/completion.hpp): nothing held, nothing in memory left
+# to deliver, and an aerial sweep (aerial/sweeps) that began after the last pickup.
+expected_entities: 0       # a known count: fewer deliveries keep the mission open, more are
+                           # warned about; it never ends a mission (0: unknown)
+min_sweep_coverage: 0.9    # share of the arena a sweep must cover to count (chosen: a sweep
+                           # that missed a tenth of the arena cannot vouch for it)
 tick_rate: 10.0            # Hz of the receding-horizon loop
 watchdog_timeout: 15.0     # s idle (no skill, no planning, no decision) before replanning
 executor_lost_timeout: 5.0 # s without the executor before its goal counts as failed
+in_flight_timeout: 150.0   # s a skill may stay in flight before it is given up: the longest
+                           # skill timeout (navigation_timeout 90 s, config/jetrover) plus 60
 llm_deadline: 150.0        # s the planner waits for llm_client (its own deadline is 120 s)
+tick_stall_timeout: 180.0  # wall s one tick may take (planning waits up to llm_deadline)

@@ -1,6 +1,8 @@
 # The simulated recycling mission of the main job (launch/sim.launch): five containers, one
 # known at the start and four revealed online by the drone, two stations
 # (config/static_memory.yaml), one obstacle and one relocation. Positions in map, metres.
+# The drone sweeps the arena every aerial_period; until the last reveal_at a sweep covers
+# only the revealed share of it (adm/AerialSweep coverage).
 robot_start: [0.0, 0.0, 0.0]
 robot_speed: 1.0            # m/s; tests run faster
 containers:
@@ -9,8 +11,12 @@ containers:
   - {name: c3, class: red_can,  position: [0.4, -0.9], reveal_at: 8.0}
   - {name: c4, class: blue_can, position: [2.2, 0.3],  reveal_at: 12.0}
   - {name: c5, class: red_can,  position: [-0.6, 1.6], reveal_at: 16.0}
+# A relocation happens `at` a time, or `when: approached`: as soon as the robot sets off
+# toward the container (its goal within 1 m of it, the robot farther). c4 is pushed 0.5 m
+# under the plan that targets it: memory announces the move, the plan's D(P) holds c4's
+# pose, and the planner preempts and replans (the summary's `memory_change`).
 relocations:
-  - {at: 10.0, name: c4, to: [2.3, -0.1]}   # pushed 0.4 m while the robot may be heading there
+  - {when: approached, name: c4, to: [2.4, -0.15]}
 obstacles:
   - [1.3, 0.0, 0.2]         # (x, y, radius): a pillar
 sensors:

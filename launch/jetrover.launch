@@ -7,7 +7,8 @@
   <arg name="resume" default="false"
        doc="Continue the journal's unfinished mission (after the whole launch crashed)."/>
   <arg name="backend" default="policy"/>
-  <arg name="expected_entities" default="5"/>
+  <arg name="expected_entities" default="0"
+       doc="a known count of containers, checked against memory (0: unknown); never ends the mission"/>
   <arg name="ground_station" default="localhost" doc="host that runs the Tello bridge"/>
   <arg name="ground_station_env" default="/opt/ros/noetic/env.sh"/>
 

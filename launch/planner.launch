@@ -1,7 +1,8 @@
 <launch>
   <!-- The planner and its LLM client. Include after memory.launch. -->
   <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
-  <arg name="expected_entities" default="0"/>
+  <arg name="expected_entities" default="0"
+       doc="a known count of containers, checked against memory (0: unknown); never ends the mission"/>
   <arg name="skill_profile" default="default"/>
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="base_url" default="https://api.openai.com"/>

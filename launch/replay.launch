@@ -12,7 +12,6 @@
   </include>
   <param name="memory_server/outcome_topic" value="skill_outcomes/executed"/>
   <include file="$(find adm)/launch/planner.launch">
-    <arg name="expected_entities" value="5"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <param name="planner/dry_run" value="true"/>

@@ -30,7 +30,6 @@
   </include>
   <include file="$(find adm)/launch/planner.launch">
     <arg name="backend" value="$(arg backend)"/>
-    <arg name="expected_entities" value="5"/>
     <arg name="base_url" value="$(arg base_url)"/>
     <arg name="model" value="$(arg model)"/>
     <arg name="dialect" value="$(arg dialect)"/>
@@ -48,7 +47,7 @@
     <param name="robot_speed" value="$(arg robot_speed)"/>
   </node>
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" args="--end-launch --timeout $(arg timeout) --json '$(arg report_json)'"/>
+        output="screen" args="--end-launch --timeout $(arg timeout) --truth sim_world/truth --json '$(arg report_json)'"/>
   <node unless="$(eval record == '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /tf /observations/aerial /observations/onboard /skill_outcomes/executed"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -10,7 +10,8 @@
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
   <arg name="dialect" default="auto"/>
-  <arg name="expected_entities" default="5"/>
+  <arg name="expected_entities" default="0"
+       doc="a known count of containers, checked against memory (0: unknown); never ends the mission"/>
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="executor_overrides" default="" doc="a yaml loaded over config/jetrover/executor.yaml"/>
   <arg name="perception" default="true" doc="run onboard_detector and tello_bridge"/>

@@ -15,7 +15,7 @@ import os
 import signal
 import sys
 import time
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import rospy
 import yaml
@@ -28,6 +28,23 @@ def is_stale_target_visit(skill: str, reason: str) -> bool:
     memory gave it was stale (the executor's approach says "no <class> in view to approach")."""
     return skill in ("approach", "align_base") and reason.startswith("no ") \
         and reason.endswith(" in view to approach")
+
+
+def judge_against_truth(planner_done: bool, truth: Optional[dict]) -> Tuple[bool, str]:
+    """The mission's verdict: the planner's own (completion from memory) where no truth is
+    known, as on the robot; where the world's truth is published (the twin, sim_world), the
+    planner must be done and the world must agree: every can to deliver in a bin that
+    accepts it, and nothing held. Returns (complete, why it is not)."""
+    if not planner_done:
+        return False, ""
+    if truth is None:
+        return True, ""
+    correct, to_deliver = int(truth.get("correct", 0)), int(truth.get("to_deliver", 0))
+    if correct < to_deliver or truth.get("held"):
+        held = f", holding {truth['held']}" if truth.get("held") else ""
+        return False, (f"false completion: the planner declared the mission complete, the world "
+                       f"shows {correct} of {to_deliver} cans in their bins{held}")
+    return True, ""
 
 
 class MissionReport:
@@ -47,6 +64,13 @@ class MissionReport:
     def on_truth(self, msg: String) -> None:
         self.truth = msg.data
 
+    def planner_done(self) -> bool:
+        return self.status is not None and self.status.state == "done"
+
+    def verdict(self) -> Tuple[bool, str]:
+        return judge_against_truth(self.planner_done(),
+                                   yaml.safe_load(self.truth) if self.truth else None)
+
     def on_result(self, msg: ExecuteSkillActionResult) -> None:
         outcome = msg.result.outcome
         if outcome.success:
@@ -59,7 +83,9 @@ class MissionReport:
         """The summary as data: the planner's counters, the executor's failures and the
         world's truth (parsed), for the Table III runner."""
         s = self.status
-        doc = {"complete": s is not None and s.state == "done", "time": round(elapsed, 2),
+        complete, false_completion = self.verdict()
+        doc = {"complete": complete, "false_completion": bool(false_completion),
+               "planner_done": self.planner_done(), "time": round(elapsed, 2),
                "wall": round(wall, 2), "stale_target_visits": self.stale_target_visits,
                "stalled": self.stalled, "ended_by": self.ended_by,
                "failed_skills": dict(self.failed_skills)}
@@ -82,9 +108,11 @@ class MissionReport:
         if s is None:
             return "mission: no planner status received"
         replans = ", ".join(f"{r} {c}" for r, c in zip(s.replan_reasons, s.replan_counts)) or "none"
+        complete, false_completion = self.verdict()
+        why = false_completion or f"{self.ended_by}; planner: {s.completion}"
         return "\n".join([
-            f"mission {'complete' if s.state == 'done' else 'NOT complete'}: delivered {s.delivered}/{s.total}"
-            + ("" if s.state == "done" else f" ({self.ended_by})"),
+            f"mission {'complete' if complete else 'NOT complete'}: delivered {s.delivered}/{s.total}"
+            + ("" if complete else f" ({why})"),
             f"  skills executed {s.skills_executed}, time {elapsed:.1f} s"
             + (f" simulated in {wall:.1f} s wall ({elapsed / wall:.1f}x real time)"
                if rospy.get_param("/use_sim_time", False) and wall > 0 else ""),
@@ -144,7 +172,7 @@ def main(argv: List[str]) -> int:
         with open(args.json + ".part", "w", encoding="utf-8") as out:
             json.dump(report.document(elapsed, wall), out, indent=1, sort_keys=True)
         os.replace(args.json + ".part", args.json)
-    complete = report.status is not None and report.status.state == "done"
+    complete, _ = report.verdict()
     if args.end_launch and not rospy.is_shutdown():
         end_parent_launch()
         return 0

@@ -7,7 +7,7 @@ from typing import Callable, Dict, List, Optional
 
 import rosgraph
 import rospy
-from adm.msg import MemoryChange, Observation, ObservationArray
+from adm.msg import AerialSweep, MemoryChange, Observation, ObservationArray
 from adm.srv import GetSnapshot
 from diagnostic_msgs.msg import DiagnosticArray
 
@@ -28,6 +28,20 @@ def observation(cls: str = "red_can", x: float = 0.0, y: float = 0.0, z: float =
     obs.sensor_id = "test"
     obs.absent = absent
     return obs
+
+
+def sweep_continuously(period: float = 2.0) -> rospy.Timer:
+    """The test as the drone: announce a whole-arena sweep (adm/AerialSweep) every `period`
+    seconds, as the twin's flight does at the end of each loop."""
+    publisher = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
+
+    def announce(event: rospy.timer.TimerEvent) -> None:
+        msg = AerialSweep(started=event.current_real - rospy.Duration(period), coverage=1.0)
+        msg.header.stamp = event.current_real
+        msg.header.frame_id = "map"
+        publisher.publish(msg)
+
+    return rospy.Timer(rospy.Duration(period), announce)
 
 
 def node_pid(name: str) -> int:

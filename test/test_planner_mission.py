@@ -21,7 +21,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
+from memory_helpers import MemoryClient, observation, sweep_continuously, wait_for  # noqa: E402
 
 SCENARIO = "policy"
 FAKE_SERVER = "http://127.0.0.1:18181"
@@ -36,6 +36,7 @@ class PlannerMission(unittest.TestCase):
         cls.llm_levels = []  # every level planner: llm reported: a log nothing can miss
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
+        cls.sweeps = sweep_continuously()
 
     @classmethod
     def on_status(cls, msg: PlannerStatus) -> None:

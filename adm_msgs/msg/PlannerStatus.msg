@@ -1,8 +1,9 @@
 # Mission progress and planner counters, published by the planner.
 Header header
 string state                 # planning, executing, waiting, done
+string completion            # what holds the mission open, or why it is complete
 uint32 delivered
-uint32 total                 # expected containers (0: unknown)
+uint32 total                 # containers memory knows: delivered, held or still to deliver
 uint32 skills_executed       # skills dispatched to the executor and finished
 uint32 planner_calls         # planning events (Algorithm 1, line 5)
 uint32 backend_calls         # asks to the configured backend, re-asks included

@@ -28,6 +28,8 @@ const char* toString(Decision::Action action) {
       return "dispatch";
     case Decision::Action::kPreempt:
       return "preempt";
+    case Decision::Action::kAbandon:
+      return "abandon";
     case Decision::Action::kDone:
       return "done";
   }
@@ -192,7 +194,19 @@ Decision RecedingHorizon::decide(double now) {
     idle_since_ = now;
   }
   const bool idle = !in_flight_ && !planning_ && !complete_;
+  if (in_flight_ && in_flight_timeout_ > 0.0 && !abandon_reported_ &&
+      now - dispatched_at_ > in_flight_timeout_) {
+    abandon_reported_ = true;
+    return {Decision::Action::kAbandon, ReplanReason::kWatchdog,
+            plan_.empty() ? "a skill" : plan_.front().skill + " in flight for " +
+                                            std::to_string(now - dispatched_at_) +
+                                            " s, past the in-flight timeout"};
+  }
   Decision decision = decideNow();
+  if (decision.action == Decision::Action::kDispatch) {
+    dispatched_at_ = now;
+    abandon_reported_ = false;
+  }
   if (decision.action == Decision::Action::kWait && idle && watchdog_timeout_ > 0.0 &&
       now - idle_since_ > watchdog_timeout_) {
     waiting_for_evidence_ = false;

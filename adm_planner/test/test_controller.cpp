@@ -214,6 +214,37 @@ TEST_F(ControllerTest, TheWatchdogLeavesASkillInFlightAlone) {
   EXPECT_EQ(loop_.replansByReason().count("watchdog"), 0u);
 }
 
+TEST_F(ControllerTest, ASkillInFlightPastItsTimeoutIsAbandonedOnce) {
+  loop_.setInFlightTimeout(150.0);
+  ASSERT_EQ(loop_.decide(0.0).action, Action::kReplan);
+  loop_.setPlan({step("navigate", 1), step("approach", 1)});
+  ASSERT_EQ(loop_.decide(10.0).action, Action::kDispatch);
+  EXPECT_EQ(loop_.decide(160.0).action, Action::kWait);  // 150 s in flight: not more than 150
+  const Decision d = loop_.decide(160.5);
+  EXPECT_EQ(d.action, Action::kAbandon);
+  EXPECT_EQ(d.why.rfind("navigate in flight for 150.5", 0), 0u) << d.why;
+  EXPECT_EQ(loop_.decide(161.0).action, Action::kWait);  // said once, until the node reports
+  loop_.onOutcome(false, "navigate given up");
+  const Decision replan = loop_.decide(161.0);
+  EXPECT_EQ(replan.action, Action::kReplan);
+  EXPECT_EQ(replan.reason, ReplanReason::kExecutionFailed);
+}
+
+TEST_F(ControllerTest, APreemptRacingTheSkillsOwnSuccessEndsInOneReplan) {
+  // The change arrives as the skill finishes: the node cancels a goal that is already done,
+  // and its result is the one outcome. The plan stays dropped; the loop plans once.
+  givePlan();
+  ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+  loop_.onChanges({{1, Field::kConfidence}}, view({{1, Status::kAssigned}}, 0.05));
+  ASSERT_EQ(loop_.decide().action, Action::kPreempt);
+  loop_.onOutcome(true, "");  // the result of the finished navigate, not a cancel
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
+  EXPECT_EQ(loop_.replansByReason().at("memory_change"), 1);
+  EXPECT_FALSE(loop_.inFlight());
+}
+
 TEST_F(ControllerTest, AnExpectationIsConsumedOnceAndRetiredWhenItsStepEnds) {
   givePlan();
   loop_.expectStatus(1, Status::kAssigned);

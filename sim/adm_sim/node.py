@@ -13,13 +13,13 @@ from typing import List, Optional
 import rospy
 import tf2_ros
 import yaml
-from adm.msg import EntityRecord, MemorySnapshot, Observation, ObservationArray
+from adm.msg import AerialSweep, EntityRecord, MemorySnapshot, Observation, ObservationArray
 from geometry_msgs.msg import Pose2D, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
-from std_msgs.msg import Duration, Empty
+from std_msgs.msg import Duration, Empty, String
 from std_srvs.srv import Trigger, TriggerResponse
 
-from adm_sim.world import Container, Station, World, WorldConfig
+from adm_sim.world import Container, Station, World, WorldConfig, laps_ended
 
 
 def load_world(mission_path: str, static_path: str, seed: int, speed: float) -> World:
@@ -34,7 +34,14 @@ def load_world(mission_path: str, static_path: str, seed: int, speed: float) -> 
     sensors = mission.get("sensors", {})
     config = WorldConfig(robot_speed=speed if speed > 0 else float(mission.get("robot_speed", 1.0)),
                          relocations=[(float(r["at"]), r["name"], float(r["to"][0]), float(r["to"][1]))
-                                      for r in mission.get("relocations", [])])
+                                      for r in mission.get("relocations", []) if "at" in r],
+                         pushes_on_approach=[(r["name"], float(r["to"][0]), float(r["to"][1]))
+                                             for r in mission.get("relocations", [])
+                                             if r.get("when") == "approached"])
+    for r in mission.get("relocations", []):
+        if ("at" in r) == (r.get("when") == "approached"):
+            raise ValueError(f"{mission_path}: a relocation has either `at: SECONDS` or "
+                             f"`when: approached`, not {r}")
     for key, value in sensors.items():
         if not hasattr(config, key):
             raise ValueError(f"unknown sensors key {key!r} in {mission_path}")
@@ -136,6 +143,15 @@ class SyntheticSensors:
             self.target.publish(targets)
 
 
+def publish_sweep(publisher: rospy.Publisher, ended: rospy.Time, started: rospy.Time,
+                  coverage: float = 1.0) -> None:
+    """One pass of the drone over the arena that covered `coverage` of it."""
+    msg = AerialSweep(started=started, coverage=coverage)
+    msg.header.stamp = ended
+    msg.header.frame_id = "map"
+    publisher.publish(msg)
+
+
 class SimWorldNode:
     def __init__(self, world: World, rate: float) -> None:
         self.world = world
@@ -145,6 +161,10 @@ class SimWorldNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self.sensors = SyntheticSensors(world)
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
+        self.truth_pub = rospy.Publisher("sim_world/truth", String, queue_size=1, latch=True)
+        self.last_truth: dict = {}
+        self.last_truth_time = -1.0
         rospy.Subscriber("sim_world/goal", Pose2D, self.on_goal)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
         rospy.Subscriber("sim_world/stop", Empty, self.on_stop)
@@ -232,10 +252,22 @@ class SimWorldNode:
 
     def tick(self, now: rospy.Time) -> None:
         with self.lock:
+            before = self.world.time
             self.world.step(1.0 / self.rate)
+            for started in laps_ended(before, self.world.time, self.world.config.aerial_period):
+                # The world's clock runs beside ROS time; the sweep began this long ago.
+                publish_sweep(self.sweep_pub, now, now - rospy.Duration(self.world.time - started),
+                              self.world.sweep_coverage(started))
             if now >= self.tf_blackout_until:
                 self.publish_tf(now)
             self.sensors.publish(now, self.records)
+            truth = self.world.truth()
+            changed = {k: v for k, v in truth.items() if k != "time"} != self.last_truth
+            if changed or self.world.time - self.last_truth_time >= 1.0:
+                self.last_truth = {k: v for k, v in truth.items() if k != "time"}
+                self.last_truth_time = self.world.time
+                self.truth_pub.publish(String(data=yaml.safe_dump(
+                    truth, default_flow_style=True, width=1000).strip()))
 
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)

@@ -435,6 +435,11 @@ class Twin:
             if let_go is not None and name not in self.delivered:
                 self.missed.append((name, let_go[0], let_go[1], position))
 
+    def deliverable(self) -> List[str]:
+        """The cans some bin accepts: what the mission must deliver (a cup is not)."""
+        accepted = {cls for _x, _y, cls in self.bins.values()}
+        return sorted(n for n in self.cans if self.can_class[n] in accepted)
+
     def correct_deliveries(self) -> int:
         return sum(1 for name, b in self.delivered.items() if self.bins[b][2] == self.can_class[name])
 

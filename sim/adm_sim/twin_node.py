@@ -36,7 +36,7 @@ import numpy as np
 import rospy
 import tf2_ros
 import yaml
-from adm.msg import EntityRecord, MemorySnapshot
+from adm.msg import AerialSweep, EntityRecord, MemorySnapshot
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PoseStamped, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
@@ -47,11 +47,11 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
-from adm_sim.node import SyntheticSensors
+from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
-from adm_sim.world import Container, Station, World, WorldConfig
+from adm_sim.world import Container, Station, World, WorldConfig, laps_ended
 
 D435_VFOV_DEG = 42.0   # colour sensor, 16:9 modes
 TELLO_VFOV_DEG = 55.0  # 960 x 720 stream (82.6 degrees diagonal)
@@ -155,6 +155,8 @@ class BulletWorldNode:
         self.mocap_pub = rospy.Publisher("vrpn_client_node/tello/pose", PoseStamped, queue_size=10)
         self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.truth_pub = rospy.Publisher("twin/truth", String, queue_size=1, latch=True)
+        # The scripted flight's loop covers the arena: each loop that ends is a sweep.
+        self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
         self.marker_pub = rospy.Publisher("twin/markers", MarkerArray, queue_size=1)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
         rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm, queue_size=1)
@@ -169,6 +171,10 @@ class BulletWorldNode:
     def _synthetic_world(self, statics: dict) -> World:
         synthetic = self.mission.get("synthetic", {})
         reveal = synthetic.get("reveal_at", {})
+        late = sorted(n for n, t in reveal.items() if float(t) >= self.flight.period)
+        if late:
+            raise ValueError(f"synthetic reveal_at of {', '.join(late)} falls after the drone's "
+                             f"first loop ({self.flight.period:.1f} s)")
         containers = [Container(c.name, c.cls, c.x, c.y, float(reveal.get(c.name, 0.0)))
                       for c in self.twin.config.cans if c.cls in statics["classes"]]
         stations = [Station(s["id"], float(s["position"][0]), float(s["position"][1]),
@@ -441,6 +447,7 @@ class BulletWorldNode:
                  "path": round(self.twin.path_length, 2),
                  "delivered": dict(self.twin.delivered),
                  "correct": self.twin.correct_deliveries(),
+                 "to_deliver": len(self.twin.deliverable()),
                  "cans": {n: [round(float(v), 3) for v in self.twin.can_pose(n)[0]]
                           + ([1] if self.twin.can_lying(n) else [0]) for n in self.twin.cans}}
         self.truth_pub.publish(String(data=yaml.safe_dump(truth, default_flow_style=True,
@@ -470,6 +477,7 @@ class BulletWorldNode:
                     rospy.loginfo("bullet_world: %s pushed to (%.2f, %.2f)", name, x, y)
                 else:
                     rospy.loginfo("bullet_world: %s not pushed: it is held or in a bin", name)
+            before = twin.time
             for _ in range(self.steps_per_tick):
                 if self.synthetic is None:  # the drone's body is only seen in the renders
                     twin.set_drone(*self.flight.pose(twin.time))
@@ -478,6 +486,8 @@ class BulletWorldNode:
             stamp = self.stamp()
             t = twin.time
             self.clock.publish(Clock(clock=stamp))
+            for started in laps_ended(before, t, self.flight.period):
+                publish_sweep(self.sweep_pub, stamp, rospy.Time.from_sec(max(started, 1e-3)))
             if self.rates["tf"].due(t):
                 self.publish_tf(stamp)
             if self.rates["markers"].due(t):

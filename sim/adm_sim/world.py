@@ -52,6 +52,20 @@ class WorldConfig:
     grasp_reach: float = 0.5          # m from the robot centre
     place_reach: float = 0.6
     relocations: List[Tuple[float, str, float, float]] = field(default_factory=list)
+    # (name, x, y): moved as soon as the robot sets off toward it, from farther than
+    # push_trigger away, so that the move lands under a plan that targets it.
+    pushes_on_approach: List[Tuple[str, float, float]] = field(default_factory=list)
+    push_trigger: float = 1.0         # m: goal this near the container, robot farther
+
+
+def laps_ended(before: float, now: float, lap: float) -> List[float]:
+    """The start times of the laps of length `lap`, counted from t = 0, that ended in the
+    interval (before, now]."""
+    if lap <= 0.0:
+        raise ValueError(f"a lap must last more than 0 s, not {lap}")
+    first = math.floor(before / lap) + 1   # the first lap end after `before`, in laps
+    last = math.floor(now / lap)
+    return [(k - 1) * lap for k in range(max(first, 1), last + 1)]
 
 
 class World:
@@ -73,6 +87,7 @@ class World:
         self.pending: List[Detection] = []
         self.next_sweep = 0.0
         self.relocations = sorted(config.relocations)
+        self.pushes_on_approach = list(config.pushes_on_approach)
 
     # --- motion -------------------------------------------------------------------------
     def step(self, dt: float) -> None:
@@ -99,6 +114,24 @@ class World:
             for c in self.containers:
                 if c.name == name and c.state == "floor":
                     c.x, c.y = x, y
+        for push in [p for p in self.pushes_on_approach if self.heading_for(p[0])]:
+            self.pushes_on_approach.remove(push)
+            name, x, y = push
+            for c in self.containers:
+                if c.name == name:
+                    c.x, c.y = x, y
+
+    def heading_for(self, name: str) -> bool:
+        """The robot's goal lies within push_trigger of the container `name`, on the floor,
+        and the robot is still farther than that from it: it is on its way there."""
+        if self.goal is None:
+            return False
+        trigger = self.config.push_trigger
+        for c in self.containers:
+            if c.name == name and c.state == "floor":
+                return (math.hypot(self.goal[0] - c.x, self.goal[1] - c.y) <= trigger
+                        and math.hypot(self.x - c.x, self.y - c.y) > trigger)
+        return False
 
     def at_goal(self, tolerance: float = 0.03) -> bool:
         if self.goal is None:
@@ -180,3 +213,20 @@ class World:
 
     def delivered(self) -> int:
         return sum(1 for c in self.containers if c.state == "delivered")
+
+    def sweep_coverage(self, started: float) -> float:
+        """The share of the arena the sweep that began at `started` covered: each sweep looks
+        at the whole arena, but a container before its reveal_at stands where the drone has
+        not flown yet, so until the last reveal a sweep covers the revealed share only."""
+        if not self.containers:
+            return 1.0
+        return sum(1 for c in self.containers if c.reveal_at <= started) / len(self.containers)
+
+    def truth(self) -> dict:
+        """What the mission report judges completion against: every container some station
+        accepts in a station (place() only puts a container where it is accepted)."""
+        accepted = {cls for s in self.stations.values() for cls in s.accepts}
+        return {"time": round(self.time, 2), "held": self.held.name if self.held else None,
+                "delivered": {c.name: c.station for c in self.containers if c.state == "delivered"},
+                "correct": self.delivered(),
+                "to_deliver": sum(1 for c in self.containers if c.cls in accepted)}

@@ -10,7 +10,9 @@
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
+#include <functional>
 #include <thread>
 
 #include "adm/planner/llm_transport.hpp"
@@ -68,6 +70,24 @@ adm::PlanStep toMessage(const Step& step) {
   return msg;
 }
 
+std::int64_t steadyNanoseconds() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// Marks the tick as between ticks when it returns, whichever way it returns.
+class TickPhaseGuard {
+ public:
+  explicit TickPhaseGuard(std::function<void(const char*)> set) : set_(std::move(set)) {}
+  ~TickPhaseGuard() { set_("between ticks"); }
+  TickPhaseGuard(const TickPhaseGuard&) = delete;
+  TickPhaseGuard& operator=(const TickPhaseGuard&) = delete;
+
+ private:
+  std::function<void(const char*)> set_;
+};
+
 std::string join(const std::vector<std::string>& lines) {
   std::string out;
   for (const auto& line : lines) out += (out.empty() ? "" : "; ") + line;
@@ -83,13 +103,19 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   double watchdog = 15.0;
   pnh_.param("watchdog_timeout", watchdog, watchdog);
   loop_->setWatchdog(watchdog);
+  double in_flight_timeout = 150.0;
+  pnh_.param("in_flight_timeout", in_flight_timeout, in_flight_timeout);
+  loop_->setInFlightTimeout(in_flight_timeout);
   pnh_.param("executor_lost_timeout", executor_lost_timeout_, executor_lost_timeout_);
   pnh_.param("llm_deadline", llm_deadline_, llm_deadline_);
+  tick_stall_timeout_ = llm_deadline_ + 30.0;  // planning may hold the tick for llm_deadline_
+  pnh_.param("tick_stall_timeout", tick_stall_timeout_, tick_stall_timeout_);
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
   records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
+  sweep_sub_ = nh_.subscribe("aerial/sweeps", 10, &PlannerNode::onSweep, this);
   status_pub_ = nh_.advertise<adm::PlannerStatus>("planner/status", 10, true);
   query_pub_ = nh_.advertise<std_msgs::String>("planner/query", 1, true);
   plan_pub_ = nh_.advertise<adm::Plan>("planner/plan", 1, true);
@@ -109,8 +135,34 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   diagnostics_.add("llm", this, &PlannerNode::fillLlmDiagnostics);
   diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0),
                                        [this](const ros::TimerEvent&) { diagnostics_.update(); });
+  tick_beat_ns_ = steadyNanoseconds();
+  tick_monitor_ = std::thread([this] { monitorTicks(); });
   ROS_INFO_STREAM_NAMED("planner", "planner ready: backend " << backend_ << ", K " << retrieval_.k
                                                              << ", skills " << skills_.name());
+}
+
+PlannerNode::~PlannerNode() {
+  stopping_ = true;
+  if (tick_monitor_.joinable()) tick_monitor_.join();
+}
+
+void PlannerNode::setTickPhase(const char* phase) {
+  tick_phase_ = phase;
+  tick_beat_ns_ = steadyNanoseconds();
+}
+
+void PlannerNode::monitorTicks() {
+  // Wall time: a tick loop that stopped stops ROS timers too, diagnostics among them, so
+  // this thread says it itself.
+  while (!stopping_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const double stuck = static_cast<double>(steadyNanoseconds() - tick_beat_ns_) * 1e-9;
+    if (stuck > tick_stall_timeout_) {
+      ROS_ERROR_STREAM_THROTTLE_NAMED(10.0, "planner", "watchdog: the tick loop has not moved for "
+                                                           << stuck << " s (last: " << tick_phase_
+                                                           << ")");
+    }
+  }
 }
 
 bool PlannerNode::readParameters() {
@@ -134,6 +186,7 @@ bool PlannerNode::readParameters() {
   pnh_.param("robot_frame", robot_frame_, robot_frame_);
   pnh_.param("llm_service", llm_service_, llm_service_);
   pnh_.param("expected_entities", expected_entities_, expected_entities_);
+  pnh_.param("min_sweep_coverage", min_sweep_coverage_, min_sweep_coverage_);
   pnh_.param("dry_run", dry_run_, dry_run_);
   pnh_.param("decay_horizon", retrieval_.decay_horizon, retrieval_.decay_horizon);
   pnh_.param("use_distance", retrieval_.use_distance, retrieval_.use_distance);
@@ -227,6 +280,43 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
   loop_->onChanges(changes, view);
 }
 
+void PlannerNode::onSweep(const adm::AerialSweep::ConstPtr& msg) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string rejected;
+  if (!std::isfinite(msg->coverage) || msg->coverage < 0.0f || msg->coverage > 1.0f) {
+    rejected = "coverage_out_of_range";
+  } else if (msg->started.isZero() || msg->started > msg->header.stamp) {
+    rejected = "bad_times";
+  }
+  if (!rejected.empty()) {
+    ++rejected_sweeps_[rejected];
+    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "planner", "aerial sweep refused (" << rejected
+                                                                            << "): coverage "
+                                                                            << msg->coverage);
+    return;
+  }
+  if (msg->coverage < min_sweep_coverage_) return;  // a partial sweep proves no absence
+  const double started = msg->started.toSec();
+  if (!last_sweep_started_ || started > *last_sweep_started_) last_sweep_started_ = started;
+}
+
+CompletionVerdict PlannerNode::judgeCompletion() {
+  CompletionInputs in;
+  for (const auto& [id, r] : records_) in.records.push_back(r);
+  in.now = ros::Time::now().toSec();
+  in.sigma_min = retrieval_.sigma_min;
+  in.decay_horizon = retrieval_.decay_horizon;
+  in.last_pickup = last_pickup_;
+  in.last_sweep_started = last_sweep_started_;
+  in.expected_entities = expected_entities_;
+  const std::string warning = unexpectedCountWarning(in, statics_);
+  if (!warning.empty() && !count_warned_) {
+    count_warned_ = true;
+    ROS_WARN_STREAM_NAMED("planner", warning);
+  }
+  return missionCompletion(in, statics_);
+}
+
 bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
   try {
     const auto t = tf_buffer_.lookupTransform(map_frame_, robot_frame_, ros::Time(0));
@@ -287,21 +377,33 @@ std::size_t PlannerNode::deliveredCount() const {
   return n;
 }
 
+// Lock order: the tick never calls into actionlib with mutex_ held, and actionlib's
+// callbacks never take mutex_ (onSkillDone), so neither waits on the other.
 void PlannerNode::tick(const ros::TimerEvent&) {
+  TickPhaseGuard guard([this](const char* phase) { setTickPhase(phase); });
+  setTickPhase("applying skill results");
+  applyFinishedSkills();
+  setTickPhase("deciding");
+  const bool connected = dry_run_ || executor_->isServerConnected();
   std::unique_lock<std::mutex> lock(mutex_);
   if (planning_ || dispatching_) return;
   Eigen::Vector3d position;
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
-  if (!dry_run_ && !executor_->isServerConnected()) {
+  const double now = ros::Time::now().toSec();
+  if (mission_started_ == 0.0) mission_started_ = last_pickup_ = now;
+  if (!connected) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
-    abandonLostGoal();
+    if (abandonLostGoal()) {
+      lock.unlock();
+      executor_->stopTrackingGoal();
+    }
     return;
   }
   executor_lost_since_ = ros::Time();
-  loop_->setComplete(expected_entities_ > 0 &&
-                     deliveredCount() >= static_cast<std::size_t>(expected_entities_));
-  const Decision decision = loop_->decide(ros::Time::now().toSec());
+  completion_ = judgeCompletion();
+  loop_->setComplete(completion_.complete);
+  const Decision decision = loop_->decide(now);
   if (decision.action == Decision::Action::kReplan && decision.reason == ReplanReason::kWatchdog) {
     ROS_WARN_STREAM_NAMED("planner", "watchdog: " << decision.why);
   }
@@ -313,17 +415,34 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       return;
     case Decision::Action::kDone:
       current_skill_.clear();
-      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: delivered "
-                                                << deliveredCount() << "/" << expected_entities_);
+      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: " << completion_.why);
       return;
     case Decision::Action::kPreempt:
       ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
       if (dry_run_) {
         loop_->onOutcome(false, "preempted (dry run)");
-      } else {
-        executor_->cancelGoal();
+        return;
       }
+      // The goal may have finished already: then its result is the one outcome, and the
+      // cancel is a no-op on the server.
+      lock.unlock();
+      setTickPhase("cancelling the goal in flight");
+      executor_->cancelGoal();
       return;
+    case Decision::Action::kAbandon: {
+      ROS_WARN_STREAM_NAMED("planner", "watchdog: " << decision.why << " (in_flight_timeout): "
+                                                    << current_skill_ << " given up");
+      ++goal_id_;  // a result that comes after all is ignored
+      current_skill_.clear();
+      loop_->onOutcome(false, decision.why);
+      loop_->retireExpectations(memoryStatuses());
+      if (dry_run_) return;
+      lock.unlock();
+      setTickPhase("giving up the goal in flight");
+      executor_->cancelGoal();
+      executor_->stopTrackingGoal();
+      return;
+    }
     case Decision::Action::kDispatch: {
       dispatching_ = true;
       refreshRecords(lock);
@@ -343,7 +462,13 @@ void PlannerNode::tick(const ros::TimerEvent&) {
         loop_->retireExpectations(memoryStatuses());
         return;
       }
-      dispatch(loop_->next());
+      const Step step = loop_->next();
+      const adm::ExecuteSkillGoal goal = prepareDispatch(step);
+      if (dry_run_) return;  // the step stays in flight until a change preempts it
+      const std::uint64_t goal_id = goal_id_;
+      lock.unlock();
+      setTickPhase("sending a goal");
+      sendGoal(goal, step, goal_id);
       return;
     }
     case Decision::Action::kReplan:
@@ -354,6 +479,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
                         "planning (" << toString(decision.reason) << "): " << decision.why);
   ++planner_calls_;
   planning_ = true;
+  setTickPhase("planning");
   refreshRecords(lock);
   const ExecutionState state = executionState();
   lock.unlock();  // the backend may take seconds; memory updates keep flowing meanwhile
@@ -597,7 +723,7 @@ void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lo
   }
 }
 
-void PlannerNode::dispatch(const Step& step) {
+adm::ExecuteSkillGoal PlannerNode::prepareDispatch(const Step& step) {
   EntityId held = 0;
   for (const auto& [id, r] : records_) {
     if (r.status == Status::kGrasped) held = id;
@@ -608,38 +734,60 @@ void PlannerNode::dispatch(const Step& step) {
   current_skill_ = step.skill;
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);
-  if (dry_run_) return;  // the step stays in flight until a change preempts it
-  const std::uint64_t goal_id = ++goal_id_;
+  if (!dry_run_) ++goal_id_;
+  return goal;
+}
+
+void PlannerNode::sendGoal(const adm::ExecuteSkillGoal& goal, const Step& step,
+                           std::uint64_t goal_id) {
   executor_->sendGoal(goal, [this, step, goal_id](const actionlib::SimpleClientGoalState& state,
                                                   const adm::ExecuteSkillResultConstPtr& result) {
     onSkillDone(state, result, step, goal_id);
   });
 }
 
-void PlannerNode::abandonLostGoal() {
-  if (!loop_->inFlight() || dry_run_) return;
+bool PlannerNode::abandonLostGoal() {
+  if (!loop_->inFlight() || dry_run_) return false;
   const ros::Time now = ros::Time::now();
   if (executor_lost_since_.isZero()) executor_lost_since_ = now;
-  if ((now - executor_lost_since_).toSec() < executor_lost_timeout_) return;
+  if ((now - executor_lost_since_).toSec() < executor_lost_timeout_) return false;
   // The executor died with our goal: no result will ever come for it.
-  executor_->stopTrackingGoal();
   ++goal_id_;  // a late callback of the abandoned goal is ignored
   ROS_WARN_STREAM_NAMED("planner", current_skill_ << " lost: the executor has been gone for "
                                                   << executor_lost_timeout_ << " s");
   current_skill_.clear();
   loop_->onOutcome(false, "the executor went away during the skill");
   loop_->retireExpectations(memoryStatuses());
+  return true;
 }
 
 void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
                               const adm::ExecuteSkillResultConstPtr& result, const Step& step,
                               std::uint64_t goal_id) {
-  // The executor wrote the outcome to memory before finishing the goal; read it back first,
+  std::lock_guard<std::mutex> lock(finished_mutex_);
+  finished_.push_back({state, result, step, goal_id});
+}
+
+void PlannerNode::applyFinishedSkills() {
+  std::vector<FinishedSkill> finished;
+  {
+    std::lock_guard<std::mutex> lock(finished_mutex_);
+    finished.swap(finished_);
+  }
+  if (finished.empty()) return;
+  // The executor wrote each outcome to memory before finishing its goal; read it back first,
   // without the lock.
   auto fresh = fetchRecords();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (goal_id != goal_id_) return;  // abandoned as lost
   if (fresh) records_ = std::move(*fresh);
+  for (const auto& f : finished) applyOutcome(f);
+}
+
+void PlannerNode::applyOutcome(const FinishedSkill& finished) {
+  if (finished.goal_id != goal_id_) return;  // abandoned as lost or given up
+  const auto& state = finished.state;
+  const auto& result = finished.result;
+  const Step& step = finished.step;
   const bool success =
       state == actionlib::SimpleClientGoalState::SUCCEEDED && result && result->outcome.success;
   const std::string reason = result ? result->outcome.reason : state.toString();
@@ -651,12 +799,16 @@ void PlannerNode::onSkillDone(const actionlib::SimpleClientGoalState& state,
   current_skill_.clear();
   ROS_INFO_STREAM_NAMED(
       "planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
+  const SkillSignature* skill = skills_.find(step.skill);
+  if (success && skill != nullptr && skill->effect == Effect::kPick) {
+    last_pickup_ = ros::Time::now().toSec();
+  }
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
   const std::size_t delivered = deliveredCount();
   if (delivered != announced_delivered_) {
     announced_delivered_ = delivered;
-    ROS_INFO_STREAM_NAMED("planner", "delivered " << delivered << "/" << expected_entities_);
+    ROS_INFO_STREAM_NAMED("planner", "delivered " << delivered);
   }
 }
 
@@ -664,14 +816,21 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   adm::PlannerStatus msg;
   msg.header.stamp = ros::Time::now();
-  msg.state =
-      planning_                 ? "planning"
-      : !current_skill_.empty() ? "executing"
-      : (expected_entities_ > 0 && deliveredCount() >= static_cast<std::size_t>(expected_entities_))
-          ? "done"
-          : "waiting";
+  msg.state = planning_                 ? "planning"
+              : !current_skill_.empty() ? "executing"
+              : completion_.complete    ? "done"
+                                        : "waiting";
+  msg.completion = completion_.why;
+  const double now = ros::Time::now().toSec();
+  std::size_t known = 0;
+  for (const auto& [id, r] : records_) {
+    known += r.status == Status::kDelivered || r.status == Status::kGrasped ||
+                     needsDelivery(r, statics_, now, retrieval_.sigma_min, retrieval_.decay_horizon)
+                 ? 1
+                 : 0;
+  }
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
-  msg.total = static_cast<std::uint32_t>(std::max(0, expected_entities_));
+  msg.total = static_cast<std::uint32_t>(known);
   msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
   msg.backend_calls = backend_calls_;

@@ -1,13 +1,16 @@
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <actionlib/client/simple_action_client.h>
+#include <adm/AerialSweep.h>
 #include <adm/ExecuteSkillAction.h>
 #include <adm/MemoryChange.h>
 #include <adm/MemorySnapshot.h>
@@ -21,6 +24,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "adm/memory/static_memory.hpp"
+#include "adm/planner/completion.hpp"
 #include "adm/planner/controller.hpp"
 #include "adm/planner/llm_health.hpp"
 #include "adm/planner/plan_io.hpp"
@@ -38,6 +42,9 @@ class PlannerNode {
  public:
   /// Reads parameters and starts all interfaces. Throws memory::MemoryError on bad config.
   PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~PlannerNode();
+  PlannerNode(const PlannerNode&) = delete;
+  PlannerNode& operator=(const PlannerNode&) = delete;
 
  private:
   using ActionClient = actionlib::SimpleActionClient<adm::ExecuteSkillAction>;
@@ -49,10 +56,19 @@ class PlannerNode {
     std::string backend;
   };
 
+  /// A skill's result as actionlib delivered it, waiting for the tick to apply it.
+  struct FinishedSkill {
+    actionlib::SimpleClientGoalState state{actionlib::SimpleClientGoalState::LOST};
+    adm::ExecuteSkillResultConstPtr result;
+    Step step;
+    std::uint64_t goal_id = 0;
+  };
+
   bool readParameters();
   void onRecords(const adm::MemorySnapshot::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onChanges(const adm::MemoryChange::ConstPtr& msg);
+  void onSweep(const adm::AerialSweep::ConstPtr& msg);
   void onReconfigure(adm::PlannerConfig& config, std::uint32_t level);
   void tick(const ros::TimerEvent& event);
   void publishStatus(const ros::TimerEvent& event);
@@ -63,8 +79,17 @@ class PlannerNode {
   /// Replaces records_ with fresh ones; releases `lock` during the call.
   void refreshRecords(std::unique_lock<std::mutex>& lock);
   std::map<EntityId, Status> memoryStatuses() const;
-  /// Gives up the goal in flight once the executor has been gone for executor_lost_timeout_.
-  void abandonLostGoal();
+  /// Whether the goal in flight is to be given up: the executor has been gone for
+  /// executor_lost_timeout_. The loop is told; the caller stops tracking it without the lock.
+  bool abandonLostGoal();
+  /// Applies the results actionlib delivered since the last tick (reads memory first).
+  void applyFinishedSkills();
+  void applyOutcome(const FinishedSkill& finished);
+  /// The completion rule on the current records (mutex_ held).
+  CompletionVerdict judgeCompletion();
+  /// Tells the tick monitor what the tick is doing now.
+  void setTickPhase(const char* phase);
+  void monitorTicks();
   bool robotPose(Eigen::Vector3d& position, double& yaw);
   ExecutionState executionState();
   ValidationContext validationContext(const ExecutionState& state);
@@ -75,7 +100,13 @@ class PlannerNode {
   enum class LlmCall { kAnswered, kUnavailable, kTimedOut };
   /// llm_client's service, given at most llm_deadline_ seconds. Called without the lock.
   LlmCall callLlm(adm::RequestPlan& srv);
-  void dispatch(const Step& step);
+  /// Prepares `step` for the executor (mutex_ held): expectations, counters, goal id.
+  adm::ExecuteSkillGoal prepareDispatch(const Step& step);
+  /// Sends the goal; called without mutex_ (actionlib's own lock is taken inside).
+  void sendGoal(const adm::ExecuteSkillGoal& goal, const Step& step, std::uint64_t goal_id);
+  /// actionlib's done callback: it only posts the result. It runs with actionlib's goal
+  /// lock held, so taking mutex_ here while the tick holds mutex_ and calls into actionlib
+  /// (cancel, send) would deadlock both.
   void onSkillDone(const actionlib::SimpleClientGoalState& state,
                    const adm::ExecuteSkillResultConstPtr& result, const Step& step,
                    std::uint64_t goal_id);
@@ -91,7 +122,8 @@ class PlannerNode {
   std::string map_frame_ = "map";
   std::string robot_frame_ = "base_link";
   std::string llm_service_ = "llm_client/request_plan";
-  int expected_entities_ = 0;
+  int expected_entities_ = 0;  ///< a known count, checked against memory, never trusted
+  double min_sweep_coverage_ = 0.9;
   bool dry_run_ = false;  ///< replay: plan and decide, but dispatch nothing
   Goal goal_;
   memory::StaticMemory statics_;
@@ -115,6 +147,12 @@ class PlannerNode {
   std::string last_decision_;
   ExecutionState last_outcome_;
   std::size_t announced_delivered_ = 0;
+  double mission_started_ = 0.0;  ///< the first tick's time: the "last pickup" before any
+  double last_pickup_ = 0.0;
+  std::optional<double> last_sweep_started_;
+  std::map<std::string, std::uint32_t> rejected_sweeps_;  ///< by reason
+  CompletionVerdict completion_{false, "not judged yet"};
+  bool count_warned_ = false;
   // Counters for the status topic.
   std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0,
                 fallbacks_ = 0, rejected_plans_ = 0;
@@ -133,6 +171,7 @@ class PlannerNode {
   ros::Subscriber map_sub_;
   nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
   ros::Subscriber changes_sub_;
+  ros::Subscriber sweep_sub_;
   ros::Publisher status_pub_;
   ros::Publisher query_pub_;
   ros::Publisher plan_pub_;
@@ -143,6 +182,16 @@ class PlannerNode {
   ros::Timer status_timer_;
   diagnostic_updater::Updater diagnostics_;
   ros::Timer diagnostics_timer_;
+
+  std::mutex finished_mutex_;  ///< a leaf lock: guards finished_ only
+  std::vector<FinishedSkill> finished_;
+
+  // The tick monitor: a thread of its own, so that it sees a tick loop that stopped.
+  std::atomic<const char*> tick_phase_{"not started"};
+  std::atomic<std::int64_t> tick_beat_ns_{0};  ///< steady clock at the last phase change
+  double tick_stall_timeout_ = 180.0;          ///< s of wall time in one phase
+  std::atomic<bool> stopping_{false};
+  std::thread tick_monitor_;
 };
 
 }  // namespace adm::planner

@@ -24,7 +24,7 @@ const char* toString(ReplanReason reason);
 
 /// What the planner node must do next, and why.
 struct Decision {
-  enum class Action { kWait, kReplan, kDispatch, kPreempt, kDone };
+  enum class Action { kWait, kReplan, kDispatch, kPreempt, kAbandon, kDone };
   Action action = Action::kWait;
   ReplanReason reason = ReplanReason::kNoPlan;  ///< set when action is kReplan
   std::string why;
@@ -61,6 +61,9 @@ class RecedingHorizon {
   /// Replan when nothing has happened for `seconds` with no skill in flight and no planning
   /// (0: never). The clock is the `now` given to decide().
   void setWatchdog(double seconds) { watchdog_timeout_ = seconds; }
+  /// Give up a step that has been in flight for `seconds` (0: never): longer than any
+  /// skill's own timeout plus a margin, so only a result that will never come trips it.
+  void setInFlightTimeout(double seconds) { in_flight_timeout_ = seconds; }
   /// A change set arrived, with the current statuses; drops the plan when the change
   /// affects the remaining steps (including the one in flight, which is then preempted).
   void onChanges(const std::vector<FieldChange>& changes, const MemoryView& view);
@@ -77,7 +80,9 @@ class RecedingHorizon {
 
   /// What to do now, at time `now` (seconds, for the watchdog). kDispatch hands out the next
   /// step (see next()); it stays in flight until onOutcome or dispatchAborted. kPreempt:
-  /// cancel the step in flight. kReplan: call setPlan or planRejected next.
+  /// cancel the step in flight. kAbandon: the step in flight outlived the in-flight timeout;
+  /// stop waiting for its result and report onOutcome(false, ...). kReplan: call setPlan or
+  /// planRejected next.
   Decision decide(double now = 0.0);
   /// Whether a step is in flight (dispatched, no outcome yet).
   bool inFlight() const { return in_flight_; }
@@ -110,6 +115,9 @@ class RecedingHorizon {
   std::map<std::string, int> replans_;
   double watchdog_timeout_ = 0.0;
   double idle_since_ = 0.0;
+  double in_flight_timeout_ = 0.0;
+  double dispatched_at_ = 0.0;
+  bool abandon_reported_ = false;
   bool restart_idle_clock_ = true;
 };
 

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adm/memory/static_memory.hpp"
+#include "adm/planner/types.hpp"
+
+namespace adm::planner {
+
+/// What the completion rule reads: memory, the last time the robot changed the world, and
+/// the drone's sweeps.
+struct CompletionInputs {
+  std::vector<MemoryRecord> records;
+  Time now = 0.0;
+  double sigma_min = 0.1;      ///< retrieval's sigma_min: below it a record is not evidence
+  double decay_horizon = 18.0;  ///< retrieval's beta
+  /// When the last pickup ended, or the mission started if nothing was picked up yet.
+  Time last_pickup = 0.0;
+  /// When the latest complete aerial sweep began (none yet: nullopt).
+  std::optional<Time> last_sweep_started;
+  /// A known count of containers (0: unknown). Checked, never trusted.
+  int expected_entities = 0;
+};
+
+struct CompletionVerdict {
+  bool complete = false;
+  std::string why;  ///< what holds the mission open, or what made it complete
+};
+
+/// Whether `record` still needs delivering: the planner could retrieve it (Eq. 7: not
+/// delivered, not held, sigma-bar >= sigma_min) and some station accepts its class.
+bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& statics, Time now,
+                   double sigma_min, double decay_horizon);
+
+/// The paper's rule, "all containers placed at their assigned stations and no held object",
+/// where nobody knows the containers in advance: nothing is held, no record in memory still
+/// needs delivering, and a whole aerial sweep has begun since the last pickup (so the drone
+/// has looked everywhere since the robot last changed the world). With expected_entities
+/// set, fewer deliveries than that keep the mission open.
+CompletionVerdict missionCompletion(const CompletionInputs& in,
+                                    const memory::StaticMemory& statics);
+
+/// The known count's check: a warning when memory has delivered or still holds more
+/// containers than expected_entities ("" otherwise, or when the count is unknown).
+std::string unexpectedCountWarning(const CompletionInputs& in,
+                                   const memory::StaticMemory& statics);
+
+}  // namespace adm::planner

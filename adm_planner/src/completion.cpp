@@ -1,0 +1,65 @@
+#include "adm/planner/completion.hpp"
+
+#include "adm/planner/policy.hpp"
+#include "adm/planner/retrieval.hpp"
+
+namespace adm::planner {
+namespace {
+
+std::size_t countDelivered(const std::vector<MemoryRecord>& records) {
+  std::size_t n = 0;
+  for (const auto& r : records) n += r.status == Status::kDelivered ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& statics, Time now,
+                   double sigma_min, double decay_horizon) {
+  if (!isRetrievable(record.status) || record.support <= 0.0) return false;
+  if (decayedConfidence(record, now, decay_horizon) < sigma_min) return false;
+  return nearestAcceptingStation(statics, record.class_name, record.position) != nullptr;
+}
+
+CompletionVerdict missionCompletion(const CompletionInputs& in,
+                                    const memory::StaticMemory& statics) {
+  for (const auto& r : in.records) {
+    if (r.status == Status::kGrasped) {
+      return {false, "holding entity " + std::to_string(r.id) + " (" + r.class_name + ")"};
+    }
+  }
+  for (const auto& r : in.records) {
+    if (needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)) {
+      return {false, "entity " + std::to_string(r.id) + " (" + r.class_name +
+                         ") still needs delivering"};
+    }
+  }
+  const std::size_t delivered = countDelivered(in.records);
+  if (in.expected_entities > 0 && delivered < static_cast<std::size_t>(in.expected_entities)) {
+    return {false, "delivered " + std::to_string(delivered) + " of the " +
+                       std::to_string(in.expected_entities) + " expected"};
+  }
+  if (!in.last_sweep_started || *in.last_sweep_started < in.last_pickup) {
+    return {false, "waiting for an aerial sweep that began after the last pickup"};
+  }
+  return {true, "nothing held, nothing left to deliver, and the arena swept since the last "
+                "pickup (" + std::to_string(delivered) + " delivered)"};
+}
+
+std::string unexpectedCountWarning(const CompletionInputs& in,
+                                   const memory::StaticMemory& statics) {
+  if (in.expected_entities <= 0) return "";
+  std::size_t seen = 0;
+  for (const auto& r : in.records) {
+    seen += r.status == Status::kDelivered || r.status == Status::kGrasped ||
+                    needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)
+                ? 1
+                : 0;
+  }
+  if (seen <= static_cast<std::size_t>(in.expected_entities)) return "";
+  return "memory has " + std::to_string(seen) + " containers to deliver or delivered, more than "
+         "expected_entities " + std::to_string(in.expected_entities) +
+         ": the world holds more than the count said";
+}
+
+}  // namespace adm::planner
