@@ -119,6 +119,7 @@ catkin_install_python(PROGRAMS
   scripts/mission_report.py
   scripts/scripted_observations.py
   scripts/twin_study.py
+  scripts/twin_worlds.py
   sim/scripts/bullet_world
   sim/scripts/sim_world
   sim/scripts/twin_move_base
@@ -156,7 +157,8 @@ if(CATKIN_ENABLE_TESTING)
       sim_mission_policy sim_mission_restart sim_mission_memory_down sim_mission_executor_restart
       sim_mission_tf_gap sim_mission_llm_down sim_mission_reset memory_server_hostile
       llm_client_key planner_deadline sim_mission_local_llm sim_mission_pilot
-      tello_driver_compat tello_bridge_link twin_mission_rendered twin_mission_faults)
+      tello_driver_compat tello_bridge_link twin_mission_rendered twin_mission_faults
+      planner_preempt_race)
     add_rostest(test/${rostest_name}.test)
     expect_test_result(rostest-test_${rostest_name}.xml)
   endforeach()

@@ -9,6 +9,8 @@
   <arg name="mission" default="$(find adm)/config/twin/mission.yaml"/>
   <arg name="static_memory" default="$(find adm)/config/twin/static_memory.yaml"/>
   <arg name="seed" default="1"/>
+  <arg name="world_seed" default="-1"
+       doc="a seeded random world (adm_sim/worlds.py) on the mission's arena; -1: the mission file's"/>
   <arg name="backend" default="policy" doc="policy, openai_responses or openai_chat"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
@@ -37,6 +39,7 @@
     <param name="urdf" value="$(find adm)/sim/urdf/jetrover_twin.urdf"/>
     <param name="sensors" value="$(arg sensors)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="world_seed" value="$(arg world_seed)"/>
     <param name="max_real_time_factor" value="$(arg max_real_time_factor)"/>
     <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="d435_width" value="$(arg d435_width)"/>

@@ -51,6 +51,7 @@ from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
+from adm_sim.worlds import generate_world
 from adm_sim.world import Container, Station, World, WorldConfig, laps_ended
 
 D435_VFOV_DEG = 42.0   # colour sensor, 16:9 modes
@@ -540,6 +541,13 @@ def main(argv: List[str] = sys.argv) -> int:
         mission = yaml.safe_load(f)
     with open(rospy.get_param("~static_memory"), encoding="utf-8") as f:
         statics = yaml.safe_load(f)
+    world_seed = int(rospy.get_param("~world_seed", -1))
+    if world_seed >= 0:
+        # A generated world on the mission file's arena, bins and drone.
+        mission = generate_world(world_seed, mission, statics, BIN_HALF)
+        rospy.loginfo("bullet_world: world %d: %s", world_seed, yaml.safe_dump(
+            {k: mission[k] for k in ("cans", "relocations", "obstacles")},
+            default_flow_style=True, width=1000).strip())
     try:
         node = BulletWorldNode(mission, statics, rospy.get_param("~urdf"))
     except ValueError as error:
