@@ -12,11 +12,13 @@ containers:
   - {name: c4, class: blue_can, position: [2.2, 0.3],  reveal_at: 12.0}
   - {name: c5, class: red_can,  position: [-0.6, 1.6], reveal_at: 16.0}
 # A relocation happens `at` a time, or `when: approached`: as soon as the robot sets off
-# toward the container (its goal within 1 m of it, the robot farther). c4 is pushed 0.5 m
-# under the plan that targets it: memory announces the move, the plan's D(P) holds c4's
-# pose, and the planner preempts and replans (the summary's `memory_change`).
+# toward the container (its goal within 1 m of it, the robot farther). c5 is pushed 0.45 m
+# (inside the association radius: the same record moves) under the plan that targets it,
+# which the robot reaches from a bin 3.6 m away: the drone reports the move while the
+# navigate is in flight, memory announces it, the plan's D(P) holds c5's pose, and the
+# planner preempts and replans (the summary's `memory_change`).
 relocations:
-  - {when: approached, name: c4, to: [2.4, -0.15]}
+  - {when: approached, name: c5, to: [-0.2, 1.4]}
 obstacles:
   - [1.3, 0.0, 0.2]         # (x, y, radius): a pillar
 sensors:

@@ -47,7 +47,7 @@
     <param name="robot_speed" value="$(arg robot_speed)"/>
   </node>
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" args="--end-launch --timeout $(arg timeout) --truth sim_world/truth --json '$(arg report_json)'"/>
+        output="screen" required="true" args="--end-launch --timeout $(arg timeout) --truth sim_world/truth --json '$(arg report_json)'"/>
   <node unless="$(eval record == '')" pkg="rosbag" type="record" name="record"
         args="--lz4 -O $(arg record) /tf /observations/aerial /observations/onboard /skill_outcomes/executed"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

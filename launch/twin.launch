@@ -66,6 +66,6 @@
   </include>
 
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
-        output="screen" args="--end-launch --timeout $(arg timeout) --stall $(arg stall) --truth twin/truth --json '$(arg report_json)'"/>
+        output="screen" required="true" args="--end-launch --timeout $(arg timeout) --stall $(arg stall) --truth twin/truth --json '$(arg report_json)'"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz"/>
 </launch>

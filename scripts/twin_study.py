@@ -110,17 +110,19 @@ def trial_row(method: str, seed: int, doc: Optional[dict], wall: float, expected
 
 
 def run_trial(method: str, seed: int, mission_file: Path, out: Path, ports: "queue.Queue[int]",
-              timeout: float, sensors: str, max_rtf: float) -> Tuple[Optional[dict], float]:
-    """One trial on a ROS master of its own (a free port from `ports`, returned after)."""
+              timeout: float, sensors: str, max_rtf: float,
+              extra: Sequence[str] = ()) -> Tuple[Optional[dict], float]:
+    """One trial on a ROS master of its own (a free port from `ports`, returned after);
+    `extra` are more twin.launch arguments."""
     port = ports.get()
     try:
-        return _run_trial(method, seed, mission_file, out, port, timeout, sensors, max_rtf)
+        return _run_trial(method, seed, mission_file, out, port, timeout, sensors, max_rtf, extra)
     finally:
         ports.put(port)
 
 
 def _run_trial(method: str, seed: int, mission_file: Path, out: Path, port: int, timeout: float,
-               sensors: str, max_rtf: float) -> Tuple[Optional[dict], float]:
+               sensors: str, max_rtf: float, extra: Sequence[str]) -> Tuple[Optional[dict], float]:
     report = out / "trials" / f"{method}_{seed}.json"
     report.unlink(missing_ok=True)
     logs = out / "logs" / f"{method}_{seed}"
@@ -129,7 +131,7 @@ def _run_trial(method: str, seed: int, mission_file: Path, out: Path, port: int,
     command = ["roslaunch", "-p", str(port), "adm", "twin.launch", f"sensors:={sensors}",
                f"seed:={seed}", f"mission:={mission_file}", f"memory_mode:={method}",
                f"max_real_time_factor:={max_rtf}", f"timeout:={timeout}", f"stall:={STALL}",
-               f"report_json:={report}"]
+               f"report_json:={report}", *extra]
     started = time.monotonic()
     with (logs / "roslaunch.out").open("w", encoding="utf-8") as log:
         try:
