@@ -16,6 +16,10 @@ expected_entities: 0       # a known count: fewer deliveries keep the mission op
                            # warned about; it never ends a mission (0: unknown)
 min_sweep_coverage: 0.9    # share of the arena a sweep must cover to count (chosen: a sweep
                            # that missed a tenth of the arena cannot vouch for it)
+sweeps_required: 3         # sweeps begun since the last pickup before the mission is complete
+                           # (chosen: the simulated drone detects a can in 80 % of sweeps, so
+                           # it misses one in all three 0.8 % of the time; one sweep missed
+                           # 20 %, and sim_mission_pilot declared a mission done at 4 of 5)
 tick_rate: 10.0            # Hz of the receding-horizon loop
 watchdog_timeout: 15.0     # s idle (no skill, no planning, no decision) before replanning
 executor_lost_timeout: 5.0 # s without the executor before its goal counts as failed

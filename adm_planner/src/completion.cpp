@@ -39,23 +39,31 @@ CompletionVerdict missionCompletion(const CompletionInputs& in,
     return {false, "delivered " + std::to_string(delivered) + " of the " +
                        std::to_string(in.expected_entities) + " expected"};
   }
-  if (!in.last_sweep_started || *in.last_sweep_started < in.last_pickup) {
-    return {false, "waiting for an aerial sweep that began after the last pickup"};
+  int sweeps = 0;
+  for (const Time started : in.sweep_starts) sweeps += started >= in.last_pickup ? 1 : 0;
+  if (sweeps < in.sweeps_required) {
+    return {false, "aerial sweeps since the last pickup: " + std::to_string(sweeps) + " of " +
+                       std::to_string(in.sweeps_required)};
   }
   return {true, "nothing held, nothing left to deliver, and the arena swept since the last "
                 "pickup (" + std::to_string(delivered) + " delivered)"};
 }
 
+std::size_t containersKnown(const CompletionInputs& in, const memory::StaticMemory& statics) {
+  std::size_t known = 0;
+  for (const auto& r : in.records) {
+    known += r.status == Status::kDelivered || r.status == Status::kGrasped ||
+                     needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)
+                 ? 1
+                 : 0;
+  }
+  return known;
+}
+
 std::string unexpectedCountWarning(const CompletionInputs& in,
                                    const memory::StaticMemory& statics) {
   if (in.expected_entities <= 0) return "";
-  std::size_t seen = 0;
-  for (const auto& r : in.records) {
-    seen += r.status == Status::kDelivered || r.status == Status::kGrasped ||
-                    needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)
-                ? 1
-                : 0;
-  }
+  const std::size_t seen = containersKnown(in, statics);
   if (seen <= static_cast<std::size_t>(in.expected_entities)) return "";
   return "memory has " + std::to_string(seen) + " containers to deliver or delivered, more than "
          "expected_entities " + std::to_string(in.expected_entities) +

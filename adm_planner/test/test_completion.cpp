@@ -14,7 +14,7 @@ CompletionInputs swept(std::vector<MemoryRecord> records) {
   in.records = std::move(records);
   in.now = 100.0;
   in.last_pickup = 60.0;
-  in.last_sweep_started = 70.0;  // began after the last pickup
+  in.sweep_starts = {40.0, 70.0, 80.0, 90.0};  // three began after the last pickup
   return in;
 }
 
@@ -58,15 +58,18 @@ TEST(Completion, AHeldCanKeepsTheMissionOpen) {
   EXPECT_EQ(v.why, "holding entity 2 (blue_can)");
 }
 
-TEST(Completion, ASweepMustBeginAfterTheLastPickup) {
+TEST(Completion, ThreeSweepsMustBeginAfterTheLastPickup) {
   auto in = swept({record(1, "red_can", 3, 1, 0.9, Status::kDelivered, 50.0)});
-  in.last_sweep_started = 59.9;  // began 0.1 s before the pickup ended
-  EXPECT_FALSE(missionCompletion(in, testing::statics()).complete);
-  in.last_sweep_started = 60.0;
-  EXPECT_TRUE(missionCompletion(in, testing::statics()).complete);
-  in.last_sweep_started.reset();
+  in.sweep_starts = {59.9, 70.0, 80.0};  // the first began 0.1 s before the pickup ended
   EXPECT_EQ(missionCompletion(in, testing::statics()).why,
-            "waiting for an aerial sweep that began after the last pickup");
+            "aerial sweeps since the last pickup: 2 of 3");
+  in.sweep_starts = {60.0, 70.0, 80.0};
+  EXPECT_TRUE(missionCompletion(in, testing::statics()).complete);
+  in.sweep_starts.clear();
+  EXPECT_FALSE(missionCompletion(in, testing::statics()).complete);
+  in.sweeps_required = 1;  // a detector that never misses
+  in.sweep_starts = {60.0};
+  EXPECT_TRUE(missionCompletion(in, testing::statics()).complete);
 }
 
 TEST(Completion, AKnownCountIsALowerBoundNeverTheEnd) {

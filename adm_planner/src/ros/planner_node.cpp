@@ -187,6 +187,7 @@ bool PlannerNode::readParameters() {
   pnh_.param("llm_service", llm_service_, llm_service_);
   pnh_.param("expected_entities", expected_entities_, expected_entities_);
   pnh_.param("min_sweep_coverage", min_sweep_coverage_, min_sweep_coverage_);
+  pnh_.param("sweeps_required", sweeps_required_, sweeps_required_);
   pnh_.param("dry_run", dry_run_, dry_run_);
   pnh_.param("decay_horizon", retrieval_.decay_horizon, retrieval_.decay_horizon);
   pnh_.param("use_distance", retrieval_.use_distance, retrieval_.use_distance);
@@ -296,8 +297,7 @@ void PlannerNode::onSweep(const adm::AerialSweep::ConstPtr& msg) {
     return;
   }
   if (msg->coverage < min_sweep_coverage_) return;  // a partial sweep proves no absence
-  const double started = msg->started.toSec();
-  if (!last_sweep_started_ || started > *last_sweep_started_) last_sweep_started_ = started;
+  sweep_starts_.push_back(msg->started.toSec());
 }
 
 CompletionVerdict PlannerNode::judgeCompletion() {
@@ -307,7 +307,8 @@ CompletionVerdict PlannerNode::judgeCompletion() {
   in.sigma_min = retrieval_.sigma_min;
   in.decay_horizon = retrieval_.decay_horizon;
   in.last_pickup = last_pickup_;
-  in.last_sweep_started = last_sweep_started_;
+  in.sweep_starts = sweep_starts_;
+  in.sweeps_required = sweeps_required_;
   in.expected_entities = expected_entities_;
   const std::string warning = unexpectedCountWarning(in, statics_);
   if (!warning.empty() && !count_warned_) {
@@ -802,6 +803,7 @@ void PlannerNode::applyOutcome(const FinishedSkill& finished) {
   const SkillSignature* skill = skills_.find(step.skill);
   if (success && skill != nullptr && skill->effect == Effect::kPick) {
     last_pickup_ = ros::Time::now().toSec();
+    sweep_starts_.clear();  // only sweeps begun after it count
   }
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
@@ -821,16 +823,13 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
               : completion_.complete    ? "done"
                                         : "waiting";
   msg.completion = completion_.why;
-  const double now = ros::Time::now().toSec();
-  std::size_t known = 0;
-  for (const auto& [id, r] : records_) {
-    known += r.status == Status::kDelivered || r.status == Status::kGrasped ||
-                     needsDelivery(r, statics_, now, retrieval_.sigma_min, retrieval_.decay_horizon)
-                 ? 1
-                 : 0;
-  }
+  CompletionInputs known;
+  for (const auto& [id, r] : records_) known.records.push_back(r);
+  known.now = ros::Time::now().toSec();
+  known.sigma_min = retrieval_.sigma_min;
+  known.decay_horizon = retrieval_.decay_horizon;
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
-  msg.total = static_cast<std::uint32_t>(known);
+  msg.total = static_cast<std::uint32_t>(containersKnown(known, statics_));
   msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
   msg.backend_calls = backend_calls_;

@@ -149,7 +149,8 @@ class PlannerNode {
   std::size_t announced_delivered_ = 0;
   double mission_started_ = 0.0;  ///< the first tick's time: the "last pickup" before any
   double last_pickup_ = 0.0;
-  std::optional<double> last_sweep_started_;
+  std::vector<double> sweep_starts_;  ///< of the complete sweeps since the last pickup
+  int sweeps_required_ = 3;
   std::map<std::string, std::uint32_t> rejected_sweeps_;  ///< by reason
   CompletionVerdict completion_{false, "not judged yet"};
   bool count_warned_ = false;

@@ -1,6 +1,5 @@
 #pragma once
 
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +17,11 @@ struct CompletionInputs {
   double decay_horizon = 18.0;  ///< retrieval's beta
   /// When the last pickup ended, or the mission started if nothing was picked up yet.
   Time last_pickup = 0.0;
-  /// When the latest complete aerial sweep began (none yet: nullopt).
-  std::optional<Time> last_sweep_started;
+  /// When each complete aerial sweep began.
+  std::vector<Time> sweep_starts;
+  /// Sweeps that must have begun since the last pickup: a sweep misses a can with the
+  /// detector's miss rate, all of them with that rate to this power.
+  int sweeps_required = 3;
   /// A known count of containers (0: unknown). Checked, never trusted.
   int expected_entities = 0;
 };
@@ -36,11 +38,14 @@ bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& stati
 
 /// The paper's rule, "all containers placed at their assigned stations and no held object",
 /// where nobody knows the containers in advance: nothing is held, no record in memory still
-/// needs delivering, and a whole aerial sweep has begun since the last pickup (so the drone
-/// has looked everywhere since the robot last changed the world). With expected_entities
-/// set, fewer deliveries than that keep the mission open.
+/// needs delivering, and sweeps_required whole aerial sweeps have begun since the last
+/// pickup (so the drone has looked everywhere since the robot last changed the world). With
+/// expected_entities set, fewer deliveries than that keep the mission open.
 CompletionVerdict missionCompletion(const CompletionInputs& in,
                                     const memory::StaticMemory& statics);
+
+/// Containers memory knows: delivered, held, or still needing delivery.
+std::size_t containersKnown(const CompletionInputs& in, const memory::StaticMemory& statics);
 
 /// The known count's check: a warning when memory has delivered or still holds more
 /// containers than expected_entities ("" otherwise, or when the count is unknown).
