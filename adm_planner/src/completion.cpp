@@ -30,8 +30,8 @@ CompletionVerdict missionCompletion(const CompletionInputs& in,
   }
   for (const auto& r : in.records) {
     if (needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)) {
-      return {false, "entity " + std::to_string(r.id) + " (" + r.class_name +
-                         ") still needs delivering"};
+      return {false,
+              "entity " + std::to_string(r.id) + " (" + r.class_name + ") still needs delivering"};
     }
   }
   const std::size_t delivered = countDelivered(in.records);
@@ -45,8 +45,10 @@ CompletionVerdict missionCompletion(const CompletionInputs& in,
     return {false, "aerial sweeps since the last pickup: " + std::to_string(sweeps) + " of " +
                        std::to_string(in.sweeps_required)};
   }
-  return {true, "nothing held, nothing left to deliver, and the arena swept since the last "
-                "pickup (" + std::to_string(delivered) + " delivered)"};
+  return {true,
+          "nothing held, nothing left to deliver, and the arena swept since the last "
+          "pickup (" +
+              std::to_string(delivered) + " delivered)"};
 }
 
 std::size_t containersKnown(const CompletionInputs& in, const memory::StaticMemory& statics) {
@@ -65,9 +67,10 @@ std::string unexpectedCountWarning(const CompletionInputs& in,
   if (in.expected_entities <= 0) return "";
   const std::size_t seen = containersKnown(in, statics);
   if (seen <= static_cast<std::size_t>(in.expected_entities)) return "";
-  return "memory has " + std::to_string(seen) + " containers to deliver or delivered, more than "
-         "expected_entities " + std::to_string(in.expected_entities) +
-         ": the world holds more than the count said";
+  return "memory has " + std::to_string(seen) +
+         " containers to deliver or delivered, more than "
+         "expected_entities " +
+         std::to_string(in.expected_entities) + ": the world holds more than the count said";
 }
 
 }  // namespace adm::planner

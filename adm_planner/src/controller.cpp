@@ -198,9 +198,10 @@ Decision RecedingHorizon::decide(double now) {
       now - dispatched_at_ > in_flight_timeout_) {
     abandon_reported_ = true;
     return {Decision::Action::kAbandon, ReplanReason::kWatchdog,
-            plan_.empty() ? "a skill" : plan_.front().skill + " in flight for " +
-                                            std::to_string(now - dispatched_at_) +
-                                            " s, past the in-flight timeout"};
+            plan_.empty()
+                ? "a skill"
+                : plan_.front().skill + " in flight for " + std::to_string(now - dispatched_at_) +
+                      " s, past the in-flight timeout"};
   }
   Decision decision = decideNow();
   if (decision.action == Decision::Action::kDispatch) {

@@ -158,9 +158,9 @@ void PlannerNode::monitorTicks() {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     const double stuck = static_cast<double>(steadyNanoseconds() - tick_beat_ns_) * 1e-9;
     if (stuck > tick_stall_timeout_) {
-      ROS_ERROR_STREAM_THROTTLE_NAMED(10.0, "planner", "watchdog: the tick loop has not moved for "
-                                                           << stuck << " s (last: " << tick_phase_
-                                                           << ")");
+      ROS_ERROR_STREAM_THROTTLE_NAMED(10.0, "planner",
+                                      "watchdog: the tick loop has not moved for "
+                                          << stuck << " s (last: " << tick_phase_ << ")");
     }
   }
 }
@@ -291,9 +291,8 @@ void PlannerNode::onSweep(const adm::AerialSweep::ConstPtr& msg) {
   }
   if (!rejected.empty()) {
     ++rejected_sweeps_[rejected];
-    ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "planner", "aerial sweep refused (" << rejected
-                                                                            << "): coverage "
-                                                                            << msg->coverage);
+    ROS_WARN_STREAM_THROTTLE_NAMED(
+        5.0, "planner", "aerial sweep refused (" << rejected << "): coverage " << msg->coverage);
     return;
   }
   if (msg->coverage < min_sweep_coverage_) return;  // a partial sweep proves no absence

@@ -13,7 +13,7 @@ namespace adm::planner {
 struct CompletionInputs {
   std::vector<MemoryRecord> records;
   Time now = 0.0;
-  double sigma_min = 0.1;      ///< retrieval's sigma_min: below it a record is not evidence
+  double sigma_min = 0.1;       ///< retrieval's sigma_min: below it a record is not evidence
   double decay_horizon = 18.0;  ///< retrieval's beta
   /// When the last pickup ended, or the mission started if nothing was picked up yet.
   Time last_pickup = 0.0;
@@ -49,7 +49,6 @@ std::size_t containersKnown(const CompletionInputs& in, const memory::StaticMemo
 
 /// The known count's check: a warning when memory has delivered or still holds more
 /// containers than expected_entities ("" otherwise, or when the count is unknown).
-std::string unexpectedCountWarning(const CompletionInputs& in,
-                                   const memory::StaticMemory& statics);
+std::string unexpectedCountWarning(const CompletionInputs& in, const memory::StaticMemory& statics);
 
 }  // namespace adm::planner
