@@ -21,34 +21,38 @@ bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& stati
   return nearestAcceptingStation(statics, record.class_name, record.position) != nullptr;
 }
 
-CompletionVerdict missionCompletion(const CompletionInputs& in,
-                                    const memory::StaticMemory& statics) {
+std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& statics) {
   for (const auto& r : in.records) {
     if (r.status == Status::kGrasped) {
-      return {false, "holding entity " + std::to_string(r.id) + " (" + r.class_name + ")"};
+      return "holding entity " + std::to_string(r.id) + " (" + r.class_name + ")";
     }
   }
   for (const auto& r : in.records) {
     if (needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)) {
-      return {false,
-              "entity " + std::to_string(r.id) + " (" + r.class_name + ") still needs delivering"};
+      return "entity " + std::to_string(r.id) + " (" + r.class_name + ") still needs delivering";
     }
   }
   const std::size_t delivered = countDelivered(in.records);
   if (in.expected_entities > 0 && delivered < static_cast<std::size_t>(in.expected_entities)) {
-    return {false, "delivered " + std::to_string(delivered) + " of the " +
-                       std::to_string(in.expected_entities) + " expected"};
+    return "delivered " + std::to_string(delivered) + " of the " +
+           std::to_string(in.expected_entities) + " expected";
   }
+  return "";
+}
+
+CompletionVerdict missionCompletion(const CompletionInputs& in,
+                                    const memory::StaticMemory& statics) {
+  const std::string work = workLeft(in, statics);
+  if (!work.empty()) return {false, work};
   int sweeps = 0;
-  for (const Time started : in.sweep_starts) sweeps += started >= in.last_pickup ? 1 : 0;
+  for (const Time started : in.sweep_starts) sweeps += started >= in.settled_since ? 1 : 0;
   if (sweeps < in.sweeps_required) {
-    return {false, "aerial sweeps since the last pickup: " + std::to_string(sweeps) + " of " +
-                       std::to_string(in.sweeps_required)};
+    return {false, "aerial sweeps since memory showed no work left: " + std::to_string(sweeps) +
+                       " of " + std::to_string(in.sweeps_required)};
   }
-  return {true,
-          "nothing held, nothing left to deliver, and the arena swept since the last "
-          "pickup (" +
-              std::to_string(delivered) + " delivered)"};
+  return {true, "nothing held, nothing left to deliver, and " + std::to_string(in.sweeps_required) +
+                    " sweeps of the arena since (" + std::to_string(countDelivered(in.records)) +
+                    " delivered)"};
 }
 
 std::size_t containersKnown(const CompletionInputs& in, const memory::StaticMemory& statics) {

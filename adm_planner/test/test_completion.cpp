@@ -13,8 +13,8 @@ CompletionInputs swept(std::vector<MemoryRecord> records) {
   CompletionInputs in;
   in.records = std::move(records);
   in.now = 100.0;
-  in.last_pickup = 60.0;
-  in.sweep_starts = {40.0, 70.0, 80.0, 90.0};  // three began after the last pickup
+  in.settled_since = 60.0;
+  in.sweep_starts = {40.0, 70.0, 80.0, 90.0};  // three began once memory showed no work left
   return in;
 }
 
@@ -58,11 +58,11 @@ TEST(Completion, AHeldCanKeepsTheMissionOpen) {
   EXPECT_EQ(v.why, "holding entity 2 (blue_can)");
 }
 
-TEST(Completion, ThreeSweepsMustBeginAfterTheLastPickup) {
+TEST(Completion, ThreeSweepsMustBeginOnceNoWorkIsLeft) {
   auto in = swept({record(1, "red_can", 3, 1, 0.9, Status::kDelivered, 50.0)});
-  in.sweep_starts = {59.9, 70.0, 80.0};  // the first began 0.1 s before the pickup ended
+  in.sweep_starts = {59.9, 70.0, 80.0};  // the first began 0.1 s before memory settled
   EXPECT_EQ(missionCompletion(in, testing::statics()).why,
-            "aerial sweeps since the last pickup: 2 of 3");
+            "aerial sweeps since memory showed no work left: 2 of 3");
   in.sweep_starts = {60.0, 70.0, 80.0};
   EXPECT_TRUE(missionCompletion(in, testing::statics()).complete);
   in.sweep_starts.clear();
@@ -70,6 +70,13 @@ TEST(Completion, ThreeSweepsMustBeginAfterTheLastPickup) {
   in.sweeps_required = 1;  // a detector that never misses
   in.sweep_starts = {60.0};
   EXPECT_TRUE(missionCompletion(in, testing::statics()).complete);
+}
+
+TEST(Completion, WorkLeftNamesWhatHoldsTheMissionOpen) {
+  auto in = swept({record(1, "red_can", 3, 1, 0.9, Status::kDelivered, 50.0)});
+  EXPECT_EQ(workLeft(in, testing::statics()), "");
+  in.records.push_back(record(2, "blue_can", 1, 1, 0.9, Status::kObserved, 99.0));
+  EXPECT_EQ(workLeft(in, testing::statics()), "entity 2 (blue_can) still needs delivering");
 }
 
 TEST(Completion, AKnownCountIsALowerBoundNeverTheEnd) {

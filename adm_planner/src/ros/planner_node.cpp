@@ -305,7 +305,7 @@ CompletionVerdict PlannerNode::judgeCompletion() {
   in.now = ros::Time::now().toSec();
   in.sigma_min = retrieval_.sigma_min;
   in.decay_horizon = retrieval_.decay_horizon;
-  in.last_pickup = last_pickup_;
+  in.settled_since = settled_since_;
   in.sweep_starts = sweep_starts_;
   in.sweeps_required = sweeps_required_;
   in.expected_entities = expected_entities_;
@@ -313,6 +313,11 @@ CompletionVerdict PlannerNode::judgeCompletion() {
   if (!warning.empty() && !count_warned_) {
     count_warned_ = true;
     ROS_WARN_STREAM_NAMED("planner", warning);
+  }
+  if (!workLeft(in, statics_).empty()) {
+    // Work left now: only sweeps begun after this moment can vouch that none is left.
+    settled_since_ = in.now;
+    sweep_starts_.clear();
   }
   return missionCompletion(in, statics_);
 }
@@ -391,7 +396,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
   const double now = ros::Time::now().toSec();
-  if (mission_started_ == 0.0) mission_started_ = last_pickup_ = now;
+  if (mission_started_ == 0.0) mission_started_ = settled_since_ = now;
   if (!connected) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
     if (abandonLostGoal()) {
@@ -799,11 +804,6 @@ void PlannerNode::applyOutcome(const FinishedSkill& finished) {
   current_skill_.clear();
   ROS_INFO_STREAM_NAMED(
       "planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
-  const SkillSignature* skill = skills_.find(step.skill);
-  if (success && skill != nullptr && skill->effect == Effect::kPick) {
-    last_pickup_ = ros::Time::now().toSec();
-    sweep_starts_.clear();  // only sweeps begun after it count
-  }
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
   const std::size_t delivered = deliveredCount();

@@ -147,9 +147,9 @@ class PlannerNode {
   std::string last_decision_;
   ExecutionState last_outcome_;
   std::size_t announced_delivered_ = 0;
-  double mission_started_ = 0.0;  ///< the first tick's time: the "last pickup" before any
-  double last_pickup_ = 0.0;
-  std::vector<double> sweep_starts_;  ///< of the complete sweeps since the last pickup
+  double mission_started_ = 0.0;  ///< the first tick's time
+  double settled_since_ = 0.0;    ///< since when memory has shown no work left
+  std::vector<double> sweep_starts_;  ///< of the complete sweeps since settled_since_
   int sweeps_required_ = 3;
   std::map<std::string, std::uint32_t> rejected_sweeps_;  ///< by reason
   CompletionVerdict completion_{false, "not judged yet"};

@@ -8,18 +8,20 @@
 
 namespace adm::planner {
 
-/// What the completion rule reads: memory, the last time the robot changed the world, and
-/// the drone's sweeps.
+/// What the completion rule reads: memory, since when it has shown no work left, and the
+/// drone's sweeps.
 struct CompletionInputs {
   std::vector<MemoryRecord> records;
   Time now = 0.0;
   double sigma_min = 0.1;       ///< retrieval's sigma_min: below it a record is not evidence
   double decay_horizon = 18.0;  ///< retrieval's beta
-  /// When the last pickup ended, or the mission started if nothing was picked up yet.
-  Time last_pickup = 0.0;
+  /// Since when memory has shown no work left (workLeft empty): the last time something was
+  /// held or still to deliver, or the mission's start. A pickup holds the mission open, and
+  /// so does a record that dropped out of evidence only a moment ago.
+  Time settled_since = 0.0;
   /// When each complete aerial sweep began.
   std::vector<Time> sweep_starts;
-  /// Sweeps that must have begun since the last pickup: a sweep misses a can with the
+  /// Sweeps that must have begun since settled_since: a sweep misses a can with the
   /// detector's miss rate, all of them with that rate to this power.
   int sweeps_required = 3;
   /// A known count of containers (0: unknown). Checked, never trusted.
@@ -36,11 +38,14 @@ struct CompletionVerdict {
 bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& statics, Time now,
                    double sigma_min, double decay_horizon);
 
+/// What in memory holds the mission open ("" when nothing does): a held entity, a record
+/// still to deliver, or fewer deliveries than expected_entities.
+std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& statics);
+
 /// The paper's rule, "all containers placed at their assigned stations and no held object",
-/// where nobody knows the containers in advance: nothing is held, no record in memory still
-/// needs delivering, and sweeps_required whole aerial sweeps have begun since the last
-/// pickup (so the drone has looked everywhere since the robot last changed the world). With
-/// expected_entities set, fewer deliveries than that keep the mission open.
+/// where nobody knows the containers in advance: no work is left in memory (workLeft), and
+/// sweeps_required whole aerial sweeps have begun since memory last showed work left (so the
+/// drone has looked everywhere since the robot or the world last changed what is known).
 CompletionVerdict missionCompletion(const CompletionInputs& in,
                                     const memory::StaticMemory& statics);
 
