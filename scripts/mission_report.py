@@ -137,8 +137,8 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--end-launch", action="store_true",
                         help="when done, end the roslaunch that started this node (SIGINT)")
     parser.add_argument("--stall", type=float, default=0.0,
-                        help="end early when no skill has finished for this many seconds of ROS "
-                        "time (0: never): a mission with nothing left to do")
+                        help="end early when no skill has finished and the completion rule has "
+                        "not moved for this many seconds of ROS time (0: never)")
     args = parser.parse_args(rospy.myargv(argv)[1:])
     rospy.init_node("mission_report")
     report = MissionReport(args.truth)
@@ -148,13 +148,14 @@ def main(argv: List[str]) -> int:
     # simulator has loaded its world.
     wall_start = time.monotonic()
     start = rospy.get_time()
-    last_skills, last_progress = -1, start
+    last_skills, last_progress = (-1, ""), start
     while not rospy.is_shutdown() and rospy.get_time() - start < args.timeout:
         status = report.status
         if status is not None and status.state == "done":
             break
-        if status is not None and status.skills_executed != last_skills:
-            last_skills, last_progress = status.skills_executed, rospy.get_time()
+        # Progress: a skill finished, or the completion rule moved (a sweep counted).
+        if status is not None and (status.skills_executed, status.completion) != last_skills:
+            last_skills, last_progress = (status.skills_executed, status.completion), rospy.get_time()
         if args.stall > 0 and rospy.get_time() - last_progress > args.stall:
             report.stalled = True
             report.ended_by = f"stalled: no skill finished for {args.stall:.0f} s"
