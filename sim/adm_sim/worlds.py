@@ -130,15 +130,21 @@ def _try_world(rng: random.Random, arena: List[float], start: Tuple[float, float
     if not all(reachable_near(b, 0.5, cells, gx0, gy0) for b in bins):
         return None
     taken: List[Tuple[float, float]] = []
+    pillar_centres = [(q[0], q[1]) for q in pillars]
+
+    def floor_spot_ok(p: Tuple[float, float], others: List[Tuple[float, float]]) -> bool:
+        """Where a can may stand: clear of the other objects, the start, the bins and the
+        pillars, and reachable for a grasp (the wall margin is the caller's)."""
+        return (_clear(p, others, CAN_SPACING) and _clear(p, [start], START_CLEARANCE)
+                and _clear(p, bins, BIN_CLEARANCE)
+                and _clear(p, pillar_centres, PILLAR_CLEARANCE)
+                and reachable_near(p, GRASP_STANDOFF, cells, gx0, gy0))
 
     def place() -> Optional[Tuple[float, float]]:
         for _try in range(100):
             p = (round(rng.uniform(x0 + WALL_MARGIN, x1 - WALL_MARGIN), 2),
                  round(rng.uniform(y0 + WALL_MARGIN, y1 - WALL_MARGIN), 2))
-            if (_clear(p, taken, CAN_SPACING) and _clear(p, [start], START_CLEARANCE)
-                    and _clear(p, bins, BIN_CLEARANCE)
-                    and _clear(p, [(q[0], q[1]) for q in pillars], PILLAR_CLEARANCE)
-                    and reachable_near(p, GRASP_STANDOFF, cells, gx0, gy0)):
+            if floor_spot_ok(p, taken):
                 return p
         return None
 
@@ -171,11 +177,7 @@ def _try_world(rng: random.Random, arena: List[float], start: Tuple[float, float
             p = (round(can["position"][0] + distance * math.cos(heading), 2),
                  round(can["position"][1] + distance * math.sin(heading), 2))
             if (x0 + WALL_MARGIN <= p[0] <= x1 - WALL_MARGIN
-                    and y0 + WALL_MARGIN <= p[1] <= y1 - WALL_MARGIN
-                    and _clear(p, others, CAN_SPACING) and _clear(p, [start], START_CLEARANCE)
-                    and _clear(p, bins, BIN_CLEARANCE)
-                    and _clear(p, [(q[0], q[1]) for q in pillars], PILLAR_CLEARANCE)
-                    and reachable_near(p, GRASP_STANDOFF, cells, gx0, gy0)):
+                    and y0 + WALL_MARGIN <= p[1] <= y1 - WALL_MARGIN and floor_spot_ok(p, others)):
                 pushes.append({"at": round(rng.uniform(*PUSH_TIMES), 1), "name": can["name"],
                                "to": list(p)})
                 break

@@ -299,12 +299,17 @@ void PlannerNode::onSweep(const adm::AerialSweep::ConstPtr& msg) {
   sweep_starts_.push_back(msg->started.toSec());
 }
 
-CompletionVerdict PlannerNode::judgeCompletion() {
+CompletionInputs PlannerNode::completionInputs() const {
   CompletionInputs in;
   for (const auto& [id, r] : records_) in.records.push_back(r);
   in.now = ros::Time::now().toSec();
   in.sigma_min = retrieval_.sigma_min;
   in.decay_horizon = retrieval_.decay_horizon;
+  return in;
+}
+
+CompletionVerdict PlannerNode::judgeCompletion() {
+  CompletionInputs in = completionInputs();
   in.settled_since = settled_since_;
   in.sweep_starts = sweep_starts_;
   in.sweeps_required = sweeps_required_;
@@ -396,7 +401,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
   const double now = ros::Time::now().toSec();
-  if (mission_started_ == 0.0) mission_started_ = settled_since_ = now;
+  if (settled_since_ == 0.0) settled_since_ = now;  // the mission's start
   if (!connected) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "Waiting for the execute_skill action server");
     if (abandonLostGoal()) {
@@ -822,13 +827,8 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
               : completion_.complete    ? "done"
                                         : "waiting";
   msg.completion = completion_.why;
-  CompletionInputs known;
-  for (const auto& [id, r] : records_) known.records.push_back(r);
-  known.now = ros::Time::now().toSec();
-  known.sigma_min = retrieval_.sigma_min;
-  known.decay_horizon = retrieval_.decay_horizon;
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
-  msg.total = static_cast<std::uint32_t>(containersKnown(known, statics_));
+  msg.total = static_cast<std::uint32_t>(containersKnown(completionInputs(), statics_));
   msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
   msg.backend_calls = backend_calls_;

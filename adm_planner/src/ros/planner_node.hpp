@@ -85,6 +85,8 @@ class PlannerNode {
   /// Applies the results actionlib delivered since the last tick (reads memory first).
   void applyFinishedSkills();
   void applyOutcome(const FinishedSkill& finished);
+  /// Memory and retrieval's parameters as the completion rule reads them (mutex_ held).
+  CompletionInputs completionInputs() const;
   /// The completion rule on the current records (mutex_ held).
   CompletionVerdict judgeCompletion();
   /// Tells the tick monitor what the tick is doing now.
@@ -147,8 +149,7 @@ class PlannerNode {
   std::string last_decision_;
   ExecutionState last_outcome_;
   std::size_t announced_delivered_ = 0;
-  double mission_started_ = 0.0;  ///< the first tick's time
-  double settled_since_ = 0.0;    ///< since when memory has shown no work left
+  double settled_since_ = 0.0;        ///< since when memory has shown no work left (0: not started)
   std::vector<double> sweep_starts_;  ///< of the complete sweeps since settled_since_
   int sweeps_required_ = 3;
   std::map<std::string, std::uint32_t> rejected_sweeps_;  ///< by reason
