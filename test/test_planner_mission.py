@@ -15,7 +15,7 @@ import urllib.request
 
 import rospy
 import rostest
-from adm.msg import PlannerStatus
+from adm.msg import AerialSweep, PlannerStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
@@ -54,6 +54,22 @@ class PlannerMission(unittest.TestCase):
     def replans(self, reason: str) -> int:
         s = self.status
         return dict(zip(s.replan_reasons, s.replan_counts)).get(reason, 0) if s else 0
+
+    def test_a_malformed_sweep_is_refused_and_counted(self) -> None:
+        sweeps = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
+        counts = []
+
+        def on_diagnostics(msg: DiagnosticArray) -> None:
+            counts.extend(int(v.value) for s in msg.status if s.name == "planner: completion"
+                          for v in s.values if v.key == "rejected sweeps/coverage_out_of_range")
+
+        rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
+        bad = AerialSweep(started=rospy.Time.now() - rospy.Duration(1.0), coverage=1.5)
+        bad.header.stamp = rospy.Time.now()
+        # Sent until counted (a publisher's first messages may go before it is connected);
+        # the count only grows, so waiting on it cannot miss it.
+        self.assertTrue(wait_for(lambda: sweeps.publish(bad) or bool(counts), timeout=20),
+                        "planner: completion never counted the refused sweep")
 
     def test_mission_completes(self) -> None:
         for _ in range(3):

@@ -133,6 +133,7 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   status_timer_ = nh_.createTimer(ros::Duration(1.0), &PlannerNode::publishStatus, this);
   diagnostics_.setHardwareID("adm_planner");
   diagnostics_.add("llm", this, &PlannerNode::fillLlmDiagnostics);
+  diagnostics_.add("completion", this, &PlannerNode::fillCompletionDiagnostics);
   diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0),
                                        [this](const ros::TimerEvent&) { diagnostics_.update(); });
   tick_beat_ns_ = steadyNanoseconds();
@@ -640,6 +641,19 @@ void PlannerNode::recordLlmCall(bool fell_back, const std::string& why) {
     ROS_WARN_STREAM_NAMED("planner", "LLM call fell back to the policy ("
                                          << llm_health_.suppressedBefore()
                                          << " more since the last warning): " << why);
+  }
+}
+
+void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool refused = !rejected_sweeps_.empty();
+  status.summary(
+      refused ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
+      (completion_.complete ? "complete: " : "open: ") + completion_.why);
+  status.add("sweeps since memory showed no work left", sweep_starts_.size());
+  status.add("sweeps required", sweeps_required_);
+  for (const auto& [reason, count] : rejected_sweeps_) {
+    status.add("rejected sweeps/" + reason, count);
   }
 }
 

@@ -116,6 +116,8 @@ class PlannerNode {
   /// Records a planning call that asked the LLM; a fallback gets a throttled warning.
   void recordLlmCall(bool fell_back, const std::string& why);
   void fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  /// What holds the mission open, the sweeps counted, and the sweeps refused by reason.
+  void fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
