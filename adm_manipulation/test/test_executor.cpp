@@ -79,6 +79,30 @@ TEST(LevelGraspIk, ReproducesTheTwinsPosesByHand) {
   EXPECT_FALSE(levelGraspIk({0.10, 0.0, 0.80}, arm));  // straight up, too far
 }
 
+TEST(LevelGraspIk, SolvesTheJetroversArmChainOnHandWorkedPoses) {
+  // The stock JetRover's chain (Hiwonder's arm.urdf.xacro, ../shared/JETROVER.md), as
+  // config/jetrover/executor.yaml gives it: joint1 0.02513 ahead of base_link, the shoulder
+  // (joint2) 0.11609 + 0.07740 + 0.03386 = 0.22735 above the floor, links 0.12942 and
+  // 0.12944, the grasp point 0.05448 + 0.08 = 0.13448 beyond joint4.
+  const ArmGeometry arm{0.02513, 0.22735, 0.12942, 0.12944, 0.13448, 2.09};
+  auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+    ASSERT_EQ(got.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(got[i], want[i], 1e-4) << i;
+  };
+  // Upper arm straight up, forearm level: the grasp point is upper above the shoulder and
+  // fore + reach ahead of it, at (0.02513 + 0.12944 + 0.13448, 0, 0.22735 + 0.12942).
+  near(*levelGraspIk({0.28905, 0.0, 0.35677}, arm), {0.0, 0.0, M_PI / 2, 0.0, 0.0});
+  // The same pose turned 30 degrees left: 0.26392 from joint1's axis at yaw pi/6.
+  near(*levelGraspIk({0.02513 + 0.26392 * std::cos(M_PI / 6), 0.26392 * 0.5, 0.35677}, arm),
+       {M_PI / 6, 0.0, M_PI / 2, 0.0, 0.0});
+  // Pointing down from there: the wrist turns a further quarter and the grasp point hangs
+  // reach below joint4, at (0.02513 + 0.12944, 0, 0.35677 - 0.13448).
+  near(*topGraspIk({0.15457, 0.0, 0.22229}, 0.0, arm), {0.0, 0.0, M_PI / 2, M_PI / 2, 0.0});
+  // A can's centre on the floor 0.60 m ahead: the wrist 0.44 from the shoulder, beyond the
+  // 0.25886 that upper + fore reach.
+  EXPECT_FALSE(levelGraspIk({0.60, 0.0, 0.06}, arm));
+}
+
 TEST(TopGraspIk, PointsTheGripperDownAndClosesAcrossTheAxis) {
   // A can lying 0.35 m ahead, its centre 0.035 m up: the wrist pitch joint 0.08 straight above,
   // a = 0.25 ahead of and b = 0.035 + 0.08 - 0.16 = -0.045 below the shoulder;
