@@ -10,8 +10,10 @@ what our bridge expects:
 - with ~fake_read, as the vendor's option does, it reports each goal as the position.
 The message classes are built from the definitions in hiwonder_servo_msgs' generated code
 (md5sums 219f46020f0bb7e7755eb26cd4b971ed and 9a071e2c8f2c9207110dcfde37177dda).
-Beyond the driver: ~gripper_stop, a pulse the gripper servo stops at when it closes past it
-(a can between the fingers), and ~start_delay before init_finish."""
+Beyond the driver, knobs a test turns while it runs (read every cycle): ~gripper_stop, a
+pulse the gripper servo stops at when it closes past it (a can between the fingers; 0: none),
+~blocked_id, a servo that no longer moves, and ~silent, no servo_states at all; and
+~start_delay before init_finish."""
 from __future__ import annotations
 
 import threading
@@ -41,7 +43,6 @@ def main() -> None:
     rospy.init_node("hiwonder_servo_controller")
     fake_read = bool(rospy.get_param("~fake_read", False))
     gripper_id = int(rospy.get_param("~gripper_id", 10))
-    gripper_stop = float(rospy.get_param("~gripper_stop", 0.0))
     ids = [1, 2, 3, 4, 5, gripper_id]
     lock = threading.Lock()
     servos = {i: Servo(500.0) for i in ids}
@@ -67,11 +68,14 @@ def main() -> None:
     rate = rospy.Rate(20)
     while not rospy.is_shutdown():
         now = rospy.get_time()
+        gripper_stop = float(rospy.get_param("~gripper_stop", 0.0))
+        blocked = int(rospy.get_param("~blocked_id", -1))
         states = []
         with lock:
             for servo_id, s in servos.items():
                 share = 1.0 if s.seconds <= 0 else min(1.0, (now - s.t0) / s.seconds)
-                s.position = s.start + share * (s.goal - s.start)
+                if servo_id != blocked:
+                    s.position = s.start + share * (s.goal - s.start)
                 if (servo_id == gripper_id and gripper_stop and s.goal > gripper_stop and
                         s.position > gripper_stop):
                     s.position = gripper_stop
@@ -79,7 +83,8 @@ def main() -> None:
                 states.append(state_type(timestamp=now, id=servo_id, goal=int(s.goal),
                                          position=int(reported), error=int(reported - s.goal),
                                          voltage=11800))
-        pub.publish(servo_states=states)
+        if not rospy.get_param("~silent", False):
+            pub.publish(servo_states=states)
         rate.sleep()
 
 

@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The jetrover backend end to end on stand-ins: move_base (an action server that moves the
 robot to the goal), the RGB-D target (the can's position in base_link as the robot moves
-under cmd_vel, with a closer can of the wrong class), the arm's trajectory topic and the
-gripper servo (joint_states)."""
+under cmd_vel, with a closer can of the wrong class), and the arm and gripper through
+hiwonder_arm_bridge to a stand-in of Hiwonder's servo driver (test/hiwonder_servo_standin.py),
+as on the stock robot."""
 from __future__ import annotations
 
 import math
@@ -24,15 +25,16 @@ from adm.srv import GetSnapshot
 from geometry_msgs.msg import TransformStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
-from sensor_msgs.msg import JointState
-from std_msgs.msg import Float64
 from trajectory_msgs.msg import JointTrajectory
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from memory_helpers import MemoryClient, observation, wait_for  # noqa: E402
 
 CAN = (1.5, 0.4)
-DECOY_IN_BASE = (0.25, 0.05)  # a blue can right in front: nearer than the red one, never it
+# A blue can right in front: nearer than the red one (grasp_distance 0.30), never it, and
+# within the arm's reach for the grasp that closes on nothing.
+DECOY_IN_BASE = (0.28, 0.05)
+DRIVER = "/hiwonder_servo_controller"  # the stand-in's knobs
 
 
 class FakeJetrover:
@@ -40,23 +42,13 @@ class FakeJetrover:
         self.lock = threading.Lock()
         self.x = self.y = self.yaw = 0.0
         self.vx = self.vy = 0.0
-        self.gripper = 0.0
-        self.can_in_reach = True
         self.trajectories = 0
         self.last_arm = []
-        # The arm's controller and servos: joints move to the commanded positions at 3 rad/s
-        # and report them on joint_states, as the Hiwonder arm driver does.
-        self.arm_joints = ["joint1", "joint2", "joint3", "joint4", "joint5"]
-        self.arm = {j: 0.0 for j in self.arm_joints}
-        self.arm_goal = dict(self.arm)
-        self.blocked = ""    # a joint that never moves (the arm hits something)
-        self.silent = False  # no joint_states at all
         self.goals = []
         self.tf = tf2_ros.TransformBroadcaster()
         # perception/targets as onboard_detector publishes it: every detection with its class
         # in the base frame. A blue can always sits closer than the red one the robot fetches.
         self.target = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
-        self.joints = rospy.Publisher("joint_states", JointState, queue_size=10)
         grid = OccupancyGrid()
         grid.header.frame_id = "map"
         grid.info.resolution, grid.info.width, grid.info.height = 0.05, 100, 100
@@ -67,7 +59,6 @@ class FakeJetrover:
         self.map.publish(grid)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel)
         rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm)
-        rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper)
         self.move_base = actionlib.SimpleActionServer("move_base", MoveBaseAction, self.on_goal, False)
         self.move_base.start()
         rospy.Timer(rospy.Duration(0.02), self.tick)
@@ -89,11 +80,6 @@ class FakeJetrover:
         with self.lock:
             self.trajectories += 1
             self.last_arm = list(msg.points[-1].positions) if msg.points else []
-            self.arm_goal.update(zip(msg.joint_names, self.last_arm))
-
-    def on_gripper(self, msg: Float64) -> None:
-        with self.lock:  # a closing gripper stops on the can, or closes fully on nothing
-            self.gripper = (0.8 if self.can_in_reach else 1.5) if msg.data > 0.5 else 0.0
 
     def tick(self, _event) -> None:
         with self.lock:
@@ -116,17 +102,7 @@ class FakeJetrover:
                 o.pose.pose.position.x, o.pose.pose.position.y = bx, by
                 o.pose.pose.orientation.w = 1.0
                 target.observations.append(o)
-            for j in self.arm_joints:
-                if j != self.blocked:
-                    step = max(-0.06, min(0.06, self.arm_goal[j] - self.arm[j]))
-                    self.arm[j] += step
-            joints = JointState(name=self.arm_joints + ["r_joint"],
-                                position=[self.arm[j] for j in self.arm_joints] + [self.gripper])
-            joints.header.stamp = now
-            silent = self.silent
         self.target.publish(target)
-        if not silent:
-            self.joints.publish(joints)
 
 
 class JetroverBackend(unittest.TestCase):
@@ -181,7 +157,7 @@ class JetroverBackend(unittest.TestCase):
         run("approach", entity)
         with robot.lock:
             ahead = math.hypot(CAN[0] - robot.x, CAN[1] - robot.y)
-        self.assertAlmostEqual(ahead, 0.35, delta=0.03)
+        self.assertAlmostEqual(ahead, rospy.get_param("skill_executor/grasp_distance"), delta=0.03)
         self.assertIn("gripper servo", run("grasp", entity).reason)
         status = {r.id: r.status for r in memory.snapshot().records}
         self.assertEqual(status[entity], EntityRecord.GRASPED)
@@ -195,13 +171,12 @@ class JetroverBackend(unittest.TestCase):
         memory.publish([observation("blue_can", 0.5, -1.0, confidence=0.9)])
         self.assertTrue(wait_for(lambda: len(memory.snapshot().records) == 2))
         other = max(r.id for r in memory.snapshot().records)
-        with robot.lock:
-            robot.can_in_reach = False
+        rospy.set_param(f"{DRIVER}/gripper_stop", 0)  # nothing between the fingers
         client.send_goal(ExecuteSkillGoal(step=PlanStep(skill="grasp", entity_id=other)))
         client.wait_for_result(rospy.Duration(30))
         outcome = client.get_result().outcome
         self.assertFalse(outcome.success)
-        self.assertEqual(outcome.reason, "gripper closed on nothing")
+        self.assertTrue(outcome.reason.startswith("gripper closed on nothing"), outcome.reason)
         status = {r.id: r.status for r in memory.snapshot().records}
         self.assertEqual(status[other], EntityRecord.FAILED)
 
@@ -228,17 +203,14 @@ class JetroverBackend(unittest.TestCase):
             return client.get_result().outcome
 
         # A blocked joint never reaches its goal: a failure that names it.
-        with robot.lock:
-            robot.blocked = "joint2"
+        rospy.set_param(f"{DRIVER}/blocked_id", 2)  # servo 2 drives joint2
         outcome = attempt("extend_arm", "bin_red")
         self.assertFalse(outcome.success)
         self.assertIn("arm did not reach place", outcome.reason)
         self.assertIn("joint2 at", outcome.reason)
-        with robot.lock:
-            robot.blocked = ""
+        rospy.set_param(f"{DRIVER}/blocked_id", -1)
         # No servo state at all is a failure, never a pass: not the arm, not the gripper.
-        with robot.lock:
-            robot.silent = True
+        rospy.set_param(f"{DRIVER}/silent", True)
         outcome = attempt("extend_arm")
         self.assertFalse(outcome.success)
         self.assertIn("reported no position since the command", outcome.reason)

@@ -16,8 +16,7 @@
 # the named place pose is what extend_arm uses at a bin.
 arm_geometry: {shoulder_x: 0.10, shoulder_z: 0.16, upper: 0.13, fore: 0.13, reach: 0.08,
                joint_limit: 2.09}
-grasp_height: 0.06             # m: a standing can's centre
-lying_grasp_height: 0.035      # m: a lying can's axis is 0.033 up; the finger tips clear the floor
+grasp_distance: 0.35           # m: this arm's level grasp reaches a can's centre 0.35 m ahead
 lying_grasp_distance: 0.30     # m: the base closes in on a lying can; from above the arm reaches 0.36
 arm_poses:
   pre_grasp: [0.0, 0.7538, 1.8992, -1.0821, 0.0]
@@ -25,18 +24,9 @@ arm_poses:
   place:     [0.0, 1.2197, 0.7854, -0.4343, 0.0]
 station_standoff: 0.42         # m: a bin's walls end 0.155 m from its centre; footprint_radius below
 place_distance: 0.38           # m: the arm reaches 0.44 m ahead at place_height
-place_height: 0.15             # m: the grasp point over a bin
-pre_place_lift: 0.08           # m: the can comes in this much higher, clear of the walls
 gripper_open: 0.0              # each finger's inward travel, metres
 gripper_closed: 0.045          # closed on nothing: the fingers meet
 capture_min: 0.004             # a 66 mm can stops each finger after 12 mm
 capture_max: 0.030
-arm_move_time: 1.5
-joint_tolerance: 0.05
 release_tolerance: 0.004        # m from open that counts as released
-# Each bin takes its cans in turn at these points of its own frame (x, y, m): the place
-# lowers a can's bottom below the top of one already standing in the bin. A triangle 0.12 m
-# a side leaves the open fingers (0.053 m out) clear of a neighbour's side (0.089 m), and
-# each can 4 cm inside the walls (0.145 m from the centre).
-place_slots: [[0.06, 0.0], [-0.04, 0.07], [-0.04, -0.07]]
 footprint_radius: 0.2          # m: the twin's base is 0.30 x 0.22, half-diagonal 0.186
