@@ -136,8 +136,8 @@ install(DIRECTORY sim/urdf
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  foreach(launch_file bench_memory_flood bench_memory_latency memory memory_demo planner replay sim
-      stack twin)
+  foreach(launch_file bench_memory_flood bench_memory_latency hiwonder memory memory_demo planner
+      replay sim stack twin)
     roslaunch_add_file_check(launch/${launch_file}.launch)
     expect_test_result(roslaunch-check_launch_${launch_file}.launch.xml)
   endforeach()

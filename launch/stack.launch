@@ -1,8 +1,9 @@
 <launch>
   <!-- The graph common to the JetRover (jetrover.launch) and its twin (twin.launch): memory,
        planner and llm_client, the skill executor with its jetrover backend, and, with
-       perception:=true, the onboard detector on the RealSense D435i and the Tello bridge.
-       Include it; it starts no driver, no SLAM and no navigation. -->
+       perception:=true, the onboard detector on the RGB-D camera and the Tello bridge.
+       Include it; it starts no driver, no SLAM and no navigation. jetrover.launch adds the
+       robot's drivers, twin.launch a PyBullet world in their place. -->
   <arg name="resume" default="false"/>
   <arg name="journal_path" default=""/>
   <arg name="respawn_memory" default="false"/>
@@ -15,6 +16,10 @@
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="executor_overrides" default="" doc="a yaml loaded over config/jetrover/executor.yaml"/>
   <arg name="perception" default="true" doc="run onboard_detector and tello_bridge"/>
+  <arg name="camera" default="d435i"
+       doc="the onboard RGB-D camera: d435i (the paper's lab) or dabai (the stock JetRover's wrist camera)"/>
+  <arg name="cmd_vel" default="cmd_vel" doc="where the executor's approach drives the base"/>
+  <arg name="joint_states" default="joint_states" doc="the arm's feedback, in the executor's angles"/>
   <arg name="tello_camera_info_url" default=""
        doc="calibration file of the Tello camera (camera_info_manager format); empty: tello/camera_info"/>
   <arg name="tello_machine" default="" doc="machine tag that runs the Tello bridge"/>
@@ -48,6 +53,7 @@
         output="$(arg output)">
     <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
     <param name="base_frame" value="base_footprint"/>
+    <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml"/>
   </node>
   <!-- The Tello link, on the machine that runs the Tello driver: tello_driver publishes
        image_raw without a stamp, a frame or camera_info, so the intrinsics come from the
@@ -66,5 +72,7 @@
     <rosparam unless="$(eval executor_overrides == '')" command="load"
               file="$(arg executor_overrides)"/>
     <param name="static_memory" value="$(arg static_memory)"/>
+    <remap from="cmd_vel" to="$(arg cmd_vel)"/>
+    <remap from="joint_states" to="$(arg joint_states)"/>
   </node>
 </launch>

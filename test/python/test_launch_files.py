@@ -1,0 +1,76 @@
+"""Launch files are code: every one parses with its defaults, and the robot's graph
+(jetrover.launch) gives the shared nodes the parameters the twin (twin.launch) tests, apart
+from a named list of differences, each with its reason. A parameter one file passes and the
+other forgets fails here. Parsed by roslaunch itself (--dump-params), no master needed."""
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+from typing import Dict
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+LAUNCH_FILES = sorted(p.name for p in (ROOT / "launch").glob("*.launch"))
+# The nodes both graphs run, from stack.launch.
+SHARED_NODES = ("memory_server", "planner", "llm_client", "skill_executor", "onboard_detector",
+                "tello_bridge")
+
+
+def dump_params(*args: str) -> Dict[str, object]:
+    run = subprocess.run(["roslaunch", "--dump-params", "adm", *args], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, universal_newlines=True, timeout=120)
+    assert run.returncode == 0, f"roslaunch {' '.join(args)}: {run.stderr}"
+    return yaml.safe_load(run.stdout) or {}
+
+
+def flat_keys(tree: Dict[str, object], prefix: str) -> set:
+    keys = set()
+    for key, value in tree.items():
+        name = f"{prefix}/{key}"
+        keys |= flat_keys(value, name) if isinstance(value, dict) else {name}
+    return keys
+
+
+def allowed_differences() -> Dict[str, str]:
+    """Parameter -> why the robot and the twin differ in it."""
+    twin_executor = yaml.safe_load((ROOT / "config/twin/executor.yaml").read_text())
+    allowed = {key: "the twin's arm is not Hiwonder's (config/twin/executor.yaml)"
+               for key in flat_keys(twin_executor, "/skill_executor")}
+    for node in ("memory_server", "planner", "skill_executor"):
+        allowed[f"/{node}/static_memory"] = "the twin's arena and bins"
+    allowed["/memory_server/journal_path"] = "the robot keeps a journal across crashes"
+    allowed["/memory_server/mission_id"] = "named after the journal"
+    allowed["/tello_bridge/camera_info_url"] = "each camera's own calibration"
+    allowed["/tello_bridge/gripper_frame"] = "each URDF's name for the gripper's frame"
+    return allowed
+
+
+@pytest.mark.parametrize("launch_file", LAUNCH_FILES)
+def test_every_launch_file_parses_with_its_defaults(launch_file: str) -> None:
+    dump_params(launch_file)
+
+
+def test_the_robot_runs_the_shared_nodes_as_the_twin_tests_them() -> None:
+    robot = dump_params("jetrover.launch", "camera:=d435i")  # the twin renders a D435i
+    twin = dump_params("twin.launch", "sensors:=rendered")
+    allowed = allowed_differences()
+    differences = []
+    for node in SHARED_NODES:
+        keys = {k for k in set(robot) | set(twin) if k.split("/")[1] == node}
+        assert keys, f"neither graph runs {node}"
+        for key in sorted(keys):
+            if key not in allowed and robot.get(key, "<unset>") != twin.get(key, "<unset>"):
+                differences.append(f"{key}: robot {robot.get(key, '<unset>')!r}, "
+                                   f"twin {twin.get(key, '<unset>')!r}")
+    assert not differences, "\n".join(differences)
+
+
+def test_the_stock_camera_is_the_wrist_dabai() -> None:
+    robot = dump_params("jetrover.launch")
+    assert robot["/onboard_detector/color_topic"] == "/depth_cam/rgb/image_raw"
+    assert robot["/onboard_detector/depth_topic"] == "/depth_cam/depth/image_raw"
+    assert robot["/tello_bridge/camera_info_url"].endswith("config/jetrover/tello_camera.yaml")
+    assert robot["/hiwonder_arm_bridge/command_topic"] == \
+        "/servo_controllers/port_id_1/multi_id_pos_dur"
