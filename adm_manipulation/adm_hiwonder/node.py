@@ -141,9 +141,9 @@ class HiwonderArmBridge:
                 self.positions[state.id] = state.position
                 move = self.moves.get(state.id)
                 if move is not None:
-                    verdict = reading_echoes_goal(move.start, move.goal, state.position,
-                                                  now - move.sent, move.seconds,
-                                                  self.echo_min_move)
+                    verdict = reading_echoes_goal(move.start, move.goal, state.goal,
+                                                  state.position, now - move.sent,
+                                                  move.seconds, self.echo_min_move)
                     self.echoes += verdict is True
                     self.genuine += verdict is False
                 names.append(servo.joint)

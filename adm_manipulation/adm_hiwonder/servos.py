@@ -150,14 +150,15 @@ def trajectory_pulses(mapping: ArmMapping, names: Sequence[str], positions: Sequ
     return [(joints[n].servo_id, joints[n].to_pulse(q), ms) for n, q in zip(names, positions)]
 
 
-def reading_echoes_goal(start: float, goal: float, position: float, elapsed: float,
-                        duration: float, min_move: float) -> Optional[bool]:
+def reading_echoes_goal(start: float, goal: float, reported_goal: float, position: float,
+                        elapsed: float, duration: float, min_move: float) -> Optional[bool]:
     """Whether one servo reading shows the driver echoing its goal: the servo was sent from
-    `start` to `goal` over `duration` seconds, `elapsed` seconds ago. A real servo is still
-    on its way in the first half of a move of at least `min_move` pulses; a driver with
-    `fake_read` reports the goal at once. None: the reading says nothing either way (the move
-    is short, or late enough that the servo may really be there)."""
-    if abs(goal - start) < min_move or elapsed >= duration / 2.0:
+    `start` to `goal` over `duration` seconds, `elapsed` seconds ago, and the reading gives
+    the driver's goal and the servo's position. A real servo is still on its way in the first
+    half of a move of at least `min_move` pulses; a driver with `fake_read` reports the goal
+    at once. None: the reading says nothing either way (the driver has not taken the command
+    yet, the move is short, or late enough that the servo may really be there)."""
+    if reported_goal != goal or abs(goal - start) < min_move or elapsed >= duration / 2.0:
         return None
     return position == goal
 

@@ -90,10 +90,13 @@ def test_durations_are_milliseconds_up_to_the_drivers_30_s():
 
 def test_a_reading_of_the_goal_mid_move_is_an_echo():
     # 500 -> 700 over 1 s: 0.1 s after the command a real servo is near 520.
-    assert reading_echoes_goal(500, 700, 700, 0.1, 1.0, 30) is True
-    assert reading_echoes_goal(500, 700, 520, 0.1, 1.0, 30) is False
-    assert reading_echoes_goal(500, 700, 700, 0.6, 1.0, 30) is None  # may really be there
-    assert reading_echoes_goal(500, 510, 510, 0.1, 1.0, 30) is None  # too short to tell
+    assert reading_echoes_goal(500, 700, 700, 700, 0.1, 1.0, 30) is True
+    assert reading_echoes_goal(500, 700, 700, 520, 0.1, 1.0, 30) is False
+    assert reading_echoes_goal(500, 700, 700, 700, 0.6, 1.0, 30) is None  # may really be there
+    assert reading_echoes_goal(500, 510, 510, 510, 0.1, 1.0, 30) is None  # too short to tell
+    # A reading the driver made before it took the command (its goal is still the old one)
+    # is no evidence that the servo lags.
+    assert reading_echoes_goal(500, 700, 500, 500, 0.1, 1.0, 30) is None
     assert fake_read_suspected(3, 0) and not fake_read_suspected(3, 1)
     assert not fake_read_suspected(2, 0)
 
