@@ -67,10 +67,15 @@ UpdateResult DynamicMemory::observe(const Observation& obs, Time now) {
   return result;
 }
 
+std::optional<SpatialIndex::Hit> DynamicMemory::associate(const Observation& obs) {
+  return indexFor(obs.class_name)
+      .nearest(obs.position, config_.association_radius, [this](EntityId id) {
+        return associable(records_[id - first_id_].status, config_);
+      });
+}
+
 UpdateResult DynamicMemory::observeAccepted(const Observation& obs) {
-  const auto hit = startsOwnRecord(obs, config_)
-                       ? std::nullopt
-                       : indexFor(obs.class_name).nearest(obs.position, config_.association_radius);
+  const auto hit = startsOwnRecord(obs, config_) ? std::nullopt : associate(obs);
   if (!hit) {
     // A new record is pruned like any candidate: too little support never becomes one.
     if (config_.sources.at(obs.source).weight * obs.confidence < config_.prune_threshold) {
@@ -96,7 +101,7 @@ UpdateResult DynamicMemory::observeAccepted(const Observation& obs) {
 }
 
 UpdateResult DynamicMemory::applyAbsence(const Observation& obs) {
-  const auto hit = indexFor(obs.class_name).nearest(obs.position, config_.association_radius);
+  const auto hit = associate(obs);
   if (!hit) return reject(Rejection::kAbsenceWithoutCandidate);
   EntityRecord& record = records_[hit->id - first_id_];
   if (!perceptionMayRevise(record.status)) return acceptedResult(record.id);

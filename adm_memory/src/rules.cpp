@@ -137,6 +137,10 @@ bool perceptionMayRevise(Status status) {
   return status != Status::kGrasped && status != Status::kDelivered;
 }
 
+bool associable(Status status, const MemoryConfig& config) {
+  return status != Status::kDelivered || config.station_radius <= 0.0;
+}
+
 Evidence classifyOutcome(const SkillOutcome& outcome, const MemoryConfig& config) {
   const auto effect = config.status_skills.find(outcome.skill);
   if (!outcome.success) {

@@ -46,7 +46,8 @@ void SpatialIndex::move(EntityId id, const Position& from, const Position& to) {
   if (erase(id, from)) insert(id, to);
 }
 
-std::optional<SpatialIndex::Hit> SpatialIndex::nearest(const Position& p, double radius) const {
+std::optional<SpatialIndex::Hit> SpatialIndex::nearest(
+    const Position& p, double radius, const std::function<bool(EntityId)>& eligible) const {
   std::optional<Hit> best;
   const std::int64_t cx = cellCoordinate(p.x());
   const std::int64_t cy = cellCoordinate(p.y());
@@ -56,7 +57,7 @@ std::optional<SpatialIndex::Hit> SpatialIndex::nearest(const Position& p, double
       if (cell == cells_.end()) continue;
       for (const auto& entry : cell->second) {
         const double d = (entry.position - p).norm();
-        if (d > radius) continue;
+        if (d > radius || (eligible && !eligible(entry.id))) continue;
         if (!best || d < best->distance || (d == best->distance && entry.id < best->id)) {
           best = Hit{entry.id, d};
         }

@@ -361,6 +361,29 @@ TEST_F(MemoryTest, AContainerSeenInAStationIsDeliveredNotACandidate) {
   EXPECT_TRUE(unchecked.observe(seen("can", 3.1, 1.0, 0.9, 0.0), 0.0).accepted);
 }
 
+TEST_F(MemoryTest, ACanBesideABinIsNotTheCanDeliveredIntoIt) {
+  // Seed 22 of the twin's random worlds: a can dropped 0.265 m from a bin's centre, outside
+  // station_radius but within association_radius (0.5) of the can delivered there, was
+  // swallowed by the delivered record and never fetched.
+  MemoryConfig config;
+  config.station_radius = 0.15;
+  Station bin;
+  bin.id = "bin_blue";
+  bin.position = Position(2.65, -1.3, 0.0);
+  bin.accepts = {"blue_can"};
+  DynamicMemory memory(config, StaticMemory({"blue_can"}, {bin}, {}));
+  ASSERT_TRUE(memory.observe(seen("blue_can", 2.0, -1.0, 0.9, 0.0), 0.0).accepted);  // #1
+  ASSERT_TRUE(memory.applyOutcome(outcome("grasp", 1, true, true, 1.0), 1.0).accepted);
+  ASSERT_TRUE(
+      memory.applyOutcome(outcome("deliver", 1, true, true, 2.0, "bin_blue"), 2.0).accepted);
+  const UpdateResult beside = memory.observe(seen("blue_can", 2.437, -1.142, 0.9, 3.0), 3.0);
+  ASSERT_TRUE(beside.accepted);
+  EXPECT_TRUE(beside.created);  // a record of its own, to be fetched
+  EXPECT_EQ(beside.entity, 2u);
+  EXPECT_EQ(memory.records().size(), 2u);
+  EXPECT_EQ(memory.records()[0].status, Status::kDelivered);
+}
+
 TEST_F(MemoryTest, TheEntityLimitRefusesNewRecordsButNotNewEvidence) {
   MemoryConfig config;
   config.max_entities = 2;

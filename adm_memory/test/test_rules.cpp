@@ -135,6 +135,14 @@ TEST(PerceptionMayRevise, OnlyBeforeGraspOrDelivery) {
   EXPECT_TRUE(perceptionMayRevise(F));
   EXPECT_FALSE(perceptionMayRevise(G));
   EXPECT_FALSE(perceptionMayRevise(D));
+  // With the station filter on, only a delivered record takes no observation; a held one
+  // still does. With it off, the delivered record absorbs what is seen at its bin.
+  MemoryConfig filtered;
+  filtered.station_radius = 0.15;
+  EXPECT_TRUE(associable(O, filtered) && associable(A, filtered) && associable(F, filtered) &&
+              associable(G, filtered));
+  EXPECT_FALSE(associable(D, filtered));
+  EXPECT_TRUE(associable(D, MemoryConfig{}));
 }
 
 TEST(ClassifyOutcome, UsesTheConfiguredSkillEffects) {

@@ -94,6 +94,8 @@ class DynamicMemory {
 
  private:
   UpdateResult observeAccepted(const Observation& obs);
+  /// The record an observation associates with: the nearest associable one of its class.
+  std::optional<SpatialIndex::Hit> associate(const Observation& obs);
   UpdateResult applyAbsence(const Observation& obs);
   EntityRecord& createRecord(const Observation& obs);
   void refreshEvidence(EntityRecord& record, const Observation& obs);

@@ -77,6 +77,13 @@ std::optional<Rejection> screenOutcome(const SkillOutcome& outcome, Evidence evi
 /// delivered; for those the executor's verified outcome owns the pose.
 bool perceptionMayRevise(Status status);
 
+/// Rule 5b: which records an observation may associate with. With station_radius on, a
+/// container seen in a bin is refused before association, so a delivered record takes no
+/// observation: a can of its class standing beside the bin is another can, not this one.
+/// With it off, the delivered record absorbs sightings at its bin, which have nowhere else
+/// to go. A grasped record always takes them (the can in the gripper).
+bool associable(Status status, const MemoryConfig& config);
+
 /// Map a skill outcome to the evidence it carries.
 Evidence classifyOutcome(const SkillOutcome& outcome, const MemoryConfig& config);
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <unordered_map>
 #include <vector>
@@ -24,8 +25,10 @@ class SpatialIndex {
     EntityId id;
     double distance;
   };
-  /// The nearest entry by L2 distance within radius (radius <= cell size), ties to lower id.
-  std::optional<Hit> nearest(const Position& p, double radius) const;
+  /// The nearest entry by L2 distance within radius (radius <= cell size), ties to lower id;
+  /// with `eligible`, the nearest of the entries it accepts.
+  std::optional<Hit> nearest(const Position& p, double radius,
+                             const std::function<bool(EntityId)>& eligible = {}) const;
 
  private:
   struct Entry {
