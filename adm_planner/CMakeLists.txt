@@ -11,6 +11,7 @@ add_library(${PLANNER_CORE}
   src/plan_io.cpp
   src/policy.cpp
   src/query.cpp
+  src/query_schema.cpp
   src/retrieval.cpp
   src/skills.cpp
   src/validator.cpp
@@ -39,6 +40,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_plan_io.cpp
     test/test_policy.cpp
     test/test_query.cpp
+    test/test_query_schema.cpp
     test/test_retrieval.cpp
     test/test_validator.cpp
   )

@@ -140,13 +140,18 @@ class PlanClient:
         cap = min(self.config.backoff_max, self.config.backoff_base * 2 ** (retry - 1))
         return cap / 2 + self._rng.uniform(0, cap / 2)
 
-    def request_plan(self, query_json: str, feedback: List[str]) -> PlanResult:
-        """One ask. Never raises: every failure ends up in `errors`, with the key redacted."""
+    def request_plan(self, query_json: str, feedback: List[str],
+                     schema: Optional[Dict[str, Any]] = None) -> PlanResult:
+        """One ask, under `schema` (the query's own) or the client's plan schema. Never
+        raises: every failure ends up in `errors`, with the key redacted."""
         start = time.monotonic()
         self._deadline = start + self.config.deadline
         result = PlanResult(success=False)
         try:
-            self._ask(query_json, feedback, result)
+            if schema is None:
+                self._ask(query_json, feedback, result, self.schema, self.validator)
+            else:
+                self._ask(query_json, feedback, result, schema, jsonschema.Draft7Validator(schema))
         except Exception as error:  # noqa: BLE001 - the service must answer whatever happens
             result.errors.append(f"internal: {type(error).__name__}: {error}")
             result.failure = "internal"
@@ -157,12 +162,13 @@ class PlanClient:
         result.latency = time.monotonic() - start
         return result
 
-    def _ask(self, query_json: str, feedback: List[str], result: PlanResult) -> None:
+    def _ask(self, query_json: str, feedback: List[str], result: PlanResult,
+             schema: Dict[str, Any], validator: jsonschema.Draft7Validator) -> None:
         while True:
             with self._lock:
                 api, dialect = self._api, self.dialect
             result.api, result.dialect = api, dialect
-            body = wire.request_body(api, self.config.model, self.schema, self.system_prompt,
+            body = wire.request_body(api, self.config.model, schema, self.system_prompt,
                                      query_json, feedback, self.config.max_output_tokens, dialect)
             try:
                 answer_json = self._post_with_retries(api, body, result)
@@ -176,7 +182,7 @@ class PlanClient:
             self._confirm(api, dialect)
             result.usage = wire.usage_of(api, answer_json)
             try:
-                result.plan_json = self._plan_text(api, answer_json)
+                result.plan_json = self._plan_text(api, answer_json, validator)
                 result.success = True
             except wire.WireError as error:
                 result.errors.append(str(error))
@@ -212,7 +218,8 @@ class PlanClient:
             self._log(f"llm_client: {self.config.base_url} accepts api {api}, "
                       f"dialect {dialect}; using it from now on")
 
-    def _plan_text(self, api: str, answer_json: Any) -> str:
+    def _plan_text(self, api: str, answer_json: Any,
+                   validator: Optional[jsonschema.Draft7Validator] = None) -> str:
         text = wire.parse(api, answer_json).text
         try:
             # strict=False: raw control characters inside strings, which the grammar of
@@ -224,7 +231,7 @@ class PlanClient:
             raise wire.WireError("malformed_json", f"the plan is not JSON ({error.msg})") from None
         except ValueError as error:
             raise wire.WireError("malformed_json", f"the plan is not JSON ({error})") from None
-        problems = sorted(self.validator.iter_errors(plan), key=lambda e: list(e.path))
+        problems = sorted((validator or self.validator).iter_errors(plan), key=lambda e: list(e.path))
         if problems:
             where = lambda e: "$" + "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in e.path)
             raise wire.WireError("schema_invalid", "; ".join(f"{where(e)}: {e.message}" for e in problems[:5]))

@@ -9,6 +9,7 @@ import sys
 import threading
 from typing import Dict, List, Optional
 
+import jsonschema
 import rospy
 from adm.srv import RequestPlan, RequestPlanRequest, RequestPlanResponse
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -115,8 +116,23 @@ class LlmClientNode:
             response.success = False
             response.errors = [str(error)]
             return response
+        schema = None
+        if request.schema_json:
+            try:
+                schema = json.loads(request.schema_json)
+                jsonschema.Draft7Validator.check_schema(schema)
+            except (ValueError, jsonschema.SchemaError) as error:
+                with self.lock:
+                    self.calls += 1
+                    self.failed_calls += 1
+                    self.failures["invalid_schema"] = self.failures.get("invalid_schema", 0) + 1
+                response.success = False
+                response.failure = "invalid_request"
+                response.errors = [f"invalid_schema: the request's schema_json is not a JSON "
+                                   f"Schema ({str(error).splitlines()[0][:200]})"]
+                return response
         try:
-            result = client.request_plan(request.query_json, list(request.feedback))
+            result = client.request_plan(request.query_json, list(request.feedback), schema)
         except Exception as error:  # noqa: BLE001 - request_plan does not raise; belt and braces
             result = PlanResult(success=False, errors=[f"internal: {type(error).__name__}"],
                                 failure="internal")

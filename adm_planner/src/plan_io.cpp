@@ -44,12 +44,18 @@ std::vector<std::string> JsonSchema::validate(const json& document) const {
 void JsonSchema::check(const json& schema, const json& value, const std::string& path,
                        std::vector<std::string>& errors) const {
   if (schema.contains("anyOf")) {
+    // The nearest form's problems say what to change (a query schema has one form per
+    // way a skill takes its arguments).
+    std::vector<std::string> nearest;
     for (const auto& option : schema["anyOf"]) {
       std::vector<std::string> option_errors;
       check(option, value, path, option_errors);
       if (option_errors.empty()) return;
+      if (nearest.empty() || option_errors.size() < nearest.size()) nearest = option_errors;
     }
-    errors.push_back(path + ": matches none of the allowed forms");
+    std::string message = path + ": matches none of the allowed forms";
+    if (!nearest.empty()) message += " (nearest: " + nearest.front() + ")";
+    errors.push_back(message);
     return;
   }
   if (schema.contains("type")) {
@@ -70,6 +76,14 @@ void JsonSchema::check(const json& schema, const json& value, const std::string&
     for (const auto& allowed : schema["enum"]) found = found || allowed == value;
     if (!found)
       errors.push_back(path + ": " + value.dump() + " is not one of " + schema["enum"].dump());
+  }
+  if (value.is_number()) {
+    if (schema.contains("minimum") && value.get<double>() < schema["minimum"].get<double>())
+      errors.push_back(path + ": " + value.dump() + " is below the minimum " +
+                       schema["minimum"].dump());
+    if (schema.contains("maximum") && value.get<double>() > schema["maximum"].get<double>())
+      errors.push_back(path + ": " + value.dump() + " is above the maximum " +
+                       schema["maximum"].dump());
   }
   if (value.is_object()) {
     const json properties = schema.value("properties", json::object());

@@ -59,6 +59,7 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
 
   json records = json::array();
   for (const auto& r : retrieved) {
+    query.exposed_ids.push_back(r.id);
     records.push_back({{"id", r.id},
                        {"class", r.class_name},
                        {"position", xy(r.position)},

@@ -251,7 +251,7 @@ def test_a_500_that_names_a_request_field_is_not_retried():
 def test_a_lone_surrogate_in_an_error_is_escaped_for_ros(server):
     """json.loads keeps lone surrogates; rospy cannot encode them, so errors escape them."""
     client, _ = make_client(server, "chat")
-    client._plan_text = lambda api, answer: (_ for _ in ()).throw(
+    client._plan_text = lambda api, answer, validator=None: (_ for _ in ()).throw(
         wire.WireError("schema_invalid", "'\ud800' is not one of ['navigate']"))
     server.script([])
     result = client.request_plan(QUERY, [])
@@ -269,3 +269,32 @@ def test_a_number_no_double_holds_is_malformed_json(server, number):
     with pytest.raises(wire.WireError, match="malformed_json"):
         client._plan_text("chat", {"choices": [{"message": {"content": plan},
                                                 "finish_reason": "stop"}]})
+
+
+def narrowed(schema: dict, entity_ids: List[int]) -> dict:
+    """The template with entity_id an enum, as the planner's querySchema narrows it."""
+    query_schema = json.loads(json.dumps(schema))
+    step = query_schema["properties"]["steps"]["items"]["properties"]
+    step["entity_id"] = {"type": ["integer", "null"], "enum": entity_ids + [None]}
+    return query_schema
+
+
+@pytest.mark.parametrize("api", ["responses", "chat"])
+def test_the_querys_own_schema_goes_on_the_wire_and_judges_the_answer(server, api):
+    client, _ = make_client(server, api)
+    server.script([])
+    accepted = client.request_plan(QUERY, [], narrowed(SCHEMA, [4]))
+    assert accepted.success, accepted.errors
+    body = server.state.requests[-1]["body"]
+    sent = (body["text"]["format"]["schema"] if api == "responses"
+            else body["response_format"]["json_schema"]["schema"])
+    assert sent == narrowed(SCHEMA, [4])
+    # The same answer (entity 4) under a query that exposes only entity 9 is refused by the
+    # client before the planner sees it, and is worth a re-ask.
+    server.script([])
+    refused = client.request_plan(QUERY, [], narrowed(SCHEMA, [9]))
+    assert not refused.success and refused.failure == "schema_invalid"
+    assert "is not one of [9, None]" in refused.errors[-1]
+    # Without one, the client's own schema (config/plan.schema.json) is the judge again.
+    server.script([])
+    assert client.request_plan(QUERY, []).success

@@ -17,6 +17,7 @@
 
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/policy.hpp"
+#include "adm/planner/query_schema.hpp"
 
 namespace adm::planner {
 namespace {
@@ -190,6 +191,7 @@ bool PlannerNode::readParameters() {
   pnh_.param("min_sweep_coverage", min_sweep_coverage_, min_sweep_coverage_);
   pnh_.param("sweeps_required", sweeps_required_, sweeps_required_);
   pnh_.param("dry_run", dry_run_, dry_run_);
+  pnh_.param("query_schema", query_schema_, query_schema_);
   pnh_.param("decay_horizon", retrieval_.decay_horizon, retrieval_.decay_horizon);
   pnh_.param("use_distance", retrieval_.use_distance, retrieval_.use_distance);
   pnh_.param("goal", goal_.text, goal_.text);
@@ -581,11 +583,19 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   // schema) and a plan the validator rejects are re-asked here alike.
   std::vector<std::string> feedback;
   std::string why;
+  // The schema of this query: grammar-constrained decoding then cannot name what the
+  // validator would refuse (an id not exposed, an unknown skill, a mistyped argument).
+  const nlohmann::json schema_document =
+      query_schema_
+          ? querySchema(schema_->document(), skills_, vocabularyOf(query, statics_, context.state))
+          : schema_->document();
+  const JsonSchema schema(schema_document);
   for (int attempt = 0; attempt <= max_reasks; ++attempt) {
     adm::RequestPlan srv;
     srv.request.backend = backend;
     srv.request.query_json = query.text;
     srv.request.feedback = feedback;
+    if (query_schema_) srv.request.schema_json = schema_document.dump();
     const LlmCall called = callLlm(srv);
     std::lock_guard<std::mutex> lock(mutex_);
     ++backend_calls_;
@@ -608,7 +618,7 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
       feedback = {srv.response.errors.empty() ? srv.response.failure : srv.response.errors.back()};
       continue;
     }
-    const ParsedPlan parsed = parsePlan(srv.response.plan_json, *schema_);
+    const ParsedPlan parsed = parsePlan(srv.response.plan_json, schema);
     if (!parsed.ok()) {
       feedback = parsed.errors;
     } else {

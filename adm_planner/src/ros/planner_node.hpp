@@ -132,7 +132,8 @@ class PlannerNode {
   Goal goal_;
   memory::StaticMemory statics_;
   SkillProfile skills_;
-  std::unique_ptr<JsonSchema> schema_;
+  std::unique_ptr<JsonSchema> schema_;  ///< config/plan.schema.json, the template
+  bool query_schema_ = true;            ///< send each query's own schema (querySchema) with the ask
 
   std::mutex mutex_;  // guards everything below
   RetrievalConfig retrieval_;

@@ -10,8 +10,8 @@
 namespace adm::planner {
 
 /// The subset of JSON Schema that strict structured outputs use: type (or a list of types),
-/// properties, required, additionalProperties false, items, minItems, maxItems, anyOf, enum.
-/// Loaded from config/plan.schema.json, the same file the LLM request sends.
+/// properties, required, additionalProperties false, items, minItems, maxItems, anyOf, enum,
+/// minimum, maximum. Loaded from config/plan.schema.json, or built per query (querySchema).
 class JsonSchema {
  public:
   explicit JsonSchema(nlohmann::json schema);
