@@ -99,11 +99,14 @@ class PlannerMission(unittest.TestCase):
             self.assertEqual(s.fallbacks, 0)
         if SCENARIO == "llm":
             self.assertEqual(s.fallbacks, 0, s)
-            self.assertGreaterEqual(s.rejected_plans, 2, s)
+            # The hallucinated id (999) is refused by the query's own schema in llm_client
+            # (this server ignores the schema, as one without grammar decoding does), the
+            # grasp while holding by the validator; both are re-asked with the reason.
+            self.assertGreaterEqual(s.rejected_plans, 1, s)
             self.assertGreaterEqual(s.reasks, 2, s)
             self.assertGreater(s.total_tokens, 0)
             feedback = " ".join(r["body"]["input"][-1]["content"] for r in self.server_requests())
-            self.assertIn("unknown_entity", feedback)
+            self.assertIn("999 is not one of", feedback)
             self.assertIn("grasp_while_holding", feedback)
         if SCENARIO == "deadline":
             self.assertGreaterEqual(s.fallbacks, 1, s)

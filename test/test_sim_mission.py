@@ -7,8 +7,9 @@ and under injected faults:
   tf_gap            no TF map -> base_link for 3 s
   llm_down          the LLM server killed, back after 10 s (backend openai_chat)
   local_llm         backend openai_chat against llama-cpp-python's server on a tiny random
-                    model: llm_client finds the dialect, the validator rejects every plan,
-                    each planning call asks 1 + 2 times, and the policy delivers.
+                    model: llm_client finds the dialect; under the query's schema some random
+                    plans pass the validator, the rest are re-asked (at most 1 + 2 asks a
+                    call) or fall back, and the mission completes.
   pilot             skill_profile live_pilot: the loopback server answers with the paper's
                     ten-action plans; the executor runs exactly the pilot's seven skills.
   reset             memory_server ~reset during an approach: the approach's outcome is
@@ -56,7 +57,6 @@ class SimMission(unittest.TestCase):
         cls.status = None
         cls.memory_counters = {}
         cls.llm_client_values = {}
-        cls.planner_llm_levels = []  # every level "planner: llm" reported: nothing is missed
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         cls.dispatched = []  # the executor's goals: an event log nothing can miss
@@ -75,9 +75,6 @@ class SimMission(unittest.TestCase):
                 cls.memory_counters = {kv.key: kv.value for kv in status.values}
             if status.name == "llm_client: usage":
                 cls.llm_client_values = {kv.key: kv.value for kv in status.values}
-            if status.name == "planner: llm":
-                cls.planner_llm_levels.append(
-                    ord(status.level) if isinstance(status.level, bytes) else status.level)
 
     def snapshot(self):
         return rospy.ServiceProxy("memory_server/snapshot", GetSnapshot)().snapshot
@@ -163,8 +160,9 @@ class SimMission(unittest.TestCase):
         self.assertEqual(len(self.delivered_in_memory()), 5)
         self.assertGreater(self.status.skills_executed, 0)
         if SCENARIO == "llm":
+            # The hallucinated plan is refused by the query's schema and re-asked.
             self.assertGreater(self.status.total_tokens, 0)
-            self.assertGreaterEqual(self.status.rejected_plans, 1)
+            self.assertGreaterEqual(self.status.reasks, 1)
             self.assertEqual(self.status.fallbacks, 0)
         if SCENARIO == "local_llm":
             self.check_local_llm()
@@ -181,20 +179,20 @@ class SimMission(unittest.TestCase):
               f"re-asks {s.reasks}, HTTP posts {s.http_posts}, retries {s.http_retries}, "
               f"fallbacks {s.fallbacks}, rejected plans {s.rejected_plans}, "
               f"tokens {s.input_tokens}/{s.output_tokens}", file=sys.stderr)
-        self.assertGreater(s.fallbacks, 0, s)
-        # No plan of a random model passes the validator: each LLM planning call asks 1 + 2
-        # times (one budget), one post each, plus the one dialect probe of the first ask. The
-        # only retries are for a server still loading its model when the mission starts
+        # One budget: a planning call asks at most 1 + 2 times and falls back only after all
+        # three; one post an ask, plus the one dialect probe of the first ask. The only
+        # retries are for a server still loading its model when the mission starts
         # (connection refused), at most max_retries (4) of them.
-        self.assertEqual(s.backend_calls, 3 * s.fallbacks, s)
-        self.assertEqual(s.reasks, 2 * s.fallbacks, s)
+        first_asks = s.backend_calls - s.reasks
+        self.assertLessEqual(first_asks, s.planner_calls, s)
+        self.assertLessEqual(s.reasks, 2 * first_asks, s)
+        self.assertGreaterEqual(s.reasks, 2 * s.fallbacks, s)
         self.assertEqual(s.http_posts, s.backend_calls + 1 + s.http_retries, s)
         self.assertLessEqual(s.http_retries, 4, s)
         self.assertGreater(s.input_tokens, 0, s)
         self.assertTrue(wait_for(lambda: self.llm_client_values.get("dialect/chat")
                                  == "chat json_object_schema", timeout=10),
                         f"llm_client diagnostics: {self.llm_client_values}")
-        self.assertIn(2, self.planner_llm_levels)  # ERROR: every call in the window fell back
 
     def check_reset(self) -> None:
         # The executor's goals are an event log nothing can miss. On the first approach,

@@ -102,6 +102,23 @@ def error_text(data: bytes) -> str:
     return data[:2000].decode("utf-8", errors="replace")
 
 
+def schema_problem(error: jsonschema.ValidationError) -> str:
+    """One schema violation for the model to correct: where, and what. A step that matches
+    none of a query schema's forms says what is wrong with the nearest form, not only that
+    no form matched."""
+    where = "$" + "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in error.path)
+    if error.context:
+        forms: Dict[Any, List[jsonschema.ValidationError]] = {}
+        for sub in error.context:
+            forms.setdefault(sub.relative_schema_path[0], []).append(sub)
+        # The nearest form: one of the step's own skill, with the fewest problems (as the
+        # planner's JsonSchema judges it).
+        nearest = min(forms.values(), key=lambda problems: (
+            any(list(p.relative_path)[:1] == ["skill"] for p in problems), len(problems)))
+        return f"{where}: matches none of the allowed forms (nearest: {nearest[0].message})"
+    return f"{where}: {error.message}"
+
+
 class PlanClient:
     """Asks an OpenAI-compatible server for a plan that follows the plan schema. With dialect
     auto it finds the structured-output dialect (and, for a server without /v1/responses, the
@@ -233,8 +250,7 @@ class PlanClient:
             raise wire.WireError("malformed_json", f"the plan is not JSON ({error})") from None
         problems = sorted((validator or self.validator).iter_errors(plan), key=lambda e: list(e.path))
         if problems:
-            where = lambda e: "$" + "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in e.path)
-            raise wire.WireError("schema_invalid", "; ".join(f"{where(e)}: {e.message}" for e in problems[:5]))
+            raise wire.WireError("schema_invalid", "; ".join(schema_problem(e) for e in problems[:5]))
         return json.dumps(plan, separators=(",", ":"), sort_keys=True)
 
     def _remaining(self) -> float:
