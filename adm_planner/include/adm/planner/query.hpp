@@ -22,8 +22,8 @@ struct Goal {
 /// The query u_t and its size.
 struct Query {
   nlohmann::json json;
-  std::string text;         ///< compact, deterministic serialization sent to the planner
-  std::size_t exposed = 0;  ///< n_t, the number of retrieved records in it
+  std::string text;                   ///< compact, deterministic serialization sent to the planner
+  std::size_t exposed = 0;            ///< n_t, the number of retrieved records in it
   std::vector<EntityId> exposed_ids;  ///< the ids of those records, in query order
   /// The paper's context proxy 48 + 18 n_t.
   std::size_t proxy() const { return 48 + 18 * exposed; }
