@@ -96,12 +96,17 @@ class HiwonderArmBridge:
             self.raw_class(id=servo_id, position=pulse, duration=ms)
             for servo_id, pulse, ms in goals]))
 
-    def on_trajectory(self, msg: JointTrajectory) -> None:
+    def accept_command(self) -> bool:
+        """Counts a command; refuses it (and counts why) while the driver is not ready."""
         with self.lock:
             self.counters["commands"] += 1
             ready = self.ready
         if not ready:
             self.reject("not_ready", f"the servo driver is not ready ({self.ready_param})")
+        return ready
+
+    def on_trajectory(self, msg: JointTrajectory) -> None:
+        if not self.accept_command():
             return
         if not msg.points:
             self.reject("bad_trajectory", "a trajectory with no points")
@@ -115,11 +120,7 @@ class HiwonderArmBridge:
 
     def on_gripper(self, msg: Float64) -> None:
         gripper: GripperServo = self.mapping.gripper
-        with self.lock:
-            self.counters["commands"] += 1
-            ready = self.ready
-        if not ready:
-            self.reject("not_ready", f"the servo driver is not ready ({self.ready_param})")
+        if not self.accept_command():
             return
         try:
             self.send([(gripper.servo_id, gripper.to_pulse(msg.data),
