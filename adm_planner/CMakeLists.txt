@@ -9,6 +9,7 @@ add_library(${PLANNER_CORE}
   src/llm_health.cpp
   src/llm_transport.cpp
   src/plan_io.cpp
+  src/planning_session.cpp
   src/policy.cpp
   src/query.cpp
   src/query_schema.cpp
@@ -38,6 +39,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_llm_transport.cpp
     test/test_main.cpp
     test/test_plan_io.cpp
+    test/test_planning_session.cpp
     test/test_policy.cpp
     test/test_query.cpp
     test/test_query_schema.cpp

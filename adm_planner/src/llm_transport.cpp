@@ -394,7 +394,7 @@ bool LlmClient::switchAfter(const Rejected& rejected) {
   return false;
 }
 
-std::string LlmClient::checkedPlan(const json& answer) const {
+std::string LlmClient::checkedPlan(const json& answer, const JsonSchema& schema) const {
   const std::string text = planText(api_, answer);
   json plan;
   try {
@@ -402,7 +402,7 @@ std::string LlmClient::checkedPlan(const json& answer) const {
   } catch (const json::exception& e) {  // a syntax error, or a number out of range (1e999)
     throw WireError("malformed_json", std::string("the plan is not JSON (") + e.what() + ")");
   }
-  const auto problems = schema_.validate(plan);
+  const auto problems = schema.validate(plan);
   if (!problems.empty()) {
     std::string joined;
     for (std::size_t i = 0; i < problems.size() && i < 5; ++i)
@@ -412,14 +412,15 @@ std::string LlmClient::checkedPlan(const json& answer) const {
   return plan.dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
-LlmAnswer LlmClient::requestPlan(const std::string& query,
-                                 const std::vector<std::string>& feedback) {
+LlmAnswer LlmClient::requestPlan(const std::string& query, const std::vector<std::string>& feedback,
+                                 const JsonSchema* schema) {
+  const JsonSchema& judge = schema ? *schema : schema_;
   const auto start = std::chrono::steady_clock::now();
   LlmAnswer answer;
   json reply;
   for (bool asked = false; !asked;) {
     try {
-      reply = postWithRetries(requestBody(api_, config_.model, schema_.document(), system_prompt_,
+      reply = postWithRetries(requestBody(api_, config_.model, judge.document(), system_prompt_,
                                           query, feedback, config_.max_output_tokens, dialect()),
                               answer);
       asked = true;
@@ -443,7 +444,7 @@ LlmAnswer LlmClient::requestPlan(const std::string& query,
   }
   answer.usage = usageOf(api_, reply);
   try {
-    answer.plan_json = checkedPlan(reply);
+    answer.plan_json = checkedPlan(reply, judge);
     answer.success = true;
   } catch (const WireError& e) {
     answer.errors.push_back(e.what());

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 
+#include "adm/planner/planning_session.hpp"
 #include "adm/planner/query.hpp"
 #include "adm/planner/validator.hpp"
 
@@ -33,13 +34,14 @@ double wallSeconds() {
 
 LlmChooser::LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
                        const planner::SkillProfile& skills, const Tape& tape, int max_reasks,
-                       planner::LlmHealth& health)
+                       planner::LlmHealth& health, bool query_schema)
     : client_(client),
       schema_(schema),
       skills_(skills),
       statics_(arenaStatics(tape)),
       max_reasks_(max_reasks),
-      health_(health) {}
+      health_(health),
+      query_schema_(query_schema) {}
 
 std::vector<int> LlmChooser::choose(const std::vector<Candidate>& candidates, const Cell& robot,
                                     int step, int) {
@@ -76,12 +78,15 @@ std::vector<int> LlmChooser::choose(const std::vector<Candidate>& candidates, co
   context.state = state;
   const planner::Query query =
       planner::buildQuery(planner::Goal{}, state, statics_, skills_, retrieved, {});
-  std::vector<std::string> feedback;
-  std::string why;
-  for (int ask = 0; ask <= max_reasks_; ++ask) {
-    const planner::LlmAnswer answer = client_.requestPlan(query.text, feedback);
-    ++totals_.asks;
-    if (ask > 0) ++totals_.reasks;
+  planner::SessionSettings settings;
+  settings.plan_template = &schema_.document();
+  settings.query_schema = query_schema_;
+  settings.max_reasks = max_reasks_;
+  const planner::AskFn ask = [&](const std::string& query_text,
+                                 const std::vector<std::string>& feedback,
+                                 const std::string& schema_json) {
+    const planner::JsonSchema query_schema(nlohmann::json::parse(schema_json));
+    const planner::LlmAnswer answer = client_.requestPlan(query_text, feedback, &query_schema);
     totals_.posts += answer.posts;
     totals_.retries += answer.retries;
     totals_.input_tokens += answer.usage.input;
@@ -92,26 +97,28 @@ std::vector<int> LlmChooser::choose(const std::vector<Candidate>& candidates, co
       ++totals_.asks_without_usage;
     }
     totals_.latency += answer.latency;
-    if (!answer.success) {
-      why = answer.errors.empty() ? answer.failure : answer.errors.back();
-      if (!planner::reaskableFailure(answer.failure)) break;
-      feedback = {why};
-      continue;
-    }
-    const planner::ParsedPlan parsed = planner::parsePlan(answer.plan_json, schema_);
-    const auto violations = parsed.ok() ? planner::validatePlan(parsed.plan, context)
-                                        : std::vector<planner::Violation>{};
-    if (parsed.ok() && violations.empty()) {
-      const std::vector<int> fetched = fetchOrder(parsed.plan, index_of);
-      if (!fetched.empty()) {
-        health_.record(wallSeconds(), false);
-        return fetched;
-      }
-    }
-    feedback = parsed.ok() ? planner::describe(violations, parsed.plan) : parsed.errors;
-    if (feedback.empty()) feedback = {"the plan fetches no entity from records"};
-    why = "plan rejected: " + feedback.front();
+    planner::AskAnswer asked;
+    asked.success = answer.success;
+    asked.plan_json = answer.plan_json;
+    asked.errors = answer.errors;
+    asked.failure = answer.failure;
+    return asked;
+  };
+  // The benchmark executes fetches: a plan must fetch an entity of the records.
+  const planner::AcceptFn fetches = [&](const planner::Plan& plan) {
+    return fetchOrder(plan, index_of).empty()
+               ? std::string("the plan fetches no entity from records")
+               : std::string();
+  };
+  const planner::SessionOutcome outcome =
+      planner::runPlanningSession(query, context, settings, ask, fetches);
+  totals_.asks += outcome.asks;
+  totals_.reasks += outcome.reasks;
+  if (outcome.accepted) {
+    health_.record(wallSeconds(), false);
+    return fetchOrder(outcome.plan, index_of);
   }
+  const std::string& why = outcome.why;
   ++totals_.fallbacks;
   if (health_.record(wallSeconds(), true)) {
     std::fprintf(stderr,

@@ -1,11 +1,12 @@
 """The LLM path against a real OpenAI-compatible server: llama-cpp-python's (0.3.36) on a tiny
 random GGUF that test/local_llm/make_tiny_gguf.py writes at test time. The model knows
-nothing; the server's grammar makes its answers follow the plan schema's shape, and the
-plans it writes are nonsense (skills like "]"), which the validator must reject.
+nothing; the server's grammar makes its answers follow the schema it is sent. Under the
+template (plan.schema.json) its plans are nonsense (skills like "]"); under a query's own
+schema they name only real skills and exposed ids, and the validator takes some.
 
 Checked here: the Python client's dialect detection and its schema-valid answers; a missing
-Responses route; the C++ transport through adm_bench's live mode, with the exact counts of
-asks, re-asks, posts and fallbacks. The ROS mission against the same server is the rostest
+Responses route; the C++ transport through adm_bench's live mode and the planning session,
+with the one budget's bounds on asks, re-asks, posts and fallbacks. The ROS mission against the same server is the rostest
 sim_mission_local_llm.
 
 The environment comes from `scripts/adm deps`; without it these tests fail and say so."""
@@ -115,7 +116,7 @@ def test_the_missing_responses_route_is_named_and_auto_falls_back_to_chat(server
 
 
 
-def test_the_cpp_transport_plans_the_pilot_and_the_validator_rejects_the_nonsense(server, tmp_path):
+def test_the_cpp_transport_plans_the_pilot_within_one_budget(server, tmp_path):
     out = subprocess.run([str(bench_binary()), "--live-url", server, "--live-api", "openai_chat",
                           "--live-model", "tiny", "--live-seeds", "1", "--live-only",
                           "--out", str(tmp_path)],
@@ -124,7 +125,6 @@ def test_the_cpp_transport_plans_the_pilot_and_the_validator_rejects_the_nonsens
     assert "refused dialect openai" in out.stderr
     assert "accepts api chat, dialect json_object_schema" in out.stderr
     assert "fell back to the policy" in out.stderr
-    assert "plan rejected:" in out.stderr  # the validator, on a schema-valid nonsense plan
     with (tmp_path / "live.csv").open() as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 2
@@ -133,10 +133,13 @@ def test_the_cpp_transport_plans_the_pilot_and_the_validator_rejects_the_nonsens
         assert row["success"] == "1"  # the policy delivers what the model cannot plan
         calls = n(row, "llm_calls")
         assert calls > 0
-        # One budget of 2 re-asks per planning call, none inside the transport; every call
-        # ends in the policy's fallback because no plan of this model passes the validator.
-        assert n(row, "asks") == 3 * calls and n(row, "reasks") == 2 * calls, row
-        assert n(row, "fallbacks") == calls, row
+        # One budget of 2 re-asks per planning call (the planning session), none inside the
+        # transport. Under the query's schema some of this random model's plans pass the
+        # validator; a call falls back only after all three asks.
+        assert n(row, "reasks") == n(row, "asks") - calls, row
+        assert n(row, "asks") <= 3 * calls, row
+        assert 2 * n(row, "fallbacks") <= n(row, "reasks"), row
+        assert n(row, "fallbacks") <= calls, row
         assert n(row, "http_retries") == 0, row
         assert n(row, "input_tokens") > 0, row
         assert n(row, "asks_without_usage") == 0, row  # the server's usage, not an estimate

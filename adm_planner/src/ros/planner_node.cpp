@@ -16,8 +16,8 @@
 #include <thread>
 
 #include "adm/planner/llm_transport.hpp"
+#include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
-#include "adm/planner/query_schema.hpp"
 
 namespace adm::planner {
 namespace {
@@ -572,39 +572,34 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
 PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
                                                      const ValidationContext& context,
                                                      const PolicyResult& fallback) {
-  int max_reasks = 0;
+  SessionSettings settings;
+  settings.plan_template = &schema_->document();
+  settings.query_schema = query_schema_;
   std::string backend;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    max_reasks = max_reasks_;
+    settings.max_reasks = max_reasks_;
     backend = backend_;
   }
-  // The one re-ask budget: llm_client asks once per call, so an unusable answer (refusal,
-  // schema) and a plan the validator rejects are re-asked here alike.
-  std::vector<std::string> feedback;
-  std::string why;
-  // The schema of this query: grammar-constrained decoding then cannot name what the
-  // validator would refuse (an id not exposed, an unknown skill, a mistyped argument).
-  const nlohmann::json schema_document =
-      query_schema_
-          ? querySchema(schema_->document(), skills_, vocabularyOf(query, statics_, context.state))
-          : schema_->document();
-  const JsonSchema schema(schema_document);
-  for (int attempt = 0; attempt <= max_reasks; ++attempt) {
+  // One ask through llm_client, which asks once per call: the session owns the re-ask budget.
+  const AskFn ask = [&](const std::string& query_text, const std::vector<std::string>& feedback,
+                        const std::string& schema_json) {
     adm::RequestPlan srv;
     srv.request.backend = backend;
-    srv.request.query_json = query.text;
+    srv.request.query_json = query_text;
     srv.request.feedback = feedback;
-    if (query_schema_) srv.request.schema_json = schema_document.dump();
+    if (query_schema_) srv.request.schema_json = schema_json;
     const LlmCall called = callLlm(srv);
     std::lock_guard<std::mutex> lock(mutex_);
     ++backend_calls_;
-    if (attempt > 0) ++reasks_;
+    AskAnswer answer;
     if (called != LlmCall::kAnswered) {
-      why = called == LlmCall::kTimedOut ? llm_service_ + " did not answer within llm_deadline " +
-                                               std::to_string(llm_deadline_) + " s"
-                                         : llm_service_ + " unavailable";
-      break;
+      answer.answered = false;
+      answer.errors = {called == LlmCall::kTimedOut
+                           ? llm_service_ + " did not answer within llm_deadline " +
+                                 std::to_string(llm_deadline_) + " s"
+                           : llm_service_ + " unavailable"};
+      return answer;
     }
     input_tokens_ += srv.response.input_tokens;
     output_tokens_ += srv.response.output_tokens;
@@ -612,28 +607,22 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
     http_posts_ += srv.response.posts;
     http_retries_ += srv.response.retries;
     if (!srv.response.api.empty()) llm_dialect_ = srv.response.api + " " + srv.response.dialect;
-    if (!srv.response.success) {
-      why = "llm_client failed (" + srv.response.failure + "): " + join(srv.response.errors);
-      if (!reaskableFailure(srv.response.failure)) break;  // retried already, or hopeless
-      feedback = {srv.response.errors.empty() ? srv.response.failure : srv.response.errors.back()};
-      continue;
-    }
-    const ParsedPlan parsed = parsePlan(srv.response.plan_json, schema);
-    if (!parsed.ok()) {
-      feedback = parsed.errors;
-    } else {
-      const auto violations = validatePlan(parsed.plan, context);
-      if (violations.empty()) {
-        recordLlmCall(false, "");
-        return {parsed.plan, parsed.rationale, backend};
-      }
-      ++rejected_plans_;
-      feedback = describe(violations, parsed.plan);
-    }
-    why = "plan rejected: " + join(feedback);
-    ROS_DEBUG_STREAM_NAMED("planner", "LLM plan rejected (ask " << attempt + 1 << "): " << why);
-  }
+    answer.success = srv.response.success;
+    answer.plan_json = srv.response.plan_json;
+    answer.errors = srv.response.errors;
+    answer.failure = srv.response.failure;
+    return answer;
+  };
+  const SessionOutcome outcome = runPlanningSession(query, context, settings, ask);
   std::lock_guard<std::mutex> lock(mutex_);
+  reasks_ += outcome.reasks;
+  rejected_plans_ += outcome.rejected_plans;
+  if (outcome.accepted) {
+    recordLlmCall(false, "");
+    return {outcome.plan, outcome.rationale, backend};
+  }
+  const std::string& why = outcome.why;
+  ROS_DEBUG_STREAM_NAMED("planner", "LLM planning call fell back: " << why);
   ++fallbacks_;
   recordLlmCall(true, why);
   if (fallback.plan.empty()) return {{}, "fallback: " + fallback.rationale, "policy (fallback)"};

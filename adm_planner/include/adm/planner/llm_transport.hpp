@@ -107,7 +107,9 @@ class LlmClient {
   LlmClient(LlmConfig config, JsonSchema schema, std::string system_prompt, std::string api_key,
             std::function<void(double)> sleep = {},
             std::function<void(const std::string&)> log = {});
-  LlmAnswer requestPlan(const std::string& query, const std::vector<std::string>& feedback);
+  /// One ask under `schema` (the query's own), or the client's plan schema when null.
+  LlmAnswer requestPlan(const std::string& query, const std::vector<std::string>& feedback,
+                        const JsonSchema* schema = nullptr);
   WireApi api() const { return api_; }
   Dialect dialect() const { return dialects_[dialect_index_]; }
   /// Seconds before the retry-th retry (1-based): exponential with equal jitter.
@@ -124,7 +126,7 @@ class LlmClient {
   nlohmann::json postWithRetries(const nlohmann::json& body, LlmAnswer& answer);
   /// Under auto: moves to the next dialect or to chat; false when nothing is left to try.
   bool switchAfter(const Rejected& rejected);
-  std::string checkedPlan(const nlohmann::json& answer) const;
+  std::string checkedPlan(const nlohmann::json& answer, const JsonSchema& schema) const;
 
   LlmConfig config_;
   WireApi api_;

@@ -11,12 +11,13 @@
 namespace adm::sim {
 
 /// Live-LLM mode: at each planning call the query u_t is built from the presented records
-/// with the product's query builder, sent through the C++ transport, parsed with the plan
-/// schema and checked by the validator. The entities the plan fetches become the targets,
-/// in its order (the whole plan is executed, not only its first fetch). An unusable or invalid plan
-/// is re-asked with the reasons, within the one budget max_reasks (the transport never re-asks by
-/// itself); then the policy answers. At most (max_reasks + 1) x (max_retries + 1) posts per
-/// planning call, plus the dialect probes of the client's first ask (up to 3 more).
+/// with the product's query builder and planned in the product's planning session
+/// (planner::runPlanningSession) over the C++ transport, under the query's own schema. The entities
+/// the plan fetches become the targets, in its order (the whole plan is executed, not only its
+/// first fetch). An unusable or invalid plan is re-asked with the reasons, within the one budget
+/// max_reasks (the transport never re-asks by itself); then the policy answers. At most (max_reasks
+/// + 1) x (max_retries + 1) posts per planning call, plus the dialect probes of the client's first
+/// ask (up to 3 more).
 class LlmChooser : public TargetChooser {
  public:
   struct Totals {
@@ -37,7 +38,7 @@ class LlmChooser : public TargetChooser {
   /// `health` is shared across episodes: it throttles the fallback warnings on stderr.
   LlmChooser(planner::LlmClient& client, const planner::JsonSchema& schema,
              const planner::SkillProfile& skills, const Tape& tape, int max_reasks,
-             planner::LlmHealth& health);
+             planner::LlmHealth& health, bool query_schema = true);
   std::vector<int> choose(const std::vector<Candidate>& candidates, const Cell& robot, int step,
                           int held_cls) override;
   const Totals& totals() const { return totals_; }
@@ -49,6 +50,7 @@ class LlmChooser : public TargetChooser {
   memory::StaticMemory statics_;
   int max_reasks_;
   planner::LlmHealth& health_;
+  bool query_schema_;  ///< each ask under its query's own schema (planner::querySchema)
   Totals totals_;
 };
 

@@ -1,0 +1,146 @@
+#include <gtest/gtest.h>
+
+#include <deque>
+
+#include "adm/planner/planning_session.hpp"
+#include "fixtures.hpp"
+
+namespace adm::planner {
+namespace {
+
+using testing::record;
+
+// One red can (#1) in memory and in the query; the default skills.
+struct Session : ::testing::Test {
+  memory::StaticMemory statics = testing::statics();
+  SkillProfile skills = testing::profiles().at("default");
+  nlohmann::json plan_template =
+      JsonSchema::load(std::string(ADM_CONFIG_DIR) + "/plan.schema.json").document();
+  ValidationContext context;
+  Query query;
+  std::deque<AskAnswer> script;
+  std::vector<std::vector<std::string>> feedbacks;
+  std::vector<std::string> schemas;
+
+  void SetUp() override {
+    context.skills = &skills;
+    context.statics = &statics;
+    context.records[1] = record(1, "red_can", 1.0, 0.0);
+    query = buildQuery(Goal{}, ExecutionState{}, statics, skills,
+                       {{1, "red_can", Eigen::Vector3d(1, 0, 0), Status::kObserved, 0.9, 1.0}}, {});
+  }
+  AskFn ask() {
+    return [this](const std::string&, const std::vector<std::string>& feedback,
+                  const std::string& schema_json) {
+      feedbacks.push_back(feedback);
+      schemas.push_back(schema_json);
+      AskAnswer answer = script.front();
+      script.pop_front();
+      return answer;
+    };
+  }
+  SessionOutcome run(bool query_schema = true, const AcceptFn& accept = {}) {
+    SessionSettings settings;
+    settings.plan_template = &plan_template;
+    settings.query_schema = query_schema;
+    settings.max_reasks = 2;
+    return runPlanningSession(query, context, settings, ask(), accept);
+  }
+};
+
+AskAnswer plan(const std::string& steps) {
+  AskAnswer a;
+  a.success = true;
+  a.plan_json = R"({"rationale": "r", "steps": [)" + steps + "]}";
+  return a;
+}
+const std::string kFetch =
+    R"({"skill": "navigate", "entity_id": 1, "station_id": null, "pose": null},)"
+    R"({"skill": "approach", "entity_id": 1, "station_id": null, "pose": null},)"
+    R"({"skill": "grasp", "entity_id": 1, "station_id": null, "pose": null})";
+const std::string kHallucinated =
+    R"({"skill": "navigate", "entity_id": 999, "station_id": null, "pose": null})";
+const std::string kOutOfOrder =
+    R"({"skill": "grasp", "entity_id": 1, "station_id": null, "pose": null})";
+
+TEST_F(Session, AcceptsAValidPlanAtTheFirstAsk) {
+  script = {plan(kFetch)};
+  const SessionOutcome outcome = run();
+  EXPECT_TRUE(outcome.accepted);
+  EXPECT_EQ(outcome.plan.size(), 3u);
+  EXPECT_EQ(outcome.asks, 1);
+  EXPECT_EQ(outcome.reasks, 0);
+  // The ask carries the query's own schema: entity ids are the exposed records, here #1.
+  EXPECT_NE(schemas[0].find(R"("enum":[1])"), std::string::npos) << schemas[0];
+}
+
+TEST_F(Session, ReasksAnIdMemoryDoesNotHoldWithTheReason) {
+  script = {plan(kHallucinated), plan(kFetch)};
+  const SessionOutcome outcome = run();
+  EXPECT_TRUE(outcome.accepted);
+  EXPECT_EQ(outcome.asks, 2);
+  EXPECT_EQ(outcome.reasks, 1);
+  EXPECT_EQ(outcome.rejected_plans, 0);  // refused by the schema, not the validator
+  ASSERT_EQ(feedbacks[1].size(), 1u);
+  EXPECT_NE(feedbacks[1][0].find("999 is not one of [1]"), std::string::npos) << feedbacks[1][0];
+}
+
+TEST_F(Session, WithoutTheQuerySchemaTheValidatorRefusesTheSameId) {
+  script = {plan(kHallucinated), plan(kFetch)};
+  const SessionOutcome outcome = run(false);
+  EXPECT_TRUE(outcome.accepted);
+  EXPECT_EQ(outcome.rejected_plans, 1);
+  EXPECT_EQ(schemas[0], plan_template.dump());
+  EXPECT_NE(feedbacks[1][0].find("unknown_entity"), std::string::npos) << feedbacks[1][0];
+}
+
+TEST_F(Session, SpendsOneBudgetThenFallsBack) {
+  script = {plan(kOutOfOrder), plan(kOutOfOrder), plan(kOutOfOrder)};
+  const SessionOutcome outcome = run();
+  EXPECT_FALSE(outcome.accepted);
+  EXPECT_EQ(outcome.asks, 3);  // 1 + max_reasks
+  EXPECT_EQ(outcome.reasks, 2);
+  EXPECT_EQ(outcome.rejected_plans, 3);
+  EXPECT_NE(outcome.why.find("plan rejected: step 1 (grasp): out_of_order"), std::string::npos)
+      << outcome.why;
+}
+
+TEST_F(Session, AnAnswerNotWorthAReaskOrNoAnswerEndsIt) {
+  AskAnswer transport;
+  transport.failure = "transport";
+  transport.errors = {"transport: connection refused"};
+  script = {transport};
+  SessionOutcome outcome = run();
+  EXPECT_FALSE(outcome.accepted);
+  EXPECT_EQ(outcome.asks, 1);
+  EXPECT_NE(outcome.why.find("connection refused"), std::string::npos);
+  AskAnswer silent;
+  silent.answered = false;
+  silent.errors = {"llm_client unavailable"};
+  script = {silent};
+  outcome = run();
+  EXPECT_EQ(outcome.asks, 1);
+  EXPECT_EQ(outcome.why, "llm_client unavailable");
+  // A refusal is worth a re-ask.
+  AskAnswer refusal;
+  refusal.failure = "refusal";
+  refusal.errors = {"refusal: no"};
+  script = {refusal, plan(kFetch)};
+  outcome = run();
+  EXPECT_TRUE(outcome.accepted);
+  EXPECT_EQ(feedbacks.back(), (std::vector<std::string>{"refusal: no"}));
+}
+
+TEST_F(Session, TheCallersOwnConditionIsReaskedLikeARefusal) {
+  script = {plan(kFetch), plan(kFetch)};
+  int calls = 0;
+  const SessionOutcome outcome =
+      run(true, [&](const Plan&) { return ++calls == 1 ? std::string("fetch another") : ""; });
+  EXPECT_TRUE(outcome.accepted);
+  EXPECT_EQ(outcome.asks, 2);
+  EXPECT_EQ(outcome.rejected_plans, 1);
+  EXPECT_EQ(feedbacks[1], (std::vector<std::string>{"fetch another"}));
+}
+
+}  // namespace
+}  // namespace adm::planner
