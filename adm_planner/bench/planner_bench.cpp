@@ -152,7 +152,7 @@ void printMissionTable() {
       const auto retrieved = retrieve(all, robot.robot_position, step, config);
       const Query q = buildQuery(Goal{}, robot, statics(), skills_, retrieved, terminal);
       std::printf("%8d %13zu %9zu %10zu %5zu %12zu %13zu\n", step, observations, all.size(),
-                  delivered, q.exposed, q.text.size(), q.proxy());
+                  delivered, q.exposed(), q.text.size(), q.proxy());
     }
   }
 }

@@ -148,6 +148,12 @@ ParsedPlan parsePlan(const std::string& text, const JsonSchema& schema) {
   return parsed;
 }
 
+std::string joinReasons(const std::vector<std::string>& reasons) {
+  std::string out;
+  for (const auto& reason : reasons) out += (out.empty() ? "" : "; ") + reason;
+  return out;
+}
+
 json planToJson(const Plan& plan, const std::string& rationale) {
   json steps = json::array();
   for (const auto& step : plan) {

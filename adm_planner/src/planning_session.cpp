@@ -5,14 +5,6 @@
 
 namespace adm::planner {
 
-namespace {
-std::string join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& line : lines) out += (out.empty() ? "" : "; ") + line;
-  return out;
-}
-}  // namespace
-
 SessionOutcome runPlanningSession(const Query& query, const ValidationContext& context,
                                   const SessionSettings& settings, const AskFn& ask,
                                   const AcceptFn& accept) {
@@ -27,13 +19,13 @@ SessionOutcome runPlanningSession(const Query& query, const ValidationContext& c
   for (int attempt = 0; attempt <= settings.max_reasks; ++attempt) {
     ++outcome.asks;
     if (attempt > 0) ++outcome.reasks;
-    const AskAnswer answer = ask(query.text, feedback, schema_json);
+    const AskAnswer answer = ask(query.text, feedback, schema, schema_json);
     if (!answer.answered) {
       outcome.why = answer.errors.empty() ? "no answer" : answer.errors.back();
       return outcome;
     }
     if (!answer.success) {
-      outcome.why = "LLM answer unusable (" + answer.failure + "): " + join(answer.errors);
+      outcome.why = "LLM answer unusable (" + answer.failure + "): " + joinReasons(answer.errors);
       if (!reaskableFailure(answer.failure)) return outcome;  // retried already, or hopeless
       feedback = {answer.errors.empty() ? answer.failure : answer.errors.back()};
       continue;
@@ -54,7 +46,7 @@ SessionOutcome runPlanningSession(const Query& query, const ValidationContext& c
       feedback = violations.empty() ? std::vector<std::string>{refusal}
                                     : describe(violations, parsed.plan);
     }
-    outcome.why = "plan rejected: " + join(feedback);
+    outcome.why = "plan rejected: " + joinReasons(feedback);
   }
   return outcome;
 }

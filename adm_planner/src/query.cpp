@@ -67,7 +67,6 @@ Query buildQuery(const Goal& goal, const ExecutionState& state, const memory::St
                        {"status", memory::toString(r.status)}});
   }
   u["records"] = records;
-  query.exposed = retrieved.size();
 
   // Counts per class, not ids: the summary stays bounded however long the mission runs, and
   // terminal entities cannot be plan arguments anyway.

@@ -31,7 +31,9 @@ struct Session : ::testing::Test {
   }
   AskFn ask() {
     return [this](const std::string&, const std::vector<std::string>& feedback,
-                  const std::string& schema_json) {
+                  const JsonSchema& schema, const std::string& schema_json) {
+      // The compiled schema and the wire text are the same document.
+      EXPECT_EQ(schema.document().dump(), schema_json);
       feedbacks.push_back(feedback);
       schemas.push_back(schema_json);
       AskAnswer answer = script.front();

@@ -28,7 +28,7 @@ TEST(Query, HasFiveBlocksAndCountsItsSize) {
   for (const char* block : {"goal", "robot", "static", "records", "terminal"}) {
     EXPECT_TRUE(q.json.contains(block)) << block;
   }
-  EXPECT_EQ(q.exposed, 8u);
+  EXPECT_EQ(q.exposed(), 8u);
   EXPECT_EQ(q.proxy(), 48u + 18u * 8u);
   EXPECT_EQ(q.text.size(), q.json.dump().size());
   EXPECT_EQ(q.json["robot"]["pose"][0], 0.12);  // centimetres
@@ -49,7 +49,7 @@ TEST(Query, IsDeterministicAndBoundedByK) {
   EXPECT_EQ(build(50).text, build(50).text);
   const std::size_t small = build(10).text.size();
   const std::size_t large = build(10000).text.size();
-  EXPECT_EQ(build(10000).exposed, 8u);
+  EXPECT_EQ(build(10000).exposed(), 8u);
   EXPECT_LT(large, small + 100);  // the same eight slots, only the values differ
 }
 

@@ -84,8 +84,7 @@ std::vector<int> LlmChooser::choose(const std::vector<Candidate>& candidates, co
   settings.max_reasks = max_reasks_;
   const planner::AskFn ask = [&](const std::string& query_text,
                                  const std::vector<std::string>& feedback,
-                                 const std::string& schema_json) {
-    const planner::JsonSchema query_schema(nlohmann::json::parse(schema_json));
+                                 const planner::JsonSchema& query_schema, const std::string&) {
     const planner::LlmAnswer answer = client_.requestPlan(query_text, feedback, &query_schema);
     totals_.posts += answer.posts;
     totals_.retries += answer.retries;

@@ -89,12 +89,6 @@ class TickPhaseGuard {
   std::function<void(const char*)> set_;
 };
 
-std::string join(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& line : lines) out += (out.empty() ? "" : "; ") + line;
-  return out;
-}
-
 }  // namespace
 
 PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -469,7 +463,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       }
       const auto violations = validatePlan(loop_->remaining(), validationContext(executionState()));
       if (!violations.empty()) {
-        const std::string why = "recheck: " + join(describe(violations, loop_->remaining()));
+        const std::string why = "recheck: " + joinReasons(describe(violations, loop_->remaining()));
         ROS_WARN_STREAM_NAMED("planner", "not dispatching " << loop_->next().skill << ": " << why);
         loop_->dispatchAborted(why);
         loop_->retireExpectations(memoryStatuses());
@@ -548,7 +542,7 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     last_query_bytes_ = static_cast<std::uint32_t>(query.text.size());
-    last_exposed_ = static_cast<std::uint32_t>(query.exposed);
+    last_exposed_ = static_cast<std::uint32_t>(query.exposed());
     context_proxy_total_ += query.proxy();
   }
   if (retrieved.empty() && state.held == 0) {
@@ -562,7 +556,8 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
     const auto violations = validatePlan(policy.plan, context);
     if (!violations.empty()) {
       ++rejected_plans_;
-      return {{}, "policy plan rejected: " + join(describe(violations, policy.plan)), "policy"};
+      return {
+          {}, "policy plan rejected: " + joinReasons(describe(violations, policy.plan)), "policy"};
     }
     return {policy.plan, policy.rationale, "policy"};
   }
@@ -583,7 +578,7 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   }
   // One ask through llm_client, which asks once per call: the session owns the re-ask budget.
   const AskFn ask = [&](const std::string& query_text, const std::vector<std::string>& feedback,
-                        const std::string& schema_json) {
+                        const JsonSchema&, const std::string& schema_json) {
     adm::RequestPlan srv;
     srv.request.backend = backend;
     srv.request.query_json = query_text;
@@ -628,8 +623,9 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   if (fallback.plan.empty()) return {{}, "fallback: " + fallback.rationale, "policy (fallback)"};
   const auto violations = validatePlan(fallback.plan, context);
   if (!violations.empty()) {
-    return {
-        {}, "fallback rejected: " + join(describe(violations, fallback.plan)), "policy (fallback)"};
+    return {{},
+            "fallback rejected: " + joinReasons(describe(violations, fallback.plan)),
+            "policy (fallback)"};
   }
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
 }

@@ -38,6 +38,9 @@ struct ParsedPlan {
 /// Parse plan JSON text: malformed JSON and schema violations become errors.
 ParsedPlan parsePlan(const std::string& text, const JsonSchema& schema);
 
+/// Reasons on one line, "; "-separated, as logs and re-ask summaries show them.
+std::string joinReasons(const std::vector<std::string>& reasons);
+
 /// The plan JSON of the schema (null for unused arguments).
 nlohmann::json planToJson(const Plan& plan, const std::string& rationale);
 

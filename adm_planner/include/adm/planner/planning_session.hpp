@@ -24,10 +24,11 @@ struct AskAnswer {
 };
 
 /// Ask the LLM once: u_t's text, the reasons the previous answer was refused, and the
-/// query's plan schema (compact JSON).
+/// query's plan schema, built once per session: compiled (for a carrier that checks the
+/// answer itself) and as compact JSON (for one that sends it on).
 using AskFn =
     std::function<AskAnswer(const std::string& query, const std::vector<std::string>& feedback,
-                            const std::string& schema_json)>;
+                            const JsonSchema& schema, const std::string& schema_json)>;
 /// A caller's own condition on an otherwise valid plan: "" to take it, else the reason it
 /// is refused (re-asked like a validator's refusal).
 using AcceptFn = std::function<std::string(const Plan& plan)>;

@@ -23,10 +23,11 @@ struct Goal {
 struct Query {
   nlohmann::json json;
   std::string text;                   ///< compact, deterministic serialization sent to the planner
-  std::size_t exposed = 0;            ///< n_t, the number of retrieved records in it
-  std::vector<EntityId> exposed_ids;  ///< the ids of those records, in query order
+  std::vector<EntityId> exposed_ids;  ///< the ids of the retrieved records, in query order
+  /// n_t, the number of retrieved records in u_t.
+  std::size_t exposed() const { return exposed_ids.size(); }
   /// The paper's context proxy 48 + 18 n_t.
-  std::size_t proxy() const { return 48 + 18 * exposed; }
+  std::size_t proxy() const { return 48 + 18 * exposed(); }
 };
 
 /// Rule 9: the five blocks of u_t. Static rules and the terminal summary (delivered counts
