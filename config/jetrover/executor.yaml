@@ -22,7 +22,7 @@ arm_geometry: {shoulder_x: 0.02513, shoulder_z: 0.22735, upper: 0.12942, fore: 0
 # (0.36, 0, 0.15), over the bin station_standoff leaves ahead. On this arm a level grasp
 # reaches a standing can's centre (0.06 m up) 0.26..0.35 m ahead; at 0.35 joint2 is at 2.088.
 arm_poses:
-  pre_grasp: [0.0, 1.2558, 2.0617, -1.7468, 0.0]
+  pre_grasp: [0.0, 1.2397, 1.9174, -1.5862, 0.0]
   carry:     [0.0, -1.2577, 1.7706, 1.0579, 0.0]
   place:     [0.0, 1.3471, 1.1841, -0.9604, 0.0]
 grasp_distance: 0.30           # m: the approach leaves the can this far ahead

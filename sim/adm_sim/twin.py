@@ -19,7 +19,7 @@ CAN_RADIUS, CAN_HEIGHT = 0.033, 0.12
 COLOURS = {"red_can": (0.85, 0.08, 0.06, 1.0), "blue_can": (0.05, 0.2, 0.85, 1.0),
            "brown_cup": (0.45, 0.27, 0.12, 1.0)}
 ARM_JOINTS = ["joint1", "joint2", "joint3", "joint4", "joint5"]
-GRIPPER_JOINT, GRIPPER_MIMIC = "r_joint", "l_joint"
+FINGERS = ("r_finger", "l_finger")  # the finger links of every robot the twin loads
 SQUEEZE_TRAVEL = 0.004  # m each finger must have closed before a touch is a grip
 MAX_GRIP_TRAVEL = 0.030  # m: fingers that closed further hold a chord too thin to carry
 BIN_HALF = 0.15  # m from a bin's centre to its walls' centre line: three cans side by side
@@ -94,8 +94,9 @@ def _quat_yaw(yaw: float) -> List[float]:
 class Twin:
     """One physics world. Time advances only through step()."""
 
-    def __init__(self, config: TwinConfig, urdf_path: str) -> None:
+    def __init__(self, config: TwinConfig, urdf_path: str, lidar_link: str = "laser") -> None:
         self.config = config
+        self.lidar_link = lidar_link
         self.client = pb.connect(pb.DIRECT)
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), physicsClientId=self.client)
         pb.setGravity(0, 0, -9.81, physicsClientId=self.client)
@@ -116,9 +117,18 @@ class Twin:
             self.links[info[12].decode()] = j
         self.limits = {name: pb.getJointInfo(self.robot, j, physicsClientId=self.client)[8:10]
                        for name, j in self.joints.items()}
+        # The gripper as the URDF has it: each finger link slides on its own joint (the
+        # twin's r_joint and l_joint, or the stock robot's finger joints that mimic its
+        # servo), and the hand is the link both fingers hang from.
+        finger_joints = {pb.getJointInfo(self.robot, j, physicsClientId=self.client)[12].decode():
+                         pb.getJointInfo(self.robot, j, physicsClientId=self.client)
+                         for j in self.joints.values()}
+        self.finger_joints = [finger_joints[f][1].decode() for f in FINGERS]
+        hand_index = finger_joints[FINGERS[0]][16]
+        self.hand_link = next(name for name, j in self.links.items() if j == hand_index)
         for link in [-1] + list(self.links.values()):  # the base slides where it is driven
             pb.changeDynamics(self.robot, link, lateralFriction=0.0, physicsClientId=self.client)
-        for finger in ("r_finger", "l_finger"):
+        for finger in FINGERS:
             pb.changeDynamics(self.robot, self.links[finger], lateralFriction=1.0,
                               physicsClientId=self.client)
         self.velocity = (0.0, 0.0, 0.0)           # body frame vx, vy, wz
@@ -226,10 +236,16 @@ class Twin:
         return float(math.atan2(axis[1], axis[0])) if self.can_lying(name) else None
 
     def joint_positions(self) -> Dict[str, float]:
-        states = pb.getJointStates(self.robot, [self.joints[n] for n in ARM_JOINTS + [GRIPPER_JOINT,
-                                                                                     GRIPPER_MIMIC]],
+        """The arm's joints (radians) and each finger joint's inward travel (metres)."""
+        names = ARM_JOINTS + self.finger_joints
+        states = pb.getJointStates(self.robot, [self.joints[n] for n in names],
                                    physicsClientId=self.client)
-        return {n: s[0] for n, s in zip(ARM_JOINTS + [GRIPPER_JOINT, GRIPPER_MIMIC], states)}
+        return {n: s[0] for n, s in zip(names, states)}
+
+    def finger_travel(self) -> float:
+        """How far each finger has closed from open, metres."""
+        return pb.getJointState(self.robot, self.joints[self.finger_joints[0]],
+                                physicsClientId=self.client)[0]
 
     def link_pose(self, link: str) -> Tuple[np.ndarray, np.ndarray]:
         state = pb.getLinkState(self.robot, self.links[link], computeForwardKinematics=True,
@@ -257,8 +273,8 @@ class Twin:
                           for n, g in zip(ARM_JOINTS, self.arm_goal)]
 
     def set_gripper(self, closing: float) -> None:
-        """Each finger's inward travel, metres (0 open, 0.045 closed on nothing)."""
-        low, high = self.limits[GRIPPER_JOINT]
+        """Each finger's inward travel, metres (0 open; the twin's fingers meet at 0.045)."""
+        low, high = self.limits[self.finger_joints[0]]
         self.gripper_goal = max(low, min(high, closing))
 
     def block_joint(self, name: str) -> None:
@@ -322,7 +338,7 @@ class Twin:
             pb.setJointMotorControl2(self.robot, self.joints[name], pb.POSITION_CONTROL,
                                      targetPosition=target, maxVelocity=speed, force=6.0,
                                      physicsClientId=self.client)
-        for name in (GRIPPER_JOINT, GRIPPER_MIMIC):
+        for name in self.finger_joints:
             # Closed on a held can, a finger stays where the can stopped it: the grasp
             # constraint carries the can, and a finger still squeezing would fight it.
             target = self.gripper_goal
@@ -365,7 +381,7 @@ class Twin:
             body = self.cans[self.held]
             # The fixed constraint keeps the fingers from touching the can exactly; within
             # 6 mm of each inner face counts as a touch.
-            if not (self._near_finger(body, "r_finger") and self._near_finger(body, "l_finger")):
+            if not all(self._near_finger(body, finger) for finger in FINGERS):
                 self._release()
             return
         if self.gripper_goal <= 0.0:
@@ -373,14 +389,12 @@ class Twin:
         # Fingers that rest on a can without having closed on it (a lying can caught by
         # its ends), or that closed on a thin chord of it, do not hold it: the same band the
         # executor reads from the servo as "closed on a can".
-        travel = pb.getJointState(self.robot, self.joints[GRIPPER_JOINT],
-                                  physicsClientId=self.client)[0]
-        if not SQUEEZE_TRAVEL <= travel <= MAX_GRIP_TRAVEL:
+        if not SQUEEZE_TRAVEL <= self.finger_travel() <= MAX_GRIP_TRAVEL:
             return
         for name, body in self.cans.items():
             if name in self.delivered:
                 continue
-            if self._touching(body, "r_finger") and self._touching(body, "l_finger"):
+            if all(self._touching(body, finger) for finger in FINGERS):
                 self._attach(name)
                 return
 
@@ -390,13 +404,13 @@ class Twin:
 
     def _attach(self, name: str) -> None:
         body = self.cans[name]
-        gripper_position, gripper_orientation = self.link_pose("gripper_base")
+        gripper_position, gripper_orientation = self.link_pose(self.hand_link)
         can_position, can_orientation = self.can_pose(name)
         inverse = pb.invertTransform(gripper_position, gripper_orientation)
         local_position, local_orientation = pb.multiplyTransforms(inverse[0], inverse[1],
                                                                   can_position, can_orientation)
         self.grasp_constraint = pb.createConstraint(
-            self.robot, self.links["gripper_base"], body, -1, pb.JOINT_FIXED, [0, 0, 0],
+            self.robot, self.links[self.hand_link], body, -1, pb.JOINT_FIXED, [0, 0, 0],
             local_position, [0, 0, 0], local_orientation, physicsClientId=self.client)
         pb.changeConstraint(self.grasp_constraint, maxForce=20.0, physicsClientId=self.client)
         self._collide_with_robot(body, False)  # a held can rides in the hand, not in the arm
@@ -404,7 +418,7 @@ class Twin:
 
     def _collide_with_robot(self, body: int, enable: bool) -> None:
         for link in [-1] + list(self.links.values()):
-            if link in (self.links["r_finger"], self.links["l_finger"]):
+            if link in (self.links[finger] for finger in FINGERS):
                 continue  # the fingers keep touching it: that contact gates the grasp
             pb.setCollisionFilterPair(self.robot, body, link, -1, int(enable),
                                       physicsClientId=self.client)
@@ -476,8 +490,8 @@ class Twin:
         return position, R[:, 2], -R[:, 1]
 
     def scan(self, angles: np.ndarray, max_range: float) -> np.ndarray:
-        """2-D LiDAR ranges from the `laser` link, in its plane (inf where nothing is hit)."""
-        position, orientation = self.link_pose("laser")
+        """2-D LiDAR ranges from the LiDAR's link, in its plane (inf where nothing is hit)."""
+        position, orientation = self.link_pose(self.lidar_link)
         yaw = pb.getEulerFromQuaternion(orientation)[2]
         directions = np.stack([np.cos(angles + yaw), np.sin(angles + yaw), np.zeros_like(angles)], 1)
         starts = np.repeat(position[None, :], len(angles), 0) + directions * 0.05

@@ -48,7 +48,7 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 from adm_sim.node import SyntheticSensors, publish_sweep
-from adm_sim.twin import (ARM_JOINTS, BIN_HALF, GRIPPER_JOINT, GRIPPER_MIMIC, STEP_HZ, Camera,
+from adm_sim.twin import (ARM_JOINTS, BIN_HALF, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
 from adm_sim.worlds import generate_world
@@ -327,7 +327,7 @@ class BulletWorldNode:
         positions = self.twin.joint_positions()
         msg = JointState()
         msg.header.stamp = stamp
-        msg.name = ARM_JOINTS + [GRIPPER_JOINT, GRIPPER_MIMIC]
+        msg.name = ARM_JOINTS + self.twin.finger_joints
         msg.position = [positions[n] for n in msg.name]
         self.joint_pub.publish(msg)
 
