@@ -19,9 +19,9 @@ confidence_tolerance: 0.05
 # single 0.9 aerial report).
 prune_threshold: 0.05
 max_candidates: 8
-# A container seen within this distance of a station (bin) is one already delivered there,
-# not a candidate to pick up. A circle: the twin's bins are 0.29 m squares inside, whose
-# corners are 0.2 m from the centre.
+# A container seen in a station (bin) is one already delivered there, not a candidate to
+# pick up. A station with a `size` in static memory is judged by its footprint (the twin's
+# bins: 0.31 m squares); one without, by this radius around its position.
 station_radius: 0.15
 # Stamp window, seconds relative to the node's clock.
 max_stamp_future: 1.0

@@ -1,6 +1,8 @@
 # Static memory M^s: what does not change during a mission. Poses are in `map`, metres.
 # Loaded by memory_server at start (~static_memory) or through ~load_static_memory.
 classes: [red_can, blue_can]
+# Each station: id, position [x, y], yaw, accepts, and optionally size [width, depth] (m),
+# its footprint, by which memory tells a can in the bin from one beside it.
 stations:
   - id: bin_red
     position: [3.0, 1.0]

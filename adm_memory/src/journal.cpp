@@ -70,6 +70,7 @@ json encode(const StaticMemory& s) {
     stations.push_back({{"id", st.id},
                         {"position", positionJson(st.position)},
                         {"yaw", st.yaw},
+                        {"size", {st.size.x(), st.size.y()}},
                         {"accepts", st.accepts}});
   }
   json regions = json::array();
@@ -143,9 +144,13 @@ JournalInput decodeInput(const std::string& kind, const json& j) {
   if (kind == "static_memory") {
     std::vector<Station> stations;
     for (const auto& st : j.at("stations")) {
+      // A journal written before stations had a size holds point stations.
+      const auto size = st.value("size", std::vector<double>{0.0, 0.0});
+      if (size.size() != 2) throw MemoryError("journal: a station's size is not [width, depth]");
       stations.push_back({st.at("id").get<std::string>(), positionFrom(st.at("position")),
                           st.at("yaw").get<double>(),
-                          st.at("accepts").get<std::vector<std::string>>()});
+                          st.at("accepts").get<std::vector<std::string>>(),
+                          Eigen::Vector2d(size[0], size[1])});
     }
     std::vector<Region> regions;
     for (const auto& r : j.at("regions")) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Geometry>
 
 namespace adm::memory {
 namespace {
@@ -55,6 +56,11 @@ Station parseStation(const YAML::Node& node, std::size_t index,
     station.position[static_cast<Eigen::Index>(i)] = number(position[i], where + ".position");
   }
   if (node["yaw"]) station.yaw = number(node["yaw"], where + ".yaw");
+  if (const YAML::Node size = node["size"]) {
+    if (!size.IsSequence() || size.size() != 2) fail(where + ".size", "must be [width, depth]");
+    station.size = {number(size[0], where + ".size"), number(size[1], where + ".size")};
+    if (!(station.size.array() > 0.0).all()) fail(where + ".size", "must be positive");
+  }
   station.accepts = stringList(node["accepts"], where + ".accepts");
   for (const auto& accepted : station.accepts) {
     if (!classes.count(accepted)) fail(where + ".accepts", "unknown class '" + accepted + "'");
@@ -82,7 +88,7 @@ Region parseRegion(const YAML::Node& node, std::size_t index) {
 }  // namespace
 
 bool Station::operator==(const Station& other) const {
-  return id == other.id && position == other.position && yaw == other.yaw &&
+  return id == other.id && position == other.position && yaw == other.yaw && size == other.size &&
          accepts == other.accepts;
 }
 
@@ -104,9 +110,17 @@ const Region* StaticMemory::arena() const {
   return nullptr;
 }
 
+bool insideFootprint(const Station& station, const Position& p, double radius) {
+  const Eigen::Vector2d offset = (p - station.position).head<2>();
+  if (station.size.isZero()) return offset.norm() <= radius;
+  const Eigen::Vector2d local = Eigen::Rotation2Dd(-station.yaw) * offset;
+  return std::abs(local.x()) <= station.size.x() / 2.0 &&
+         std::abs(local.y()) <= station.size.y() / 2.0;
+}
+
 bool StaticMemory::insideStation(const Position& p, double radius) const {
   return std::any_of(stations_.begin(), stations_.end(),
-                     [&](const Station& s) { return (s.position - p).head<2>().norm() <= radius; });
+                     [&](const Station& s) { return insideFootprint(s, p, radius); });
 }
 
 bool StaticMemory::insideArena(const Position& p) const {

@@ -13,8 +13,10 @@ namespace adm::memory {
 namespace {
 
 StaticMemory statics() {
-  return StaticMemory({"can", "bottle"}, {{"bin_a", Position(5, 0, 0), 0.0, {"can"}},
-                                          {"bin_b", Position(0, 5, 0), 1.57, {"bottle"}}});
+  return StaticMemory(
+      {"can", "bottle"},
+      {{"bin_a", Position(5, 0, 0), 0.0, {"can"}},
+       {"bin_b", Position(0, 5, 0), 1.57, {"bottle"}, Eigen::Vector2d(0.30, 0.20)}});
 }
 
 /// A deterministic mixed stream: observations from both sources, absences, rejections of

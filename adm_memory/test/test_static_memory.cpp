@@ -2,6 +2,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -51,6 +52,34 @@ TEST(StaticMemory, NamesTheOffendingKey) {
   expectError("classes: [a]\nregions: [{name: r, polygon: [[0, 0]]}]", "regions[0].polygon");
   expectError("classes: [a\n", "YAML");
   EXPECT_THROW(loadStaticMemory("/nonexistent/static.yaml"), MemoryError);
+}
+
+TEST(InsideFootprint, ABinsFootprintTellsACanInItsCornerFromOneAgainstItsWall) {
+  // The twin's bin: 0.31 m square at (2.65, 1.3). A can seen in its corner, 0.14 and 0.125
+  // off the centre (0.19 m away), is in it; one standing against its wall outside, its
+  // centre 0.155 + 0.033 = 0.188 m off along x, is not, though it is nearer the centre.
+  Station bin{"bin_red", Position(2.65, 1.3, 0), 0.0, {"red_can"}, Eigen::Vector2d(0.31, 0.31)};
+  EXPECT_TRUE(insideFootprint(bin, Position(2.79, 1.175, 0), 0.15));
+  EXPECT_FALSE(insideFootprint(bin, Position(2.65 + 0.188, 1.3, 0), 0.15));
+  // Turned a quarter, a 0.4 x 0.2 footprint reaches 0.2 along the map's y and 0.1 along x.
+  bin.size = Eigen::Vector2d(0.4, 0.2);
+  bin.yaw = M_PI / 2;
+  EXPECT_TRUE(insideFootprint(bin, Position(2.65, 1.3 + 0.19, 0), 0.0));
+  EXPECT_FALSE(insideFootprint(bin, Position(2.65 + 0.11, 1.3, 0), 0.0));
+  // Without a size, a station is a point and the radius decides.
+  bin.size = Eigen::Vector2d::Zero();
+  EXPECT_TRUE(insideFootprint(bin, Position(2.65 + 0.15, 1.3, 0), 0.15));
+  EXPECT_FALSE(insideFootprint(bin, Position(2.65 + 0.16, 1.3, 0), 0.15));
+}
+
+TEST(StaticMemory, ParsesAStationsSizeAndRefusesABadOne) {
+  const StaticMemory s = parseStaticMemory(
+      "classes: [a]\nstations: [{id: s, position: [1, 2], size: [0.31, 0.29], accepts: [a]}]");
+  EXPECT_EQ(s.station("s")->size, Eigen::Vector2d(0.31, 0.29));
+  expectError("classes: [a]\nstations: [{id: s, position: [1, 2], size: [0.3], accepts: [a]}]",
+              "stations[0].size");
+  expectError("classes: [a]\nstations: [{id: s, position: [1, 2], size: [0.3, 0], accepts: [a]}]",
+              "must be positive");
 }
 
 TEST(StaticMemory, TheShippedConfigLoads) {

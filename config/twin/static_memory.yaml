@@ -4,10 +4,12 @@ stations:
   - id: bin_red
     position: [2.65, 1.3]
     yaw: 0.0
+    size: [0.31, 0.31]   # the walls' outer extent (bullet_world: BIN_HALF + half a wall)
     accepts: [red_can]
   - id: bin_blue
     position: [2.65, -1.3]
     yaw: 0.0
+    size: [0.31, 0.31]
     accepts: [blue_can]
 regions:
   - name: arena

@@ -14,6 +14,9 @@ struct Station {
   Position position = Position::Zero();
   double yaw = 0.0;
   std::vector<std::string> accepts;  ///< entity classes this station takes
+  /// The footprint's width and depth (m, along the station's x and y): a bin's walls' outer
+  /// extent. Zero: a point station, judged by a radius.
+  Eigen::Vector2d size = Eigen::Vector2d::Zero();
   bool operator==(const Station& other) const;
 };
 
@@ -36,7 +39,8 @@ class StaticMemory {
   const Region* arena() const;
   /// Whether p (x, y) lies in the arena; true when there is none.
   bool insideArena(const Position& p) const;
-  /// Whether p lies within `radius` (in the plane) of a station's position.
+  /// Whether p lies in a station (insideFootprint): within a sized station's footprint, or
+  /// within `radius` of a point station's position.
   bool insideStation(const Position& p, double radius) const;
   /// The station with this id, or nullptr.
   const Station* station(const std::string& id) const;
@@ -54,6 +58,12 @@ class StaticMemory {
   std::vector<Region> regions_;
   std::vector<std::string> rules_;
 };
+
+/// Whether p (x, y) lies in `station`: inside its footprint (`size`, turned by its yaw) when
+/// it has one, else within `radius` of its position. A can seen in a bin's corner is 0.21 m
+/// from the centre of a 0.31 m bin, and one standing against a wall outside it 0.19 m: a
+/// radius cannot tell the two apart, the footprint does.
+bool insideFootprint(const Station& station, const Position& p, double radius);
 
 /// Parse static memory YAML text (see config/static_memory.yaml). Throws MemoryError that
 /// names the offending key.
