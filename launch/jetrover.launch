@@ -1,5 +1,6 @@
 <launch>
-  <!-- The stock JetRover: stack.launch (the graph the twin tests) on the robot's drivers.
+  <!-- The stock JetRover: jetrover_graph.launch (the graph twin.launch robot:=jetrover tests)
+       on the robot's drivers.
        Start Hiwonder's bringup first (hiwonder_bringup bringup.launch: chassis controller,
        odometry and EKF, servo controllers, the Dabai camera) and the Tello driver on the
        ground station; README "On the JetRover". This file adds what the stock image lacks:
@@ -26,9 +27,6 @@
   <machine name="ground_station" address="$(arg ground_station)"
            env-loader="$(arg ground_station_env)" default="never"/>
 
-  <include file="$(find adm)/launch/hiwonder.launch">
-    <arg name="servos" value="$(arg servos)"/>
-  </include>
   <node pkg="hector_mapping" type="hector_mapping" name="hector_mapping" output="log">
     <rosparam command="load" file="$(find adm)/config/jetrover/hector_mapping.yaml"/>
   </node>
@@ -42,7 +40,7 @@
     <remap from="cmd_vel" to="$(arg cmd_vel)"/>
   </node>
 
-  <include file="$(find adm)/launch/stack.launch">
+  <include file="$(find adm)/launch/jetrover_graph.launch">
     <arg name="resume" value="$(arg resume)"/>
     <arg name="journal_path" value="$(env HOME)/.ros/adm_journal.jsonl"/>
     <arg name="respawn_memory" value="true"/>
@@ -51,10 +49,9 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="camera" value="$(arg camera)"/>
     <arg name="cmd_vel" value="$(arg cmd_vel)"/>
-    <arg name="joint_states" value="arm/joint_states"/>
+    <arg name="servos" value="$(arg servos)"/>
     <arg name="tello_camera_info_url" value="$(arg tello_camera_info_url)"/>
     <arg name="tello_machine" value="ground_station"/>
     <arg name="gripper_frame" value="$(arg gripper_frame)"/>
-    <arg name="output" value="screen"/>
   </include>
 </launch>

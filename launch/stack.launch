@@ -71,6 +71,8 @@
     <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>
     <rosparam unless="$(eval executor_overrides == '')" command="load"
               file="$(arg executor_overrides)"/>
+    <!-- Where the camera rides (on_wrist) decides the arm's pose to drive and to look in. -->
+    <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml" ns="camera"/>
     <param name="static_memory" value="$(arg static_memory)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>

@@ -6,6 +6,10 @@
        sensors:=rendered runs onboard_detector and tello_bridge on rendered images;
        sensors:=synthetic publishes noisy detections straight from the physics' truth. -->
   <arg name="sensors" default="rendered" doc="rendered or synthetic"/>
+  <arg name="robot" default="twin"
+       doc="twin (our interfaces, config/twin/executor.yaml's arm) or jetrover (the stock robot: its URDF, its drivers' interfaces, jetrover_graph.launch)"/>
+  <arg name="camera" default="$(eval 'dabai' if arg('robot') == 'jetrover' else 'd435i')"
+       doc="the grasp camera: d435i (the paper's lab, on the deck) or dabai (the stock wrist camera; robot:=jetrover)"/>
   <arg name="mission" default="$(find adm)/config/twin/mission.yaml"/>
   <arg name="static_memory" default="$(find adm)/config/twin/static_memory.yaml"/>
   <arg name="seed" default="1"/>
@@ -20,7 +24,7 @@
   <arg name="d435_height" default="240"/>
   <!-- Each camera is rendered at the rate its node consumes it (render cost on one core:
        424x240 RGB-D 29 ms, 640x480 86 ms, the Tello's 960x720 202 ms). -->
-  <arg name="d435_rate" default="5.0"/>
+  <arg name="camera_rate" default="5.0" doc="Hz of the grasp camera's frames"/>
   <arg name="tello_rate" default="2.0"/>
   <arg name="report" default="true" doc="print the mission summary and end the launch"/>
   <arg name="report_json" default="" doc="also write the summary to this file"/>
@@ -31,12 +35,15 @@
   <arg name="output" default="log"/>
 
   <param name="/use_sim_time" value="true"/>
-  <param name="robot_description" textfile="$(find adm)/sim/urdf/jetrover_twin.urdf"/>
+  <arg name="urdf" value="$(eval find('adm') + '/sim/urdf/jetrover_' + ('stock' if robot == 'jetrover' else 'twin') + '.urdf')"/>
+  <param name="robot_description" textfile="$(arg urdf)"/>
 
   <node pkg="adm" type="bullet_world" name="bullet_world" output="$(arg output)" required="true">
     <param name="mission" value="$(arg mission)"/>
     <param name="static_memory" value="$(arg static_memory)"/>
-    <param name="urdf" value="$(find adm)/sim/urdf/jetrover_twin.urdf"/>
+    <param name="urdf" value="$(arg urdf)"/>
+    <param name="robot" value="$(arg robot)"/>
+    <param name="camera" value="$(arg camera)"/>
     <param name="sensors" value="$(arg sensors)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="world_seed" value="$(arg world_seed)"/>
@@ -44,16 +51,30 @@
     <param name="clock_rate" value="$(arg clock_rate)"/>
     <param name="d435_width" value="$(arg d435_width)"/>
     <param name="d435_height" value="$(arg d435_height)"/>
-    <param name="d435_rate" value="$(arg d435_rate)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="tello_rate" value="$(arg tello_rate)"/>
   </node>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
   <node pkg="adm" type="twin_move_base" name="move_base" output="$(arg output)">
-    <param name="footprint_radius" value="0.2"/>  <!-- 0.30 x 0.22 base: half-diagonal 0.186 -->
+    <!-- The twin's 0.30 x 0.22 base (half-diagonal 0.186), or the stock one's 0.32 x 0.26
+         (0.206; the executor's footprint_radius 0.22). -->
+    <param name="footprint_radius" value="$(eval 0.22 if robot == 'jetrover' else 0.2)"/>
     <param name="max_vel_x" value="0.4"/>
+    <remap if="$(eval robot == 'jetrover')" from="cmd_vel" to="/hiwonder_controller/cmd_vel"/>
   </node>
 
-  <include file="$(find adm)/launch/stack.launch">
+  <include if="$(eval robot == 'jetrover')" file="$(find adm)/launch/jetrover_graph.launch">
+    <arg name="backend" value="$(arg backend)"/>
+    <arg name="base_url" value="$(arg base_url)"/>
+    <arg name="model" value="$(arg model)"/>
+    <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="perception" value="$(eval sensors == 'rendered')"/>
+    <arg name="camera" value="$(arg camera)"/>
+    <arg name="tello_camera_info_url" value="file://$(find adm)/config/twin/tello_camera.yaml"/>
+    <arg name="memory_mode" value="$(arg memory_mode)"/>
+    <arg name="output" value="$(arg output)"/>
+  </include>
+  <include unless="$(eval robot == 'jetrover')" file="$(find adm)/launch/stack.launch">
     <arg name="backend" value="$(arg backend)"/>
     <arg name="base_url" value="$(arg base_url)"/>
     <arg name="model" value="$(arg model)"/>

@@ -9,6 +9,12 @@ not only against what the planner believes.
             the onboard and the aerial path against the truth, and checks that no aerial
             report is of a can that is not there (the one in the gripper, projected to the
             floor).
+  stock     the rendered scenario on the stock JetRover (twin.launch robot:=jetrover): its
+            URDF, bullet_world in its drivers' place (the servo controller, the chassis,
+            odom_raw and the EKF, the wrist Dabai), and jetrover_graph.launch's nodes with
+            hiwonder_arm_bridge between the executor and the servos. Also checks that the
+            bridge saw genuine servo readings (no fake_read) and reported no error once the
+            driver was up.
   faults    sensors:=synthetic: right after the first verified grasp the can slips from the
             gripper (the delivery must fail, memory must hear of it, the planner replan);
             right after the third, joint2 is blocked until the failure it causes arrives;
@@ -46,6 +52,7 @@ class TwinMission(unittest.TestCase):
         self.truths: List[Dict] = []
         self.outcomes: List[SkillOutcome] = []
         self.bridge_levels: List[Tuple[float, int, int]] = []  # time, level, published
+        self.arm_bridge: List[Tuple[int, str, Dict[str, str]]] = []  # level, message, values
         self.observations: List[Tuple[float, str, str, float, float]] = []
         self.fault = rospy.Publisher("twin/fault", String, queue_size=10)
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
@@ -84,6 +91,10 @@ class TwinMission(unittest.TestCase):
                 with self.lock:
                     self.bridge_levels.append((msg.header.stamp.to_sec(), status.level,
                                                int(values.get("published", 0))))
+            elif status.name.startswith("hiwonder_arm_bridge:"):
+                with self.lock:
+                    self.arm_bridge.append((status.level, status.message,
+                                            {kv.key: kv.value for kv in status.values}))
 
     def on_observations(self, msg: ObservationArray) -> None:
         with self.lock:
@@ -140,7 +151,7 @@ class TwinMission(unittest.TestCase):
 
     def test_mission(self) -> None:
         self.assertTrue(self.wait(lambda: rospy.get_time() > 0, 60), "no /clock")
-        if SCENARIO == "rendered":
+        if SCENARIO in ("rendered", "stock"):
             self.assertTrue(self.wait(lambda: rospy.get_time() > 15.0, 120))
             silenced_at = rospy.get_time()
             self.fault.publish(String(data=f"tello_silent {SILENCE}"))
@@ -168,6 +179,8 @@ class TwinMission(unittest.TestCase):
             print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}; "
                   f"knocked over -> {from_above[0].reason}")
         else:
+            if SCENARIO == "stock":
+                self.check_arm_bridge()
             # The link is silent from silenced_at for SILENCE s; the bridge says so within its
             # ~frame_timeout (1 s) and its 0.5 s watchdog.
             window = (silenced_at, silenced_at + SILENCE + 2.0)
@@ -199,9 +212,23 @@ class TwinMission(unittest.TestCase):
               f"{self.status.skills_executed} skills, {rospy.get_time():.0f} s simulated")
 
 
+    def check_arm_bridge(self) -> None:
+        with self.lock:
+            reports = list(self.arm_bridge)
+        self.assertTrue(reports, "no diagnostics from hiwonder_arm_bridge")
+        # Once the driver is up (init_finish), the bridge may never say error: no
+        # servo_states, or readings that echo the goals (fake_read).
+        up = [r for r in reports if r[1] != "waiting for /hiwonder_servo_manager/init_finish"]
+        errors = sorted({message for level, message, _ in up if level == DiagnosticStatus.ERROR})
+        self.assertFalse(errors, errors)
+        last = reports[-1][2]
+        self.assertGreater(int(last.get("readings on the way", 0)), 0, last)
+        print(f"hiwonder_arm_bridge: {reports[-1][1]}; {last}")
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
-    parser.add_argument("--scenario", default="rendered", choices=("rendered", "faults"))
+    parser.add_argument("--scenario", default="rendered", choices=("rendered", "stock", "faults"))
     args, _ = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario
     rostest.rosrun("adm", f"twin_mission_{SCENARIO}", TwinMission, sys.argv)

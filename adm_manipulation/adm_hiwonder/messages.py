@@ -50,3 +50,9 @@ def servo_states_class() -> Tuple[type, str]:
     """(ServoStateList, origin)."""
     classes, origin = vendor_or_dynamic(STATES_TYPE, STATES_DEFINITION)
     return classes[STATES_TYPE], origin
+
+
+def servo_state_class() -> type:
+    """ServoState, one element of ServoStateList (for a driver that publishes the list)."""
+    classes, _ = vendor_or_dynamic(STATES_TYPE, STATES_DEFINITION)
+    return classes["hiwonder_servo_msgs/ServoState"]

@@ -190,6 +190,10 @@ std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
   return armJoints(yaw, a, target.z() - arm.shoulder_z, M_PI / 2.0, 0.0, arm);
 }
 
+std::string drivingPose(bool camera_on_wrist, bool holding) {
+  return camera_on_wrist && !holding ? "look" : "carry";
+}
+
 std::optional<std::vector<double>> topGraspIk(const Eigen::Vector3d& target, double axis_yaw,
                                               const ArmGeometry& arm) {
   const double yaw = std::atan2(target.y(), target.x() - arm.shoulder_x);

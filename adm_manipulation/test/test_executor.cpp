@@ -336,5 +336,14 @@ TEST(ExecuteSkill, RunsThePapersPilotPlanOnTheBackendPrimitives) {
   EXPECT_FALSE(primitiveOf("teleport", false));
 }
 
+TEST(DrivingPose, LooksWithAWristCameraOnlyWhileTheHandIsEmpty) {
+  // A deck camera sees past the folded arm, with or without a can.
+  EXPECT_EQ(drivingPose(false, false), "carry");
+  EXPECT_EQ(drivingPose(false, true), "carry");
+  // A wrist camera sees where the arm points: at the floor ahead, unless a can is carried.
+  EXPECT_EQ(drivingPose(true, false), "look");
+  EXPECT_EQ(drivingPose(true, true), "carry");
+}
+
 }  // namespace
 }  // namespace adm::manipulation

@@ -3,3 +3,4 @@
 color_topic: camera/color/image_raw
 depth_topic: camera/aligned_depth_to_color/image_raw
 camera_info_topic: camera/color/camera_info
+on_wrist: false  # it is fixed to the deck (skill_executor: drivingPose)

@@ -4,3 +4,4 @@
 color_topic: /depth_cam/rgb/image_raw
 depth_topic: /depth_cam/depth/image_raw
 camera_info_topic: /depth_cam/rgb/camera_info
+on_wrist: true  # it rides on link4 and sees where the arm points it (skill_executor: drivingPose)

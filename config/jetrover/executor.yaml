@@ -25,6 +25,11 @@ arm_poses:
   pre_grasp: [0.0, 1.2397, 1.9174, -1.5862, 0.0]
   carry:     [0.0, -1.2577, 1.7706, 1.0579, 0.0]
   place:     [0.0, 1.3471, 1.1841, -0.9604, 0.0]
+  # look: the vendor's ready pose (IDs 1..5 at 500, 720, 100, 120, 500 through
+  # hiwonder_servos.yaml): the upper arm 52.8 degrees back, the gripper 44 degrees below the
+  # horizon ahead. With the camera on the wrist (the Dabai) the arm holds it to drive and approach
+  # empty-handed, and the camera sees the floor 0.17 to 1.2 m ahead (drivingPose).
+  look:      [0.0, -0.9215, 1.6755, 1.5917, 0.0]
 grasp_distance: 0.30           # m: the approach leaves the can this far ahead
 grasp_height: 0.06             # m: a standing can's centre
 lying_grasp_height: 0.035      # m: a lying can's axis is 0.033 up
@@ -41,7 +46,7 @@ capture_max: 0.95
 release_tolerance: 0.05
 arm_move_time: 1.5
 entity_standoff: 0.45          # m: navigate stops short of the can, approach finishes
-station_standoff: 0.35
+station_standoff: 0.44         # m: a bin 0.31 m across (the twin's: measure yours) + footprint_radius + 6.5 cm
 footprint_radius: 0.22         # m, JetRover base
 approach_gain: 1.5
 approach_speed: 0.15           # m/s during centring

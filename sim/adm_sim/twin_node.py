@@ -1,6 +1,10 @@
 """bullet_world: the twin on ROS. It steps the PyBullet world (adm_sim.twin) at 120 Hz and
 publishes /clock, so that the graph runs on simulated time (twin.launch sets use_sim_time
-before any node starts), and it stands in for the robot's drivers with their interfaces:
+before any node starts), and it stands in for the robot's drivers with their interfaces.
+With `~robot jetrover` those are the stock JetRover's drivers' (adm_sim.twin_jetrover: the
+servo controller, the chassis, odom_raw and the EKF, scan_raw and scan, hector's map -> odom),
+and `~camera dabai` renders the wrist Dabai on /depth_cam/...; with `~robot twin` (the
+default) they are these:
 
 - the base: `cmd_vel` in, odometry as TF odom -> base_footprint, and map -> odom (hector's
   transform: the twin localizes perfectly);
@@ -9,7 +13,7 @@ before any node starts), and it stands in for the robot's drivers with their int
   (std_msgs/Float64, each finger's inward travel in metres);
 - `/scan` (sensor_msgs/LaserScan) ray-cast in the LiDAR's plane; `map`, the arena's
   occupancy grid (what hector would have built);
-- with `~sensors rendered`: the D435i as realsense2_camera publishes it with
+- with `~sensors rendered`: the D435i (`~camera d435i`) as realsense2_camera publishes it with
   align_depth:=true (`camera/color/image_raw` rgb8, `camera/aligned_depth_to_color/image_raw`
   16UC1 in millimetres, `camera/color/camera_info`), and the Tello as tello_driver publishes
   it (`tello/image_raw`, rgb8, zero stamp, empty frame_id, no camera_info); the drone's pose
@@ -30,6 +34,7 @@ import sys
 import threading
 import time
 import warnings
+from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
 import numpy as np
@@ -51,11 +56,40 @@ from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
+from adm_sim.twin_jetrover import StockDrivers
 from adm_sim.worlds import generate_world
 from adm_sim.world import Container, Station, World, WorldConfig, laps_ended
 
 D435_VFOV_DEG = 42.0   # colour sensor, 16:9 modes
+# The Dabai DCW's colour stream at 640 x 360: its vertical field of view is not in the facts;
+# 50 degrees gives fx = fy = 386 and 79 degrees across, Orbbec's figure for the DCW.
+DABAI_VFOV_DEG = 50.0
 TELLO_VFOV_DEG = 55.0  # 960 x 720 stream (82.6 degrees diagonal)
+
+
+@dataclass
+class OnboardCamera:
+    """The grasp camera as its driver publishes it: the optical frame (a link of the URDF),
+    the stream's size and the topics."""
+    frame: str
+    camera: Camera
+    color_topic: str
+    depth_topic: str
+    info_topics: Tuple[str, ...]
+
+
+def onboard_camera(kind: str, d435_width: int, d435_height: int) -> OnboardCamera:
+    if kind == "d435i":  # realsense2_camera with align_depth:=true
+        return OnboardCamera("camera_color_optical_frame",
+                             Camera(d435_width, d435_height, D435_VFOV_DEG, near=0.1, far=6.0),
+                             "camera/color/image_raw", "camera/aligned_depth_to_color/image_raw",
+                             ("camera/color/camera_info",))
+    if kind == "dabai":  # orbbec_camera as the JetRover's depth_cam.launch starts it
+        return OnboardCamera("depth_cam_color_optical_frame",
+                             Camera(640, 360, DABAI_VFOV_DEG, near=0.1, far=6.0),
+                             "/depth_cam/rgb/image_raw", "/depth_cam/depth/image_raw",
+                             ("/depth_cam/rgb/camera_info", "/depth_cam/depth/camera_info"))
+    raise ValueError(f"~camera must be d435i or dabai, not {kind!r}")
 
 
 class Rate:
@@ -97,7 +131,13 @@ class BulletWorldNode:
     def __init__(self, mission: dict, statics: dict, urdf: str) -> None:
         self.mission = mission
         self.lock = threading.Lock()
-        self.twin = Twin(load_twin_config(mission, statics), urdf)
+        # twin: our interfaces (cmd_vel, arm_controller, gripper_controller, joint_states);
+        # jetrover: the stock robot's drivers' (adm_sim.twin_jetrover).
+        self.robot = rospy.get_param("~robot", "twin")
+        if self.robot not in ("twin", "jetrover"):
+            raise ValueError(f"~robot must be twin or jetrover, not {self.robot!r}")
+        self.twin = Twin(load_twin_config(mission, statics), urdf,
+                         lidar_link="lidar_frame" if self.robot == "jetrover" else "laser")
         self.sensors_mode = rospy.get_param("~sensors", "synthetic")
         if self.sensors_mode not in ("synthetic", "rendered"):
             raise ValueError(f"~sensors must be synthetic or rendered, not {self.sensors_mode!r}")
@@ -108,9 +148,9 @@ class BulletWorldNode:
         drone = mission["drone"]
         self.flight = DroneFlight(drone["waypoints"], float(drone["speed"]))
         self.camera_pitch = float(drone["camera_pitch"])
-        self.d435 = Camera(int(rospy.get_param("~d435_width", 424)),
-                           int(rospy.get_param("~d435_height", 240)), D435_VFOV_DEG, near=0.1,
-                           far=6.0)
+        self.onboard = onboard_camera(rospy.get_param("~camera", "d435i"),
+                                      int(rospy.get_param("~d435_width", 424)),
+                                      int(rospy.get_param("~d435_height", 240)))
         self.tello = Camera(960, 720, TELLO_VFOV_DEG, near=0.1, far=8.0)
         # The graph sees the world on clock ticks: every tick advances the physics by
         # STEP_HZ / clock_rate steps, then publishes /clock and what is due, so that nothing is
@@ -119,14 +159,14 @@ class BulletWorldNode:
         # and its fan-out cost as much as the physics at 120 Hz.
         clock_rate = float(rospy.get_param("~clock_rate", 60.0))
         self.steps_per_tick = steps_per_tick(clock_rate)
-        self.rates = {"tf": Rate(50.0), "joints": Rate(30.0),
+        self.rates = {"tf": Rate(50.0), "joints": Rate(30.0), "odom_raw": Rate(50.0),
                       "scan": Rate(float(rospy.get_param("~scan_rate", 10.0))),
-                      "d435": Rate(float(rospy.get_param("~d435_rate", 6.0))),
+                      "onboard": Rate(float(rospy.get_param("~camera_rate", 6.0))),
                       "tello": Rate(float(rospy.get_param("~tello_rate", 5.0))),
                       "sensors": Rate(50.0), "diagnostics": Rate(1.0), "markers": Rate(5.0)}
         self.tello_silent_until = 0.0
         self.records: List[EntityRecord] = []
-        self.counters: Dict[str, int] = {"steps": 0, "d435_frames": 0, "tello_frames": 0,
+        self.counters: Dict[str, int] = {"steps": 0, "onboard_frames": 0, "tello_frames": 0,
                                          "rejected/fault": 0, "rejected/arm_command": 0}
         self.render_seconds = 0.0
         self.reported_deliveries: Dict[str, str] = {}
@@ -145,13 +185,15 @@ class BulletWorldNode:
             warnings.simplefilter("ignore", SyntaxWarning)
             self.clock = rospy.Publisher("/clock", Clock, queue_size=None)
             self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=None)
-            self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=None)
-            self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=None)
+            if self.robot == "twin":  # the stock robot's come from its drivers' stand-in
+                self.joint_pub = rospy.Publisher("joint_states", JointState, queue_size=None)
+                self.scan_pub = rospy.Publisher("scan", LaserScan, queue_size=None)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
-        self.color_pub = rospy.Publisher("camera/color/image_raw", Image, queue_size=2)
-        self.depth_pub = rospy.Publisher("camera/aligned_depth_to_color/image_raw", Image, queue_size=2)
-        self.info_pub = rospy.Publisher("camera/color/camera_info", CameraInfo, queue_size=2)
+        self.color_pub = rospy.Publisher(self.onboard.color_topic, Image, queue_size=2)
+        self.depth_pub = rospy.Publisher(self.onboard.depth_topic, Image, queue_size=2)
+        self.info_pubs = [rospy.Publisher(topic, CameraInfo, queue_size=2)
+                          for topic in self.onboard.info_topics]
         self.tello_pub = rospy.Publisher("tello/image_raw", Image, queue_size=2)
         self.mocap_pub = rospy.Publisher("vrpn_client_node/tello/pose", PoseStamped, queue_size=10)
         self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
@@ -159,9 +201,13 @@ class BulletWorldNode:
         # The scripted flight's loop covers the arena: each loop that ends is a sweep.
         self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
         self.marker_pub = rospy.Publisher("twin/markers", MarkerArray, queue_size=1)
-        rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
-        rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm, queue_size=1)
-        rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper, queue_size=1)
+        self.stock: Optional[StockDrivers] = None
+        if self.robot == "jetrover":
+            self.stock = StockDrivers(self.twin, urdf, self.lock, self.base_frame, self.counters)
+        else:
+            rospy.Subscriber("cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
+            rospy.Subscriber("arm_controller/command", JointTrajectory, self.on_arm, queue_size=1)
+            rospy.Subscriber("gripper_controller/command", Float64, self.on_gripper, queue_size=1)
         rospy.Subscriber("twin/fault", String, self.on_fault, queue_size=10)
         rospy.Subscriber("memory/records", MemorySnapshot, self.on_records, queue_size=1)
         self.publish_map()
@@ -218,11 +264,14 @@ class BulletWorldNode:
         R = self.tello_mount_rotation()
         (mount.transform.rotation.x, mount.transform.rotation.y, mount.transform.rotation.z,
          mount.transform.rotation.w) = quaternion_from_matrix(R)
-        odom = TransformStamped()
-        odom.header.frame_id = "map"
-        odom.child_frame_id = "odom"
-        odom.transform.rotation.w = 1.0
-        self.tf_static.sendTransform([mount, odom])
+        static = [mount]
+        if self.stock is None:  # the stock robot's map -> odom is hector's, on each scan
+            odom = TransformStamped()
+            odom.header.frame_id = "map"
+            odom.child_frame_id = "odom"
+            odom.transform.rotation.w = 1.0
+            static.append(odom)
+        self.tf_static.sendTransform(static)
 
     def tello_mount_rotation(self) -> np.ndarray:
         """Optical axes of the Tello camera in the drone's body frame: z forward and pitched
@@ -297,14 +346,17 @@ class BulletWorldNode:
         return rospy.Time.from_sec(self.twin.time)
 
     def publish_tf(self, stamp: rospy.Time) -> None:
-        x, y, yaw = self.twin.robot_pose()
-        base = TransformStamped()
-        base.header.stamp = stamp
-        base.header.frame_id = "odom"
-        base.child_frame_id = self.base_frame
-        base.transform.translation.x, base.transform.translation.y = x, y
-        base.transform.rotation.z, base.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-        transforms = [base]
+        if self.stock is not None:
+            transforms = self.stock.ekf_transforms(stamp)
+        else:
+            x, y, yaw = self.twin.robot_pose()
+            base = TransformStamped()
+            base.header.stamp = stamp
+            base.header.frame_id = "odom"
+            base.child_frame_id = self.base_frame
+            base.transform.translation.x, base.transform.translation.y = x, y
+            base.transform.rotation.z, base.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+            transforms = [base]
         if self.sensors_mode == "rendered" and self.twin.time >= self.tello_silent_until:
             position, drone_yaw = self.twin.drone_pose
             drone = TransformStamped()
@@ -366,12 +418,14 @@ class BulletWorldNode:
         info.P = [f, 0.0, cx, 0.0, 0.0, f, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
         return info
 
-    def publish_d435(self, stamp: rospy.Time) -> None:
-        position, forward, up = self.twin.optical_pose("camera_color_optical_frame")
+    def publish_onboard(self, stamp: rospy.Time) -> None:
+        """The grasp camera's frame, rendered from its optical frame's pose now (on the
+        wrist, the pose the arm gives it at this stamp)."""
+        frame = self.onboard.frame
+        position, forward, up = self.twin.optical_pose(frame)
         started = time.perf_counter()
-        rgb, depth = self.twin.render(self.d435, position, forward, up, depth=True)
+        rgb, depth = self.twin.render(self.onboard.camera, position, forward, up, depth=True)
         self.render_seconds += time.perf_counter() - started
-        frame = "camera_color_optical_frame"
         depth_msg = Image()
         depth_msg.header.stamp = stamp
         depth_msg.header.frame_id = frame
@@ -379,10 +433,12 @@ class BulletWorldNode:
         depth_msg.encoding = "16UC1"
         depth_msg.step = depth_msg.width * 2
         depth_msg.data = np.clip(depth * 1000.0, 0, 65535).astype(np.uint16).tobytes()
-        self.info_pub.publish(self.camera_info(self.d435, stamp, frame))
+        info = self.camera_info(self.onboard.camera, stamp, frame)
+        for pub in self.info_pubs:  # the Dabai's depth is registered: one model for both
+            pub.publish(info)
         self.color_pub.publish(self.image(rgb, stamp, frame))
         self.depth_pub.publish(depth_msg)
-        self.counters["d435_frames"] += 1
+        self.counters["onboard_frames"] += 1
 
     def publish_tello(self) -> None:
         position, yaw = self.twin.drone_pose
@@ -493,18 +549,27 @@ class BulletWorldNode:
                 self.publish_tf(stamp)
             if self.rates["markers"].due(t):
                 self.publish_markers(stamp)
-            if self.rates["joints"].due(t):
-                self.publish_joints(stamp)
-            # Ray casting costs 6 % of the loop, and in the twin only rviz reads the scan.
-            if self.rates["scan"].due(t) and self.scan_pub.get_num_connections() > 0:
-                self.publish_scan(stamp)
+            if self.stock is not None:
+                if self.rates["joints"].due(t):
+                    self.stock.publish_servos(stamp)
+                if self.rates["odom_raw"].due(t):
+                    self.stock.publish_odom_raw(stamp)
+                if self.rates["scan"].due(t):  # hector corrects odom on each scan
+                    self.stock.publish_scans(stamp)
+                    self.tf_pub.publish(TFMessage(transforms=[self.stock.hector_transform(stamp)]))
+            else:
+                if self.rates["joints"].due(t):
+                    self.publish_joints(stamp)
+                # Ray casting costs 6 % of the loop, and in the twin only rviz reads the scan.
+                if self.rates["scan"].due(t) and self.scan_pub.get_num_connections() > 0:
+                    self.publish_scan(stamp)
             if self.synthetic is not None:
                 if self.rates["sensors"].due(t):
                     self.sync_synthetic_world()
                     self.synthetic.publish(stamp, self.records)
             else:
-                if self.rates["d435"].due(t):
-                    self.publish_d435(stamp)
+                if self.rates["onboard"].due(t):
+                    self.publish_onboard(stamp)
                 if self.rates["tello"].due(t) and t >= self.tello_silent_until:
                     self.publish_tello()
             if twin.delivered != self.reported_deliveries:

@@ -33,18 +33,35 @@ def flat_keys(tree: Dict[str, object], prefix: str) -> set:
     return keys
 
 
-def allowed_differences() -> Dict[str, str]:
-    """Parameter -> why the robot and the twin differ in it."""
-    twin_executor = yaml.safe_load((ROOT / "config/twin/executor.yaml").read_text())
-    allowed = {key: "the twin's arm is not Hiwonder's (config/twin/executor.yaml)"
-               for key in flat_keys(twin_executor, "/skill_executor")}
+def allowed_differences(twin_arm: bool = True) -> Dict[str, str]:
+    """Parameter -> why the robot and the twin differ in it. `twin_arm`: the twin runs its
+    own robot (config/twin/executor.yaml), not the stock one."""
+    allowed: Dict[str, str] = {}
+    if twin_arm:
+        twin_executor = yaml.safe_load((ROOT / "config/twin/executor.yaml").read_text())
+        allowed = {key: "the twin's arm is not Hiwonder's (config/twin/executor.yaml)"
+                   for key in flat_keys(twin_executor, "/skill_executor")}
     for node in ("memory_server", "planner", "skill_executor"):
         allowed[f"/{node}/static_memory"] = "the twin's arena and bins"
     allowed["/memory_server/journal_path"] = "the robot keeps a journal across crashes"
     allowed["/memory_server/mission_id"] = "named after the journal"
     allowed["/tello_bridge/camera_info_url"] = "each camera's own calibration"
-    allowed["/tello_bridge/gripper_frame"] = "each URDF's name for the gripper's frame"
+    if twin_arm:
+        allowed["/tello_bridge/gripper_frame"] = "each URDF's name for the gripper's frame"
     return allowed
+
+
+def differences(robot: Dict[str, object], twin: Dict[str, object], allowed: Dict[str, str],
+                nodes=SHARED_NODES) -> list:
+    found = []
+    for node in nodes:
+        keys = {k for k in set(robot) | set(twin) if k.split("/")[1] == node}
+        assert keys, f"neither graph runs {node}"
+        for key in sorted(keys):
+            if key not in allowed and robot.get(key, "<unset>") != twin.get(key, "<unset>"):
+                found.append(f"{key}: robot {robot.get(key, '<unset>')!r}, "
+                             f"twin {twin.get(key, '<unset>')!r}")
+    return found
 
 
 @pytest.mark.parametrize("launch_file", LAUNCH_FILES)
@@ -55,16 +72,21 @@ def test_every_launch_file_parses_with_its_defaults(launch_file: str) -> None:
 def test_the_robot_runs_the_shared_nodes_as_the_twin_tests_them() -> None:
     robot = dump_params("jetrover.launch", "camera:=d435i")  # the twin renders a D435i
     twin = dump_params("twin.launch", "sensors:=rendered")
-    allowed = allowed_differences()
-    differences = []
-    for node in SHARED_NODES:
-        keys = {k for k in set(robot) | set(twin) if k.split("/")[1] == node}
-        assert keys, f"neither graph runs {node}"
-        for key in sorted(keys):
-            if key not in allowed and robot.get(key, "<unset>") != twin.get(key, "<unset>"):
-                differences.append(f"{key}: robot {robot.get(key, '<unset>')!r}, "
-                                   f"twin {twin.get(key, '<unset>')!r}")
-    assert not differences, "\n".join(differences)
+    found = differences(robot, twin, allowed_differences())
+    assert not found, "\n".join(found)
+
+
+@pytest.mark.parametrize("camera", ["dabai", "d435i"])
+def test_the_stock_twin_runs_the_robots_nodes_with_the_robots_parameters(camera: str) -> None:
+    # twin.launch robot:=jetrover runs jetrover_graph.launch, as the robot does: the
+    # executor's, the detector's, the Tello bridge's and the arm bridge's parameters are the
+    # robot's, apart from the arena and the calibration files.
+    robot = dump_params("jetrover.launch", f"camera:={camera}")
+    twin = dump_params("twin.launch", "robot:=jetrover", "sensors:=rendered", f"camera:={camera}")
+    found = differences(robot, twin, allowed_differences(twin_arm=False),
+                        SHARED_NODES + ("hiwonder_arm_bridge",))
+    assert not found, "\n".join(found)
+    assert twin["/bullet_world/robot"] == "jetrover" and twin["/bullet_world/camera"] == camera
 
 
 def test_the_stock_camera_is_the_wrist_dabai() -> None:

@@ -138,3 +138,22 @@ def test_the_driver_clamps_what_it_is_sent():
     assert goals[1].goal == 1000 and goals[1].duration == 0.5
     assert goals[2].goal == 300 and goals[2].duration == 30.0
     assert 7 not in goals  # no servo 7 on the bus
+
+
+def test_dead_reckoning_turns_the_body_velocity_by_the_yaw():
+    from adm_sim.twin_jetrover import advance
+    # Facing +y (yaw pi/2), 0.2 m/s ahead and 0.1 m/s to the left for 2 s: 0.4 m along +y and
+    # 0.2 m along -x; the yaw turns by 0.1 rad/s * 2 s.
+    pose = [1.0, 0.0, math.pi / 2]
+    advance(pose, 0.2, 0.1, 0.1, 2.0)
+    assert pose == pytest.approx([0.8, 0.4, math.pi / 2 + 0.2])
+
+
+def test_hectors_correction_puts_the_odom_pose_on_the_truth():
+    from adm_sim.twin_jetrover import map_to_odom
+    # odom says (1, 0, 0); the robot is at (2, 1) facing +y: map -> odom turns by pi/2 and
+    # moves odom's origin to (2, 1) - R(pi/2) (1, 0) = (2, 0).
+    x, y, yaw = map_to_odom((2.0, 1.0, math.pi / 2), [1.0, 0.0, 0.0])
+    assert (x, y, yaw) == pytest.approx((2.0, 0.0, math.pi / 2))
+    c, s = math.cos(yaw), math.sin(yaw)
+    assert (x + c * 1.0, y + s * 1.0) == pytest.approx((2.0, 1.0))

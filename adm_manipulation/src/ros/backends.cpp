@@ -264,6 +264,7 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("gripper_open", gripper_open_, gripper_open_);
   pnh.param("gripper_closed", gripper_closed_, gripper_closed_);
   pnh.param("capture_min", capture_min_, capture_min_);
+  pnh.param("camera/on_wrist", camera_on_wrist_, camera_on_wrist_);
   pnh.param("capture_max", capture_max_, capture_max_);
   pnh.param("arm_move_time", arm_move_time_, arm_move_time_);
   pnh.param("arm_settle_time", arm_settle_time_, arm_settle_time_);
@@ -298,6 +299,12 @@ JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
       for (int i = 0; i < values.size(); ++i) joints.push_back(static_cast<double>(values[i]));
       arm_poses_[name] = joints;
     }
+  }
+  if (camera_on_wrist_ && !arm_poses_.count(drivingPose(true, false))) {
+    throw memory::MemoryError(
+        "skill_executor: a camera on the wrist (~camera/on_wrist) needs the arm pose `look` in "
+        "~arm_poses: the pose "
+        "that points the wrist camera at the floor ahead");
   }
   move_base_ = std::make_unique<actionlib::SimpleActionClient<move_base_msgs::MoveBaseAction>>(
       nh_, move_base, true);
@@ -357,12 +364,23 @@ SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempt
   if (!goal) return {false, false, why};
   // Drive with the arm stowed: a grasp that failed or was preempted may have left it
   // reaching out in front of the base, where it would sweep the floor.
-  if (arm_pose_ != "carry" && !armTo("carry", preempted, why)) return {false, true, why};
+  const std::string stow = drivingPose(camera_on_wrist_, holding());
+  if (arm_pose_ != stow && !armTo(stow, preempted, why)) return {false, true, why};
   return moveBase(*goal, preempted);
 }
 
 SkillResult JetroverBackend::approach(const SkillRequest& request, const Preempted& preempted) {
+  std::string why;
+  const std::string look = drivingPose(camera_on_wrist_, false);
+  if (camera_on_wrist_ && arm_pose_ != look && !armTo(look, preempted, why)) {
+    return {false, true, why};
+  }
   return centreOnTarget(request, preempted);
+}
+
+bool JetroverBackend::holding() {
+  const double servo = gripperPosition();
+  return servo > capture_min_ && servo < capture_max_;
 }
 
 bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted, std::string& why) {

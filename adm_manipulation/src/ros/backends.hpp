@@ -168,6 +168,9 @@ class JetroverBackend : public RosBackendBase {
   double joint_tolerance_ = 0.05;   ///< rad
   double release_tolerance_ = 0.2;  ///< servo units from gripper_open_ that count as open
   std::string arm_pose_;            ///< the named pose the joints last reached; empty: unknown
+  bool camera_on_wrist_ = false;    ///< ~camera/on_wrist: the grasp camera rides on link4
+  /// Whether the gripper servo reads "closed on a can" (within capture_min..capture_max).
+  bool holding();
   std::vector<Eigen::Vector2d> place_slots_;  ///< ~place_slots, see placeSlot
   double place_distance_ = 0.35;  ///< m ahead of the base a slot is placed (~station_standoff)
   std::optional<ArmGeometry> arm_geometry_;  ///< ~arm_geometry: run-time IK for the grasp

@@ -147,6 +147,13 @@ struct ArmGeometry {
 std::optional<std::vector<double>> levelGraspIk(const Eigen::Vector3d& target,
                                                 const ArmGeometry& arm);
 
+/// The named arm pose to drive and to look for a can in. A camera on the deck sees past an
+/// arm folded back at "carry". A camera on the wrist (the stock JetRover's Dabai) sees only
+/// where the arm points it: with the hand empty the arm holds "look" (the gripper pointed at
+/// the floor ahead), so the camera sees what the robot drives to, approaches and grasps; with
+/// a can in the hand it folds to "carry".
+std::string drivingPose(bool camera_on_wrist, bool holding);
+
 /// Inverse kinematics with the gripper pointing straight down, for a can lying on its side:
 /// joint1..joint5 that put the grasp point at `target` (base frame), the wrist rolled
 /// (joint5) so the fingers close across the can's axis, whose yaw in the base frame is
