@@ -88,5 +88,8 @@
 
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
         output="screen" required="true" args="--end-launch --timeout $(arg timeout) --stall $(arg stall) --truth twin/truth --json '$(arg report_json)'"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find adm)/config/twin.rviz">
+    <!-- config/twin.rviz shows the D435i's image; the Dabai's is on the vendor's topic. -->
+    <remap if="$(eval camera == 'dabai')" from="/camera/color/image_raw" to="/depth_cam/rgb/image_raw"/>
+  </node>
 </launch>
