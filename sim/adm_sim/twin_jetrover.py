@@ -59,6 +59,21 @@ def advance(pose: List[float], vx: float, vy: float, yaw_rate: float, dt: float)
     pose[2] = math.remainder(pose[2] + yaw_rate * dt, math.tau)
 
 
+def full_circle_scan(twin: Twin, stamp: rospy.Time, frame: str, range_min: float,
+                     range_max: float) -> LaserScan:
+    """One 360-beam revolution of the 2-D LiDAR, ray-cast in its plane (the twin's `scan`, the
+    stock robot's `scan_raw`)."""
+    angles = np.linspace(-math.pi, math.pi, 360, endpoint=False)
+    scan = LaserScan()
+    scan.header.stamp = stamp
+    scan.header.frame_id = frame
+    scan.angle_min, scan.angle_increment = -math.pi, 2 * math.pi / 360
+    scan.angle_max = scan.angle_min + scan.angle_increment * 359
+    scan.scan_time, scan.range_min, scan.range_max = 0.1, range_min, range_max
+    scan.ranges = twin.scan(angles, range_max).tolist()
+    return scan
+
+
 def map_to_odom(truth: Tuple[float, float, float], odom: List[float]) -> Tuple[float, float, float]:
     """The transform map -> odom (x, y, yaw) that puts the odom pose `odom` on the pose
     `truth` in map: what a perfect scan matcher (hector) would publish."""
@@ -212,17 +227,11 @@ class StockDrivers:
 
     # --- the LiDAR and hector ----------------------------------------------------------
     def publish_scans(self, stamp: rospy.Time) -> None:
-        angles = np.linspace(-math.pi, math.pi, 360, endpoint=False)
-        ranges = self.twin.scan(angles, 12.0)
-        raw = LaserScan()
-        raw.header.stamp = stamp
-        raw.header.frame_id = "lidar_frame"
-        raw.angle_min, raw.angle_increment = -math.pi, 2 * math.pi / 360
-        raw.angle_max = raw.angle_min + raw.angle_increment * 359
-        raw.scan_time, raw.range_min, raw.range_max = 0.1, 0.15, 12.0
-        raw.ranges = ranges.tolist()
+        raw = full_circle_scan(self.twin, stamp, "lidar_frame", 0.15, 12.0)
         self.scan_raw_pub.publish(raw)
         # laser_filters' LaserScanAngularBoundsFilter: the beams within +-1.6 rad.
+        angles = raw.angle_min + raw.angle_increment * np.arange(len(raw.ranges))
+        ranges = np.asarray(raw.ranges)
         keep = np.nonzero(np.abs(angles) <= SCAN_FILTER)[0]
         scan = LaserScan()
         scan.header = raw.header

@@ -56,7 +56,7 @@ from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
 from adm_sim.twin_flight import DroneFlight
-from adm_sim.twin_jetrover import StockDrivers
+from adm_sim.twin_jetrover import StockDrivers, full_circle_scan
 from adm_sim.worlds import generate_world
 from adm_sim.world import Container, Station, World, WorldConfig, laps_ended
 
@@ -384,15 +384,7 @@ class BulletWorldNode:
         self.joint_pub.publish(msg)
 
     def publish_scan(self, stamp: rospy.Time) -> None:
-        angles = np.linspace(-math.pi, math.pi, 360, endpoint=False)
-        msg = LaserScan()
-        msg.header.stamp = stamp
-        msg.header.frame_id = "laser"
-        msg.angle_min, msg.angle_increment = -math.pi, 2 * math.pi / 360
-        msg.angle_max = msg.angle_min + msg.angle_increment * 359
-        msg.scan_time, msg.range_min, msg.range_max = 0.1, 0.05, 8.0
-        msg.ranges = self.twin.scan(angles, 8.0).tolist()
-        self.scan_pub.publish(msg)
+        self.scan_pub.publish(full_circle_scan(self.twin, stamp, "laser", 0.05, 8.0))
 
     def image(self, rgb: np.ndarray, stamp: rospy.Time, frame: str) -> Image:
         msg = Image()
