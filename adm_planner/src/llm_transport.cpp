@@ -8,9 +8,12 @@
 #include <iostream>
 #include <mutex>
 #include <regex>
+#include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include <curl/curl.h>
+#include <yaml-cpp/yaml.h>
 
 #include "adm/memory/types.hpp"
 
@@ -455,6 +458,43 @@ LlmAnswer LlmClient::requestPlan(const std::string& query, const std::vector<std
   }
   answer.latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return answer;
+}
+
+LlmConfig loadLlmConfig(const std::string& path, LlmConfig config) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  const auto positive = [&](const char* key, auto& field) {
+    if (!root[key]) return;
+    using Field = std::remove_reference_t<decltype(field)>;
+    Field value{};
+    try {
+      value = root[key].as<Field>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument(path + ": " + key + " must be a number");
+    }
+    if (!(value > 0) || !std::isfinite(static_cast<double>(value))) {
+      throw std::invalid_argument(path + ": " + key + " must be positive");
+    }
+    field = value;
+  };
+  positive("timeout", config.timeout);
+  positive("backoff_base", config.backoff_base);
+  positive("backoff_max", config.backoff_max);
+  positive("max_retry_after", config.max_retry_after);
+  positive("max_output_tokens", config.max_output_tokens);
+  if (root["max_retries"]) {  // zero retries is a choice
+    try {
+      config.max_retries = root["max_retries"].as<int>();
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument(path + ": max_retries must be a whole number");
+    }
+    if (config.max_retries < 0) throw std::invalid_argument(path + ": max_retries must be >= 0");
+  }
+  return config;
 }
 
 }  // namespace adm::planner

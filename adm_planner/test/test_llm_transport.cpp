@@ -261,5 +261,38 @@ TEST_F(LiveServer, RetriesRunOutAndConnectionErrorsAreReported) {
   EXPECT_NE(refused.errors.front().find("connection error"), std::string::npos);
 }
 
+TEST(LoadLlmConfig, ReadsTheTransportsKeysFromLlmClientsFile) {
+  // config/llm_client.yaml is the one home of these settings; the struct's defaults agree
+  // with it, so a client built without the file behaves the same.
+  const LlmConfig shipped = loadLlmConfig(std::string(ADM_CONFIG_DIR) + "/llm_client.yaml");
+  const LlmConfig defaults;
+  EXPECT_DOUBLE_EQ(shipped.max_retry_after, 5.0);
+  EXPECT_DOUBLE_EQ(shipped.max_retry_after, defaults.max_retry_after);
+  EXPECT_DOUBLE_EQ(shipped.timeout, defaults.timeout);
+  EXPECT_EQ(shipped.max_retries, defaults.max_retries);
+  EXPECT_DOUBLE_EQ(shipped.backoff_base, defaults.backoff_base);
+  EXPECT_DOUBLE_EQ(shipped.backoff_max, defaults.backoff_max);
+  EXPECT_EQ(shipped.max_output_tokens, defaults.max_output_tokens);
+
+  const std::string path = ::testing::TempDir() + "/llm_client_bad.yaml";
+  const auto refused = [&](const std::string& text) -> std::string {
+    std::ofstream(path) << text;
+    try {
+      loadLlmConfig(path);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(refused("max_retry_after: soon\n").find("max_retry_after must be a number"),
+            std::string::npos);
+  EXPECT_NE(refused("timeout: -1\n").find("timeout must be positive"), std::string::npos);
+  EXPECT_NE(refused("max_retries: -2\n").find("max_retries must be >= 0"), std::string::npos);
+  std::ofstream(path) << "max_retries: 0\ntimeout: 2.5\n";
+  const LlmConfig read = loadLlmConfig(path);
+  EXPECT_EQ(read.max_retries, 0);
+  EXPECT_DOUBLE_EQ(read.timeout, 2.5);
+}
+
 }  // namespace
 }  // namespace adm::planner

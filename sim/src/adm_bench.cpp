@@ -246,7 +246,8 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
   std::ifstream prompt_file(dir + "/llm_system_prompt.txt");
   std::string prompt((std::istreambuf_iterator<char>(prompt_file)), {});
   prompt.erase(prompt.find_last_not_of(" \n\r\t") + 1);
-  adm::planner::LlmConfig llm;
+  // The transport's settings are llm_client's (one file for both clients).
+  adm::planner::LlmConfig llm = adm::planner::loadLlmConfig(dir + "/llm_client.yaml");
   llm.api = adm::planner::wireApiFromBackend(o.live_api);
   llm.base_url = o.live_url;
   llm.model = o.live_model;

@@ -298,3 +298,20 @@ def test_the_querys_own_schema_goes_on_the_wire_and_judges_the_answer(server, ap
     # Without one, the client's own schema (config/plan.schema.json) is the judge again.
     server.script([])
     assert client.request_plan(QUERY, []).success
+
+
+def test_the_clients_defaults_are_config_llm_client_yaml():
+    # config/llm_client.yaml is the one home of the client's settings: the dataclass's
+    # defaults (and the C++ transport's, checked by LoadLlmConfig in gtest) agree with it.
+    from pathlib import Path
+
+    import yaml
+
+    from adm_llm.client import ClientConfig
+    shipped = yaml.safe_load((Path(__file__).resolve().parents[2] / "config" / "llm_client.yaml")
+                             .read_text(encoding="utf-8"))
+    defaults = ClientConfig()
+    for key in ("timeout", "max_retries", "backoff_base", "backoff_max", "max_retry_after",
+                "max_output_tokens", "deadline", "max_response_bytes", "base_url", "model",
+                "dialect"):
+        assert getattr(defaults, key) == shipped[key], key

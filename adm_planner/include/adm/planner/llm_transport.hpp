@@ -43,9 +43,16 @@ struct LlmConfig {
   int max_retries = 4;        ///< transient failures only
   double backoff_base = 1.0;  ///< seconds, doubled per retry, equal jitter
   double backoff_max = 30.0;
-  double max_retry_after = 60.0;
+  double max_retry_after = 5.0;  ///< seconds: the cap on a server's Retry-After
   int max_output_tokens = 2000;
 };
+
+/// `defaults` with the transport's keys of an llm_client parameter file
+/// (config/llm_client.yaml: timeout, max_retries, backoff_base, backoff_max,
+/// max_retry_after, max_output_tokens), so that adm_bench's C++ client and llm_client read
+/// their settings from one file. A key that is not a number (or not positive) throws
+/// std::invalid_argument naming it; base_url, model and dialect stay the caller's.
+LlmConfig loadLlmConfig(const std::string& path, LlmConfig defaults = {});
 
 struct TokenUsage {
   long input = 0;
