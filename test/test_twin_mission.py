@@ -115,8 +115,9 @@ class TwinMission(unittest.TestCase):
         """Each positive observation against the truth published just before it (1 Hz): the
         distance to the nearest can of its class that is not in the gripper."""
         errors: Dict[str, List[float]] = {"onboard": [], "aerial": []}
-        self.worst_aerial = ""  # what the worst aerial report was, for a failure's message
-        worst = -1.0
+        # What each source's worst report was, for a failure's message and the printed figures.
+        self.worst: Dict[str, str] = {"onboard": "", "aerial": ""}
+        worst = {"onboard": -1.0, "aerial": -1.0}
         with self.lock:
             truths = list(self.truths)
             observations = list(self.observations)
@@ -129,16 +130,18 @@ class TwinMission(unittest.TestCase):
             # The truths just before and just after: a can pushed in between is at either.
             bracket = before[-1:] + [t for t in truths if t["time"] > stamp][:1]
             # Cans in a bin count: seeing one there is a correct observation (memory
-            # refuses it as inside_station).
+            # refuses it as inside_station). So does the wrist camera's view of the can in the
+            # gripper, which it localizes where it is; the drone's view of it projects to the
+            # floor, so an aerial report is judged against the cans not held.
             cans = [c for truth in bracket for name, c in truth["cans"].items()
-                    if classes.get(name) == cls and name != truth["held"]]
+                    if classes.get(name) == cls and (source == "onboard" or name != truth["held"])]
             if cans:
                 error = min(math.hypot(c[0] - x, c[1] - y) for c in cans)
                 errors[source].append(error)
-                if source == "aerial" and error > worst:
-                    worst = error
-                    self.worst_aerial = (f"{cls} at ({x:.2f}, {y:.2f}) stamped {stamp:.2f} s, "
-                                         f"holding {bracket[0]['held']}")
+                if error > worst[source]:
+                    worst[source] = error
+                    self.worst[source] = (f"{cls} at ({x:.2f}, {y:.2f}) stamped {stamp:.2f} s, "
+                                          f"holding {bracket[0]['held']}")
         return errors
 
     def progress(self) -> str:
@@ -208,12 +211,12 @@ class TwinMission(unittest.TestCase):
                 print(f"twin localization, {source}: {len(errors)} observations, median "
                       f"{100 * statistics.median(errors):.1f} cm, 90th percentile "
                       f"{100 * errors[int(0.9 * (len(errors) - 1))]:.1f} cm, max "
-                      f"{100 * errors[-1]:.1f} cm")
+                      f"{100 * errors[-1]:.1f} cm ({self.worst[source]})")
                 self.assertLess(statistics.median(errors), 0.05)
             # The drone sees the can in the gripper; projected to the floor it would be a
             # can up to half a metre from any (the bridge drops it: rejected/in_gripper).
             self.assertLess(max(localization["aerial"]), 0.25,
-                            f"an aerial report of a can that is not there: {self.worst_aerial}")
+                            f"an aerial report of a can that is not there: {self.worst['aerial']}")
         print(f"twin mission ({SCENARIO}): {self.status.delivered}/{self.status.total} delivered, "
               f"{self.truth['correct']} in the right bin by the physics' truth, "
               f"{self.status.skills_executed} skills, {rospy.get_time():.0f} s simulated")
