@@ -6,8 +6,6 @@ k: 8                       # paper, task-level study (live pilot: 6)
 sigma_min: 0.1             # below this decayed confidence a record is not retrieved
 max_reasks: 2              # the one re-ask budget per planning call (schema or validator
                            # rejections), then the policy answers
-query_schema: true         # send each ask its query's own schema (querySchema): ids, skills,
-                           # stations and poses the validator accepts; false: plan.schema.json
 use_distance: true         # Eq. 6 distance term (false: ablation)
 skill_profile: default     # a profile of config/skills.yaml
 map_frame: map

@@ -9,6 +9,9 @@
   <arg name="model" default="gpt-5-mini"/>
   <arg name="dialect" default="auto"
        doc="structured output of the chat API: auto, openai, json_object_schema or json_object"/>
+  <arg name="query_schema" default="true"
+       doc="send each ask its query's own schema (querySchema): the ids, skills, stations and
+            poses the validator accepts; false: config/plan.schema.json, for comparison"/>
   <arg name="output" default="screen"/>
   <arg name="api_key_file" default=""
        doc="file with the API key, mode 0600; keeps it out of roslaunch's log (which records
@@ -19,6 +22,7 @@
     <param name="backend" value="$(arg backend)"/>
     <param name="expected_entities" value="$(arg expected_entities)"/>
     <param name="skill_profile" value="$(arg skill_profile)"/>
+    <param name="query_schema" value="$(arg query_schema)"/>
     <param name="static_memory" value="$(arg static_memory)"/>
     <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>

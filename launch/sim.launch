@@ -8,6 +8,7 @@
   <arg name="model" default="gpt-5-mini"/>
   <arg name="dialect" default="auto" doc="auto, openai, json_object_schema or json_object"/>
   <arg name="skill_profile" default="default" doc="default, or live_pilot (the paper's seven skills)"/>
+  <arg name="query_schema" default="true" doc="false: every ask under config/plan.schema.json"/>
   <arg name="mission" default="$(find adm)/config/sim_mission.yaml"/>
   <arg name="robot_speed" default="0.0" doc="m/s; 0 takes the mission file's"/>
   <arg name="journal_path" default=""/>
@@ -34,6 +35,7 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="dialect" value="$(arg dialect)"/>
     <arg name="skill_profile" value="$(arg skill_profile)"/>
+    <arg name="query_schema" value="$(arg query_schema)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)"

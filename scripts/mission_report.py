@@ -91,7 +91,12 @@ class MissionReport:
                "failed_skills": dict(self.failed_skills)}
         if s is not None:
             doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
-                       planner_calls=s.planner_calls, context_proxy_total=s.context_proxy_total,
+                       planner_calls=s.planner_calls, llm_sessions=s.llm_sessions,
+                       asks=s.backend_calls, reasks=s.reasks, fallbacks=s.fallbacks,
+                       first_asks_accepted=s.first_asks_accepted,
+                       ask_latency_p50=round(s.ask_latency_p50, 3),
+                       ask_latency_p95=round(s.ask_latency_p95, 3), input_tokens=s.input_tokens,
+                       output_tokens=s.output_tokens, context_proxy_total=s.context_proxy_total,
                        replans=dict(zip(s.replan_reasons, s.replan_counts)))
         if self.truth:
             doc["truth"] = yaml.safe_load(self.truth)
@@ -119,6 +124,9 @@ class MissionReport:
             f"  planner calls {s.planner_calls}: backend asks {s.backend_calls} (re-asks {s.reasks}), "
             f"HTTP posts {s.http_posts} (retries {s.http_retries}), fallbacks {s.fallbacks}, "
             f"rejected plans {s.rejected_plans}",
+        ] + ([f"  LLM sessions {s.llm_sessions}: first asks accepted {s.first_asks_accepted}, "
+              f"ask latency p50 {s.ask_latency_p50:.2f} s, p95 {s.ask_latency_p95:.2f} s"]
+             if s.llm_sessions else []) + [
             f"  context: last query {s.last_query_bytes} bytes, n_t {s.last_exposed}, "
             f"proxy {s.last_context_proxy}; total proxy {s.context_proxy_total}",
             f"  tokens: input {s.input_tokens}, output {s.output_tokens}",

@@ -9,6 +9,10 @@ uint32 planner_calls         # planning events (Algorithm 1, line 5)
 uint32 backend_calls         # asks to the configured backend, re-asks included
 uint32 reasks                # re-asks with the reasons the previous answer was rejected
 uint32 fallbacks             # plans that came from the policy after the LLM failed
+uint32 llm_sessions          # planning calls that asked the LLM (a session: an ask, its re-asks)
+uint32 first_asks_accepted   # of them, those whose first answer was accepted
+float64 ask_latency_p50      # seconds an ask took, nearest-rank median over the mission
+float64 ask_latency_p95
 uint32 http_posts            # HTTP POSTs llm_client made for the asks: retries and probes included
 uint32 http_retries          # of them, repeats after a transient failure
 uint32 rejected_plans        # plans the validator refused

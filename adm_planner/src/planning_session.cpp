@@ -1,5 +1,8 @@
 #include "adm/planner/planning_session.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/query_schema.hpp"
 
@@ -24,6 +27,7 @@ SessionOutcome runPlanningSession(const Query& query, const ValidationContext& c
       outcome.why = answer.errors.empty() ? "no answer" : answer.errors.back();
       return outcome;
     }
+    outcome.ask_latencies.push_back(answer.latency);
     if (!answer.success) {
       outcome.why = "LLM answer unusable (" + answer.failure + "): " + joinReasons(answer.errors);
       if (!reaskableFailure(answer.failure)) return outcome;  // retried already, or hopeless
@@ -49,6 +53,22 @@ SessionOutcome runPlanningSession(const Query& query, const ValidationContext& c
     outcome.why = "plan rejected: " + joinReasons(feedback);
   }
   return outcome;
+}
+
+double nearestRank(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
+  return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
+}
+
+void AskTally::add(const SessionOutcome& outcome) {
+  ++sessions;
+  asks += outcome.asks;
+  reasks += outcome.reasks;
+  first_ask_accepted += outcome.acceptedAtFirstAsk();
+  ask_latencies.insert(ask_latencies.end(), outcome.ask_latencies.begin(),
+                       outcome.ask_latencies.end());
 }
 
 }  // namespace adm::planner

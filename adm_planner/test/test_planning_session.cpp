@@ -144,5 +144,34 @@ TEST_F(Session, TheCallersOwnConditionIsReaskedLikeARefusal) {
   EXPECT_EQ(feedbacks[1], (std::vector<std::string>{"fetch another"}));
 }
 
+TEST(NearestRank, IsTheSmallestValueWithQAtOrBelowIt) {
+  // 10 asks of 1..10 s in any order: p50 ranks ceil(5) = 5th, 5 s; p95 ranks ceil(9.5) = 10th.
+  const std::vector<double> latencies = {7, 3, 10, 1, 5, 9, 2, 8, 4, 6};
+  EXPECT_DOUBLE_EQ(nearestRank(latencies, 0.5), 5.0);
+  EXPECT_DOUBLE_EQ(nearestRank(latencies, 0.95), 10.0);
+  EXPECT_DOUBLE_EQ(nearestRank({2.5}, 0.95), 2.5);  // one ask is every percentile
+  EXPECT_DOUBLE_EQ(nearestRank({}, 0.5), 0.0);
+}
+
+TEST_F(Session, TheTallyCountsFirstAsksTakenAndEveryAnsweredAsksLatency) {
+  // Session 1: accepted at its first ask (2 s). Session 2: a hallucinated id (1 s), then
+  // accepted at the re-ask (4 s). Session 3: no answer at all, which has no latency.
+  AskAnswer first = plan(kFetch), wrong = plan(kHallucinated), second = plan(kFetch), silent;
+  first.latency = 2.0;
+  wrong.latency = 1.0;
+  second.latency = 4.0;
+  silent.answered = false;
+  script = {first, wrong, second, silent};
+  AskTally tally;
+  for (int session = 0; session < 3; ++session) tally.add(run());
+  EXPECT_EQ(tally.sessions, 3);
+  EXPECT_EQ(tally.asks, 4);
+  EXPECT_EQ(tally.reasks, 1);
+  EXPECT_EQ(tally.first_ask_accepted, 1);
+  EXPECT_EQ(tally.ask_latencies, (std::vector<double>{2.0, 1.0, 4.0}));
+  EXPECT_DOUBLE_EQ(tally.latencyAt(0.5), 2.0);   // rank ceil(1.5) = 2nd of {1, 2, 4}
+  EXPECT_DOUBLE_EQ(tally.latencyAt(0.95), 4.0);  // rank ceil(2.85) = 3rd
+}
+
 }  // namespace
 }  // namespace adm::planner

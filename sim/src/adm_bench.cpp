@@ -285,16 +285,17 @@ int runLive(const Options& o, const BenchmarkConfig& config) {
       const EpisodeResult r = runEpisode(s, config.live_pilot_adm, m, tape, &chooser);
       const auto& t = chooser.totals();
       std::printf("  %-20s %5d %8s %6d %5d %7d %6d %8d %9d %10ld %11ld %11d %12d\n", toString(m),
-                  seed, r.success ? "yes" : "no", r.planner_calls, t.asks, t.reasks, t.posts,
-                  t.retries, t.fallbacks, t.input_tokens, t.output_tokens, r.model_steps,
-                  r.policy_steps);
+                  seed, r.success ? "yes" : "no", r.planner_calls, t.sessions.asks,
+                  t.sessions.reasks, t.posts, t.retries, t.fallbacks, t.input_tokens,
+                  t.output_tokens, r.model_steps, r.policy_steps);
       csv << s.name << ',' << toString(m) << ',' << seed << ',' << r.success << ',' << r.context
-          << ',' << r.steps << ',' << r.planner_calls << ',' << t.calls << ',' << t.asks << ','
-          << t.reasks << ',' << t.posts << ',' << t.retries << ',' << t.fallbacks << ','
-          << t.input_tokens << ',' << t.output_tokens << ',' << t.total_tokens << ','
-          << t.asks_without_usage << ',' << t.latency << ',' << r.model_steps << ','
-          << r.policy_steps << ',' << o.live_query_schema << ',' << t.first_ask_accepted << ','
-          << nearestRank(t.ask_latencies, 0.5) << ',' << nearestRank(t.ask_latencies, 0.95) << '\n';
+          << ',' << r.steps << ',' << r.planner_calls << ',' << t.sessions.sessions << ','
+          << t.sessions.asks << ',' << t.sessions.reasks << ',' << t.posts << ',' << t.retries
+          << ',' << t.fallbacks << ',' << t.input_tokens << ',' << t.output_tokens << ','
+          << t.total_tokens << ',' << t.asks_without_usage << ',' << t.latency << ','
+          << r.model_steps << ',' << r.policy_steps << ',' << o.live_query_schema << ','
+          << t.sessions.first_ask_accepted << ',' << t.sessions.latencyAt(0.5) << ','
+          << t.sessions.latencyAt(0.95) << '\n';
       for (std::size_t step = 0; step < r.path.size(); ++step) {
         paths << s.name << ',' << toString(m) << ',' << seed << ',' << step << ',' << r.path[step].x
               << ',' << r.path[step].y << '\n';

@@ -38,7 +38,6 @@ TargetChooser::Answer LlmChooser::choose(const std::vector<Candidate>& candidate
     return Answer{fetchPlan({candidates[static_cast<std::size_t>(best)]}, statics_, robot), false};
   };
   if (candidates.empty()) return {};  // nothing to plan over: explore without asking
-  ++totals_.calls;
   // Memory ids start at 1; baseline keys may start at 0.
   std::vector<planner::ScoredRecord> retrieved;
   planner::ValidationContext context;
@@ -82,20 +81,18 @@ TargetChooser::Answer LlmChooser::choose(const std::vector<Candidate>& candidate
       ++totals_.asks_without_usage;
     }
     totals_.latency += answer.latency;
-    totals_.ask_latencies.push_back(answer.latency);
     planner::AskAnswer asked;
     asked.success = answer.success;
     asked.plan_json = answer.plan_json;
     asked.errors = answer.errors;
     asked.failure = answer.failure;
+    asked.latency = answer.latency;
     return asked;
   };
   // The grid executes every skill of the profile: any plan the validator accepts is run.
   const planner::SessionOutcome outcome =
       planner::runPlanningSession(query, context, settings, ask);
-  totals_.asks += outcome.asks;
-  totals_.first_ask_accepted += outcome.accepted && outcome.asks == 1;
-  totals_.reasks += outcome.reasks;
+  totals_.sessions.add(outcome);
   if (outcome.accepted) {
     health_.record(wallSeconds(), false);
     return {outcome.plan, true};

@@ -41,11 +41,4 @@ std::pair<double, double> pairedBootstrap(const std::vector<double>& a,
   return {at(tail), at(1.0 - tail)};
 }
 
-double nearestRank(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
-  return values[std::clamp<std::size_t>(rank, 1, values.size()) - 1];
-}
-
 }  // namespace adm::sim

@@ -27,15 +27,6 @@ TEST(Wilson, MatchesHandWorkedIntervals) {
   EXPECT_NEAR(wilson(0, 10).second, 0.277540, 1e-6);
 }
 
-TEST(NearestRank, IsTheSmallestValueWithQAtOrBelowIt) {
-  // 10 asks of 1..10 s in any order: p50 ranks ceil(5) = 5th, 5 s; p95 ranks ceil(9.5) = 10th.
-  const std::vector<double> latencies = {7, 3, 10, 1, 5, 9, 2, 8, 4, 6};
-  EXPECT_DOUBLE_EQ(nearestRank(latencies, 0.5), 5.0);
-  EXPECT_DOUBLE_EQ(nearestRank(latencies, 0.95), 10.0);
-  EXPECT_DOUBLE_EQ(nearestRank({2.5}, 0.95), 2.5);  // one ask is every percentile
-  EXPECT_DOUBLE_EQ(nearestRank({}, 0.5), 0.0);
-}
-
 TEST(PairedBootstrap, BracketsTheMeanDifferenceAndIsZeroForIdenticalRuns) {
   std::vector<double> a, b;
   for (int i = 0; i < 100; ++i) {
@@ -365,12 +356,15 @@ TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   LlmChooser chooser(client, schema, skills, tape, 2, health);
   const EpisodeResult r = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &chooser);
   EXPECT_TRUE(r.success);
-  EXPECT_EQ(chooser.totals().asks, chooser.totals().calls);
-  EXPECT_EQ(chooser.totals().posts, chooser.totals().asks);
+  EXPECT_EQ(chooser.totals().sessions.asks, chooser.totals().sessions.sessions);
+  EXPECT_EQ(chooser.totals().posts, chooser.totals().sessions.asks);
   EXPECT_EQ(chooser.totals().asks_without_usage, 0);  // every answer carried usage
   EXPECT_GT(chooser.totals().input_tokens, 0);
   EXPECT_EQ(chooser.totals().fallbacks, 0);
-  EXPECT_LE(chooser.totals().calls, r.planner_calls);
+  EXPECT_EQ(chooser.totals().sessions.first_ask_accepted, chooser.totals().sessions.sessions);
+  EXPECT_EQ(chooser.totals().sessions.ask_latencies.size(),
+            static_cast<std::size_t>(chooser.totals().sessions.asks));
+  EXPECT_LE(chooser.totals().sessions.sessions, r.planner_calls);
   EXPECT_GT(r.model_steps, 0);  // the server's plans, executed as it wrote them
 
   // A server that names entities memory does not hold: re-asked, then the policy answers.
@@ -378,10 +372,12 @@ TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   LlmChooser fooled(client, schema, skills, tape, 2, health);
   const EpisodeResult f = runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &fooled);
   EXPECT_TRUE(f.success);
-  EXPECT_EQ(fooled.totals().fallbacks, fooled.totals().calls);
-  EXPECT_EQ(fooled.totals().asks, 3 * fooled.totals().calls);  // one budget: 1 + 2 re-asks
-  EXPECT_EQ(fooled.totals().reasks, 2 * fooled.totals().calls);
-  EXPECT_EQ(fooled.totals().posts, fooled.totals().asks);  // never nested, never retried
+  EXPECT_EQ(fooled.totals().fallbacks, fooled.totals().sessions.sessions);
+  EXPECT_EQ(fooled.totals().sessions.asks,
+            3 * fooled.totals().sessions.sessions);  // one budget: 1 + 2 re-asks
+  EXPECT_EQ(fooled.totals().sessions.reasks, 2 * fooled.totals().sessions.sessions);
+  EXPECT_EQ(fooled.totals().posts, fooled.totals().sessions.asks);  // never nested, never retried
+  EXPECT_EQ(fooled.totals().sessions.first_ask_accepted, 0);
   EXPECT_EQ(f.model_steps, 0);  // every step the policy's: no hallucinated id reaches the grid
   EXPECT_GT(f.policy_steps, 0);
 
@@ -389,8 +385,8 @@ TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {
   ASSERT_TRUE(server.control(R"({"script": [], "default": "schema_invalid"})"));
   LlmChooser invalid(client, schema, skills, tape, 2, health);
   runEpisode(c.live_pilot, c.live_pilot_adm, Method::kAdm, tape, &invalid);
-  EXPECT_EQ(invalid.totals().fallbacks, invalid.totals().calls);
-  EXPECT_EQ(invalid.totals().posts, 3 * invalid.totals().calls);
+  EXPECT_EQ(invalid.totals().fallbacks, invalid.totals().sessions.sessions);
+  EXPECT_EQ(invalid.totals().posts, 3 * invalid.totals().sessions.sessions);
 }
 
 }  // namespace

@@ -617,11 +617,13 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
     answer.plan_json = srv.response.plan_json;
     answer.errors = srv.response.errors;
     answer.failure = srv.response.failure;
+    answer.latency = srv.response.latency;
     return answer;
   };
   const SessionOutcome outcome = runPlanningSession(query, context, settings, ask);
   std::lock_guard<std::mutex> lock(mutex_);
   reasks_ += outcome.reasks;
+  llm_sessions_.add(outcome);
   rejected_plans_ += outcome.rejected_plans;
   if (outcome.accepted) {
     recordLlmCall(false, "");
@@ -695,6 +697,10 @@ void PlannerNode::fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper
   status.add("http posts", http_posts_);
   status.add("http retries", http_retries_);
   status.add("fallbacks", fallbacks_);
+  status.add("LLM sessions", llm_sessions_.sessions);
+  status.add("first asks accepted", llm_sessions_.first_ask_accepted);
+  status.add("ask latency p50 [s]", llm_sessions_.latencyAt(0.5));
+  status.add("ask latency p95 [s]", llm_sessions_.latencyAt(0.95));
   status.add("last fallback reason", last_fallback_reason_);
 }
 
@@ -854,6 +860,10 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.backend_calls = backend_calls_;
   msg.reasks = reasks_;
   msg.fallbacks = fallbacks_;
+  msg.llm_sessions = static_cast<std::uint32_t>(llm_sessions_.sessions);
+  msg.first_asks_accepted = static_cast<std::uint32_t>(llm_sessions_.first_ask_accepted);
+  msg.ask_latency_p50 = llm_sessions_.latencyAt(0.5);
+  msg.ask_latency_p95 = llm_sessions_.latencyAt(0.95);
   msg.http_posts = http_posts_;
   msg.http_retries = http_retries_;
   msg.rejected_plans = rejected_plans_;

@@ -28,6 +28,7 @@
 #include "adm/planner/controller.hpp"
 #include "adm/planner/llm_health.hpp"
 #include "adm/planner/plan_io.hpp"
+#include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
 #include "adm/planner/query.hpp"
 #include "adm/planner/retrieval.hpp"
@@ -165,6 +166,7 @@ class PlannerNode {
   std::string llm_dialect_;  ///< api and dialect of llm_client's last answer
   std::string last_fallback_reason_;
   LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
+  AskTally llm_sessions_;  ///< the LLM's planning sessions: first asks taken, ask latencies
   std::uint32_t last_query_bytes_ = 0, last_exposed_ = 0;
   std::uint64_t context_proxy_total_ = 0, input_tokens_ = 0, output_tokens_ = 0, total_tokens_ = 0;
 

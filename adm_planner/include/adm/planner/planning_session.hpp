@@ -20,7 +20,8 @@ struct AskAnswer {
   bool success = false;   ///< the carrier read a plan out of the answer
   std::string plan_json;  ///< when success
   std::vector<std::string> errors;
-  std::string failure;  ///< "" on success, else the last error's kind (reaskableFailure)
+  std::string failure;   ///< "" on success, else the last error's kind (reaskableFailure)
+  double latency = 0.0;  ///< seconds the carrier took to answer, all its posts
 };
 
 /// Ask the LLM once: u_t's text, the reasons the previous answer was refused, and the
@@ -41,6 +42,27 @@ struct SessionOutcome {
   int reasks = 0;
   int rejected_plans = 0;  ///< answers read as plans that the validator (or `accept`) refused
   std::string why;         ///< when not accepted: the last reason
+  std::vector<double> ask_latencies;  ///< seconds, one per answered ask
+
+  /// The figure issue 23 asks of a real model: its first answer taken as it came.
+  bool acceptedAtFirstAsk() const { return accepted && asks == 1; }
+};
+
+/// The nearest-rank percentile: the smallest value with at least q of the values at or below
+/// it (q in (0, 1]); 0 for no values.
+double nearestRank(std::vector<double> values, double q);
+
+/// A run's planning sessions summed, for the planner's status and adm_bench's CSV: one
+/// tally, so both report acceptance and latency the same way.
+struct AskTally {
+  int sessions = 0;
+  int asks = 0;
+  int reasks = 0;
+  int first_ask_accepted = 0;         ///< sessions whose first answer was accepted
+  std::vector<double> ask_latencies;  ///< seconds, one per answered ask of the run
+
+  void add(const SessionOutcome& outcome);
+  double latencyAt(double q) const { return nearestRank(ask_latencies, q); }
 };
 
 /// What a planning session needs beyond the query and the validation context.

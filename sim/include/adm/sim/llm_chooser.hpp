@@ -5,6 +5,7 @@
 #include "adm/memory/static_memory.hpp"
 #include "adm/planner/llm_health.hpp"
 #include "adm/planner/llm_transport.hpp"
+#include "adm/planner/planning_session.hpp"
 #include "adm/planner/skills.hpp"
 #include "adm/sim/episode.hpp"
 
@@ -21,20 +22,17 @@ namespace adm::sim {
 class LlmChooser : public TargetChooser {
  public:
   struct Totals {
-    int calls = 0;  ///< planning calls that asked the LLM
-    int asks = 0;   ///< plan requests, re-asks included
-    int reasks = 0;
-    int posts = 0;  ///< HTTP POSTs, retries and dialect probes included
+    planner::AskTally sessions;  ///< planning calls that asked the LLM: asks, re-asks,
+                                 ///< first asks taken, each answered ask's latency
+    int posts = 0;               ///< HTTP POSTs, retries and dialect probes included
     int retries = 0;
     int fallbacks = 0;
     long input_tokens = 0;  ///< from the servers' usage fields, never estimated
     long output_tokens = 0;
     long total_tokens = 0;
     int asks_without_usage =
-        0;  ///< answered asks that carried no usage: the sums are then lower bounds
-    double latency = 0.0;
-    std::vector<double> ask_latencies;  ///< seconds, one per answered ask
-    int first_ask_accepted = 0;         ///< planning calls whose first answer was accepted
+        0;                 ///< answered asks that carried no usage: the sums are then lower bounds
+    double latency = 0.0;  ///< seconds, every ask's posts
   };
 
   /// `health` is shared across episodes: it throttles the fallback warnings on stderr.

@@ -9,10 +9,6 @@ namespace adm::sim {
 /// Wilson score interval for k successes in n trials at z (1.96: 95 %).
 std::pair<double, double> wilson(int successes, int trials, double z = 1.96);
 
-/// The nearest-rank percentile: the smallest value with at least q of the values at or below
-/// it (q in (0, 1]); 0 for no values.
-double nearestRank(std::vector<double> values, double q);
-
 /// Paired bootstrap percentile interval of mean(a - b), resampling seeds.
 std::pair<double, double> pairedBootstrap(const std::vector<double>& a,
                                           const std::vector<double>& b, int resamples = 2000,
