@@ -21,7 +21,11 @@ json skillBlock(const SkillProfile& skills) {
         types += (types.empty() ? "" : "|") + std::string(toString(t));
       args[arg.name] = types;
     }
-    out.push_back({{"name", skill.name}, {"args", args}});
+    json entry = {{"name", skill.name}, {"args", args}};
+    // The validator's preconditions, said in the query so that a model can meet them.
+    if (skill.hand != Hand::kAny) entry["hand"] = skill.hand == Hand::kEmpty ? "empty" : "holding";
+    if (!skill.after.empty()) entry["after"] = skill.after;
+    out.push_back(std::move(entry));
   }
   return out;
 }

@@ -39,6 +39,22 @@ TEST(Query, HasFiveBlocksAndCountsItsSize) {
   EXPECT_EQ(q.json["static"]["skills"][0]["name"], "navigate");  // the order of skills.yaml
 }
 
+TEST(Query, SaysEachSkillsPreconditionsAsTheValidatorChecksThem) {
+  // The default profile: grasp needs an empty gripper and follows approach to the same
+  // target; navigate takes any hand and follows nothing, so it says neither.
+  const Query q = buildQuery(Goal{}, ExecutionState{}, testing::statics(),
+                             testing::profiles().at("default"), {}, {});
+  nlohmann::json grasp, navigate;
+  for (const auto& skill : q.json["static"]["skills"]) {
+    if (skill["name"] == "grasp") grasp = skill;
+    if (skill["name"] == "navigate") navigate = skill;
+  }
+  EXPECT_EQ(grasp["hand"], "empty");
+  EXPECT_EQ(grasp["after"], "approach");
+  EXPECT_FALSE(navigate.contains("hand"));
+  EXPECT_FALSE(navigate.contains("after"));
+}
+
 TEST(Query, IsDeterministicAndBoundedByK) {
   const auto profiles = testing::profiles();
   ExecutionState state;
