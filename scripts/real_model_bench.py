@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """A real instruct model plans, with and without the query's own schema (issue 23): the sim
 mission (launch/sim.launch) and the live pilot's paired seeds (adm_bench --live-only), both
 planned by SmolLM2-135M-Instruct through llama-cpp-python's server (test/local_llm). Prints,
@@ -7,8 +6,8 @@ from the server's `usage`, ask latency p50 and p95 (nearest rank), the mission's
 outcome, and for the pilot the steps that came from the model and from the policy. Writes
 real_model.csv. A benchmark, not a test: it asserts nothing about the model's choices.
 
-Usage: real_model_bench.py OUT_DIR [--port 18460] [--sim-timeout 300] [--pilot-seeds 3]
-                           [--skip-sim] [--skip-pilot]
+Usage: /usr/bin/python3 scripts/real_model_bench.py OUT_DIR [--port 18460] [--sim-timeout 300]
+           [--pilot-seeds 3] [--skip-sim] [--skip-pilot]
 Run after `source .ws/devel/setup.bash`; the server's GGUF comes from `scripts/adm deps test`."""
 from __future__ import annotations
 
