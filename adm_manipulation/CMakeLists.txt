@@ -8,7 +8,7 @@ target_link_libraries(${MANIPULATION_CORE} ${PROJECT_NAME}_planner_core)
 
 add_executable(skill_executor src/ros/backends.cpp src/ros/skill_executor_node.cpp)
 add_dependencies(skill_executor ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
-target_link_libraries(skill_executor ${MANIPULATION_CORE} ${catkin_LIBRARIES})
+target_link_libraries(skill_executor ${MANIPULATION_CORE} ${PROJECT_NAME}_messages ${catkin_LIBRARIES})
 
 install(TARGETS ${MANIPULATION_CORE} skill_executor
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

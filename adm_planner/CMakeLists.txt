@@ -54,7 +54,7 @@ endif()
 add_executable(planner src/ros/planner_node.cpp)
 add_dependencies(planner ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS}
   ${PROJECT_NAME}_gencfg)
-target_link_libraries(planner ${PLANNER_CORE} ${catkin_LIBRARIES})
+target_link_libraries(planner ${PLANNER_CORE} ${PROJECT_NAME}_messages ${catkin_LIBRARIES})
 install(TARGETS planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(benchmark_FOUND)

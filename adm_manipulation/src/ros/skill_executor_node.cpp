@@ -11,22 +11,10 @@
 #include <memory>
 
 #include "adm/memory/static_memory.hpp"
+#include "adm/messages.hpp"
 #include "backends.hpp"
 
 namespace adm::manipulation {
-namespace {
-
-planner::MemoryRecord fromMessage(const adm::EntityRecord& msg) {
-  planner::MemoryRecord r;
-  r.id = msg.id;
-  r.class_name = msg.class_name;
-  r.position = Eigen::Vector3d(msg.pose.position.x, msg.pose.position.y, msg.pose.position.z);
-  r.status = msg.status == adm::EntityRecord::GRASPED ? memory::Status::kGrasped
-                                                      : memory::Status::kObserved;
-  return r;
-}
-
-}  // namespace
 
 class SkillExecutorNode {
  public:
@@ -79,18 +67,22 @@ class SkillExecutorNode {
 
  private:
   void execute(const adm::ExecuteSkillGoalConstPtr& goal) {
-    const adm::PlanStep& msg = goal->step;
-    planner::Step step{msg.skill, msg.entity_id, msg.station_id, std::nullopt};
-    if (msg.has_pose) step.pose = planner::Pose2D{msg.pose.x, msg.pose.y, msg.pose.theta};
+    const planner::Step step = messages::stepFromMessage(goal->step);
 
     std::vector<planner::MemoryRecord> records;
     EntityId held = 0;
     adm::GetSnapshot snapshot;
     if (snapshot_.call(snapshot)) {
-      for (const auto& r : snapshot.response.snapshot.records) {
-        records.push_back(fromMessage(r));
-        if (r.status == adm::EntityRecord::GRASPED) held = r.id;
+      const messages::Records snapshot_records =
+          messages::recordsFromMessage(snapshot.response.snapshot.records);
+      if (snapshot_records.refused > 0) {
+        ROS_WARN_THROTTLE(5.0,
+                          "skill_executor: ignored %zu memory records with a status "
+                          "EntityRecord does not define",
+                          snapshot_records.refused);
       }
+      for (const auto& [id, r] : snapshot_records.by_id) records.push_back(r);
+      held = snapshot_records.held();
     }
     SkillResult result;
     const Resolution resolution = resolveStep(step, records, statics_, routes_);

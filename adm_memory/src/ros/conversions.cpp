@@ -29,22 +29,6 @@ SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp) {
   return outcome;
 }
 
-std::uint8_t statusToMessage(Status status) {
-  switch (status) {
-    case Status::kObserved:
-      return adm::EntityRecord::OBSERVED;
-    case Status::kAssigned:
-      return adm::EntityRecord::ASSIGNED;
-    case Status::kGrasped:
-      return adm::EntityRecord::GRASPED;
-    case Status::kDelivered:
-      return adm::EntityRecord::DELIVERED;
-    case Status::kFailed:
-      return adm::EntityRecord::FAILED;
-  }
-  return adm::EntityRecord::OBSERVED;
-}
-
 namespace {
 geometry_msgs::Point pointOf(const Position& p) {
   geometry_msgs::Point point;
@@ -61,7 +45,7 @@ adm::EntityRecord toMessage(const EntityRecord& record, double beta) {
   msg.class_name = record.class_name;
   msg.pose.position = pointOf(record.position);
   msg.pose.orientation.w = 1.0;
-  msg.status = statusToMessage(record.status);
+  msg.status = messages::statusToMessage(record.status);
   const Candidate* best = record.belief.best();
   // Supports are published at tau, so that decaying them from tau (as the planner and the
   // validator do) gives the core's sigma-bar, whatever evidence last moved tau.

@@ -10,6 +10,7 @@
 #include <ros/time.h>
 
 #include "adm/memory/dynamic_memory.hpp"
+#include "adm/messages/status.hpp"
 
 namespace adm::memory::ros_conversions {
 
@@ -23,9 +24,6 @@ adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& fr
                               const ros::Time& stamp);
 adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
                             const ros::Time& evidence_stamp, const ros::Time& stamp);
-
-/// The message constant of a core status.
-std::uint8_t statusToMessage(Status status);
 
 /// A short human-readable description of an observation, for the journal and logs.
 std::string describe(const adm::Observation& msg);

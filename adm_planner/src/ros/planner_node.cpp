@@ -15,6 +15,7 @@
 #include <functional>
 #include <thread>
 
+#include "adm/messages.hpp"
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
@@ -22,53 +23,12 @@
 namespace adm::planner {
 namespace {
 
-Status statusFromMessage(std::uint8_t status) {
-  switch (status) {
-    case adm::EntityRecord::ASSIGNED:
-      return Status::kAssigned;
-    case adm::EntityRecord::GRASPED:
-      return Status::kGrasped;
-    case adm::EntityRecord::DELIVERED:
-      return Status::kDelivered;
-    case adm::EntityRecord::FAILED:
-      return Status::kFailed;
-    default:
-      return Status::kObserved;
-  }
-}
-
-MemoryRecord fromMessage(const adm::EntityRecord& msg) {
-  MemoryRecord r;
-  r.id = msg.id;
-  r.class_name = msg.class_name;
-  r.position = Eigen::Vector3d(msg.pose.position.x, msg.pose.position.y, msg.pose.position.z);
-  r.status = statusFromMessage(msg.status);
-  r.support = msg.support;
-  r.stamp = msg.stamp.toSec();
-  r.station_id = msg.station_id;
-  return r;
-}
-
 std::optional<Field> fieldFromName(const std::string& name) {
   for (const Field f :
        {Field::kClass, Field::kPose, Field::kStatus, Field::kConfidence, Field::kSource}) {
     if (name == memory::toString(f)) return f;
   }
   return std::nullopt;
-}
-
-adm::PlanStep toMessage(const Step& step) {
-  adm::PlanStep msg;
-  msg.skill = step.skill;
-  msg.entity_id = step.entity;
-  msg.station_id = step.station;
-  msg.has_pose = step.pose.has_value();
-  if (step.pose) {
-    msg.pose.x = step.pose->x;
-    msg.pose.y = step.pose->y;
-    msg.pose.theta = step.pose->yaw;
-  }
-  return msg;
 }
 
 std::int64_t steadyNanoseconds() {
@@ -235,10 +195,22 @@ void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
   map_ = msg;
 }
 
+std::map<EntityId, MemoryRecord> PlannerNode::recordsOf(
+    const std::vector<adm::EntityRecord>& msgs) {
+  messages::Records records = messages::recordsFromMessage(msgs);
+  if (records.refused > 0) {
+    refused_records_ += records.refused;
+    ROS_WARN_THROTTLE_NAMED(5.0, "planner",
+                            "ignored %zu memory records with a status EntityRecord does not "
+                            "define (a memory_server of another version?)",
+                            records.refused);
+  }
+  return std::move(records.by_id);
+}
+
 void PlannerNode::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
   std::lock_guard<std::mutex> lock(mutex_);
-  records_.clear();
-  for (const auto& r : msg->records) records_[r.id] = fromMessage(r);
+  records_ = recordsOf(msg->records);
 }
 
 std::optional<std::map<EntityId, MemoryRecord>> PlannerNode::fetchRecords() {
@@ -247,9 +219,8 @@ std::optional<std::map<EntityId, MemoryRecord>> PlannerNode::fetchRecords() {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "memory_server/snapshot unavailable");
     return std::nullopt;
   }
-  std::map<EntityId, MemoryRecord> records;
-  for (const auto& r : srv.response.snapshot.records) records[r.id] = fromMessage(r);
-  return records;
+  std::lock_guard<std::mutex> lock(mutex_);
+  return recordsOf(srv.response.snapshot.records);
 }
 
 void PlannerNode::refreshRecords(std::unique_lock<std::mutex>& lock) {
@@ -513,7 +484,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   msg.header.stamp = ros::Time::now();
   msg.header.frame_id = map_frame_;
   msg.backend = result.backend;
-  for (const auto& step : result.plan) msg.steps.push_back(toMessage(step));
+  for (const auto& step : result.plan) msg.steps.push_back(messages::toMessage(step));
   plan_pub_.publish(msg);
   ROS_INFO_STREAM_NAMED("planner", "plan of " << result.plan.size() << " steps from "
                                               << result.backend << ": " << result.why);
@@ -660,6 +631,7 @@ void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatus
       (completion_.complete ? "complete: " : "open: ") + completion_.why);
   status.add("sweeps since memory showed no work left", sweep_starts_.size());
   status.add("sweeps required", sweeps_required_);
+  status.add("memory records refused (unknown status)", refused_records_);
   for (const auto& [reason, count] : rejected_sweeps_) {
     status.add("rejected sweeps/" + reason, count);
   }
@@ -766,7 +738,7 @@ adm::ExecuteSkillGoal PlannerNode::prepareDispatch(const Step& step) {
   }
   loop_->expectOutcomesOf(step, held);
   adm::ExecuteSkillGoal goal;
-  goal.step = toMessage(step);
+  goal.step = messages::toMessage(step);
   current_skill_ = step.skill;
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);

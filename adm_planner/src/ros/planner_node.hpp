@@ -77,6 +77,9 @@ class PlannerNode {
   /// Fresh records from memory_server (service, called without the lock), or nothing with
   /// a log line.
   std::optional<std::map<EntityId, MemoryRecord>> fetchRecords();
+  /// A snapshot's records through the message layer; counts and warns of those refused.
+  /// Call with mutex_ held.
+  std::map<EntityId, MemoryRecord> recordsOf(const std::vector<adm::EntityRecord>& msgs);
   /// Replaces records_ with fresh ones; releases `lock` during the call.
   void refreshRecords(std::unique_lock<std::mutex>& lock);
   std::map<EntityId, Status> memoryStatuses() const;
@@ -163,6 +166,7 @@ class PlannerNode {
   std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0,
                 fallbacks_ = 0, rejected_plans_ = 0;
   std::uint32_t http_posts_ = 0, http_retries_ = 0;
+  std::uint32_t refused_records_ = 0;  ///< memory records with a status we do not know
   std::string llm_dialect_;  ///< api and dialect of llm_client's last answer
   std::string last_fallback_reason_;
   LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
