@@ -15,6 +15,7 @@ from typing import Dict, List, Optional, Tuple
 
 import rospy
 from adm.msg import EntityRecord, Observation, ObservationArray, SkillOutcome
+import adm_messages
 from adm.srv import GetSnapshot
 from diagnostic_msgs.msg import DiagnosticArray
 
@@ -42,19 +43,9 @@ CAMERA_OFFSET = (1.0, 0.0, 0.5)  # map -> camera_link, published by memory_demo.
 
 def observation(cls: str, x: float, y: float, confidence: float, source: str,
                 frame: str = "map", z: float = 0.0, absent: bool = False) -> Observation:
-    obs = Observation()
-    obs.class_name = cls
-    obs.pose.header.frame_id = frame
-    obs.pose.header.stamp = rospy.Time.now()
-    obs.pose.pose.position.x = x
-    obs.pose.pose.position.y = y
-    obs.pose.pose.position.z = z
-    obs.pose.pose.orientation.w = 1.0
-    obs.confidence = confidence
-    obs.source = source
-    obs.sensor_id = "tello0" if source == "aerial" else "d435i"
-    obs.absent = absent
-    return obs
+    return adm_messages.observation(cls, x, y, z, confidence=confidence, source=source,
+                                    sensor_id="tello0" if source == "aerial" else "d435i",
+                                    frame=frame, stamp=rospy.Time.now(), absent=absent)
 
 
 class ScriptedStream:

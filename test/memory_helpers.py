@@ -8,6 +8,7 @@ from typing import Callable, Dict, List, Optional
 import rosgraph
 import rospy
 from adm.msg import AerialSweep, MemoryChange, Observation, ObservationArray
+import adm_messages
 from adm.srv import GetSnapshot
 from diagnostic_msgs.msg import DiagnosticArray
 
@@ -15,19 +16,10 @@ from diagnostic_msgs.msg import DiagnosticArray
 def observation(cls: str = "red_can", x: float = 0.0, y: float = 0.0, z: float = 0.0,
                 confidence: float = 0.9, source: str = "aerial", frame: str = "map",
                 stamp: Optional[rospy.Time] = None, absent: bool = False) -> Observation:
-    obs = Observation()
-    obs.class_name = cls
-    obs.pose.header.frame_id = frame
-    obs.pose.header.stamp = rospy.Time.now() if stamp is None else stamp
-    obs.pose.pose.position.x = x
-    obs.pose.pose.position.y = y
-    obs.pose.pose.position.z = z
-    obs.pose.pose.orientation.w = 1.0
-    obs.confidence = confidence
-    obs.source = source
-    obs.sensor_id = "test"
-    obs.absent = absent
-    return obs
+    return adm_messages.observation(cls, x, y, z, confidence=confidence, source=source,
+                                    sensor_id="test", frame=frame,
+                                    stamp=rospy.Time.now() if stamp is None else stamp,
+                                    absent=absent)
 
 
 def sweep_continuously(period: float = 2.0) -> rospy.Timer:

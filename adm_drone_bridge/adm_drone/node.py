@@ -20,7 +20,8 @@ import cv2
 import numpy as np
 import rospy
 import tf2_ros
-from adm.msg import Observation, ObservationArray
+from adm.msg import ObservationArray
+import adm_messages
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
 
@@ -206,16 +207,9 @@ class TelloBridge:
             if detection is None:
                 self.reject(reason)
                 continue
-            obs = Observation()
-            obs.class_name = detection.cls
-            obs.pose.header.frame_id = self.map_frame
-            obs.pose.header.stamp = stamp
-            obs.pose.pose.position.x, obs.pose.pose.position.y = detection.x, detection.y
-            obs.pose.pose.orientation.w = 1.0
-            obs.confidence = detection.confidence
-            obs.source = "aerial"
-            obs.sensor_id = self.sensor_id
-            out.observations.append(obs)
+            out.observations.append(adm_messages.observation(
+                detection.cls, detection.x, detection.y, confidence=detection.confidence,
+                source="aerial", sensor_id=self.sensor_id, frame=self.map_frame, stamp=stamp))
         if out.observations:
             self.pub.publish(out)
             with self.lock:

@@ -14,6 +14,7 @@ import rospy
 import tf2_ros
 import yaml
 from adm.msg import AerialSweep, EntityRecord, MemorySnapshot, Observation, ObservationArray
+import adm_messages
 from geometry_msgs.msg import Pose2D, Quaternion, TransformStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Duration, Empty, String
@@ -82,18 +83,10 @@ class SyntheticSensors:
     def observation(cls: str, x: float, y: float, confidence: float, source: str,
                     frame: str, stamp: rospy.Time, absent: bool = False,
                     lying_yaw: Optional[float] = None) -> Observation:
-        obs = Observation()
-        obs.class_name = cls
-        obs.pose.header.frame_id = frame
-        obs.pose.header.stamp = stamp
-        obs.pose.pose.position.x = x
-        obs.pose.pose.position.y = y
-        obs.pose.pose.orientation = lying_orientation(lying_yaw)
-        obs.confidence = confidence
-        obs.source = source
-        obs.sensor_id = "tello_sim" if source == "aerial" else "d435i_sim"
-        obs.absent = absent
-        return obs
+        return adm_messages.observation(
+            cls, x, y, confidence=confidence, source=source,
+            sensor_id="tello_sim" if source == "aerial" else "d435i_sim", frame=frame, stamp=stamp,
+            absent=absent, orientation=lying_orientation(lying_yaw))
 
     def publish(self, now: rospy.Time, records: List[EntityRecord]) -> None:
         w = self.world
