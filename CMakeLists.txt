@@ -86,7 +86,6 @@ catkin_package(
 include_directories(
   ${PROJECT_NAME}_memory/include
   ${PROJECT_NAME}_planner/include
-  ${PROJECT_NAME}_msgs/include
   ${catkin_INCLUDE_DIRS}
 )
 include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
@@ -108,7 +107,6 @@ endfunction()
 
 add_subdirectory(${PROJECT_NAME}_memory)
 add_subdirectory(${PROJECT_NAME}_planner)
-add_subdirectory(${PROJECT_NAME}_msgs)
 add_subdirectory(${PROJECT_NAME}_manipulation)
 add_subdirectory(${PROJECT_NAME}_perception)
 add_subdirectory(sim)

@@ -51,10 +51,28 @@ if(CATKIN_ENABLE_TESTING)
     ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ADM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
+# The one conversion layer between adm's messages and the cores' types (records, statuses, plan
+# steps), for the planner and skill_executor; memory_server uses its status half
+# (adm/memory/ros/status.hpp), which needs memory's types alone.
+set(MESSAGES ${PROJECT_NAME}_messages)
+add_library(${MESSAGES} src/ros/messages.cpp)
+add_dependencies(${MESSAGES} ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(${MESSAGES} ${PLANNER_CORE} ${catkin_LIBRARIES})
+install(TARGETS ${MESSAGES}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+if(CATKIN_ENABLE_TESTING)
+  expect_test_result(gtest-test_messages.xml)
+  catkin_add_gtest(test_messages test/test_messages.cpp)
+  target_link_libraries(test_messages ${MESSAGES})
+endif()
+
 add_executable(planner src/ros/planner_node.cpp)
 add_dependencies(planner ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS}
   ${PROJECT_NAME}_gencfg)
-target_link_libraries(planner ${PLANNER_CORE} ${PROJECT_NAME}_messages ${catkin_LIBRARIES})
+target_link_libraries(planner ${MESSAGES} ${catkin_LIBRARIES})
 install(TARGETS planner RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(benchmark_FOUND)

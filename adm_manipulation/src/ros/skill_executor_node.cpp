@@ -11,7 +11,7 @@
 #include <memory>
 
 #include "adm/memory/static_memory.hpp"
-#include "adm/messages.hpp"
+#include "adm/planner/ros/messages.hpp"
 #include "backends.hpp"
 
 namespace adm::manipulation {

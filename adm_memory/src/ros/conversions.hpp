@@ -10,7 +10,7 @@
 #include <ros/time.h>
 
 #include "adm/memory/dynamic_memory.hpp"
-#include "adm/messages/status.hpp"
+#include "adm/memory/ros/status.hpp"
 
 namespace adm::memory::ros_conversions {
 

@@ -15,7 +15,7 @@
 #include <functional>
 #include <thread>
 
-#include "adm/messages.hpp"
+#include "adm/planner/ros/messages.hpp"
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"

@@ -1,4 +1,4 @@
-#include "adm/messages.hpp"
+#include "adm/planner/ros/messages.hpp"
 
 namespace adm::messages {
 

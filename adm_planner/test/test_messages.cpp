@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "adm/messages.hpp"
+#include "adm/planner/ros/messages.hpp"
 
 namespace adm::messages {
 namespace {

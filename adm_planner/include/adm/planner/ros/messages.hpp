@@ -9,13 +9,14 @@
 #include <adm/EntityRecord.h>
 #include <adm/PlanStep.h>
 
+#include "adm/memory/ros/status.hpp"
 #include "adm/memory/types.hpp"
-#include "adm/messages/status.hpp"
 #include "adm/planner/types.hpp"
 
 /// The one conversion layer between adm's messages and the cores' types, for every node that
 /// reads or writes them (memory_server, planner, skill_executor): a status, a record, a plan
-/// step each have one mapping, so no node can map a subset of them.
+/// step each have one mapping, so no node can map a subset of them. The nodes' side (ros/):
+/// the cores never include it. Its Python side is adm_msgs/adm_messages.
 namespace adm::messages {
 
 /// A record as the planner's rules read it; nullopt when its status is not one of
