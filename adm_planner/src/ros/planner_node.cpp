@@ -15,10 +15,10 @@
 #include <functional>
 #include <thread>
 
-#include "adm/planner/ros/messages.hpp"
 #include "adm/planner/llm_transport.hpp"
 #include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
+#include "adm/planner/ros/messages.hpp"
 
 namespace adm::planner {
 namespace {

@@ -167,7 +167,7 @@ class PlannerNode {
                 fallbacks_ = 0, rejected_plans_ = 0;
   std::uint32_t http_posts_ = 0, http_retries_ = 0;
   std::uint32_t refused_records_ = 0;  ///< memory records with a status we do not know
-  std::string llm_dialect_;  ///< api and dialect of llm_client's last answer
+  std::string llm_dialect_;            ///< api and dialect of llm_client's last answer
   std::string last_fallback_reason_;
   LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
   AskTally llm_sessions_;  ///< the LLM's planning sessions: first asks taken, ask latencies
