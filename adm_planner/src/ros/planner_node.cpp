@@ -593,7 +593,6 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   };
   const SessionOutcome outcome = runPlanningSession(query, context, settings, ask);
   std::lock_guard<std::mutex> lock(mutex_);
-  reasks_ += outcome.reasks;
   llm_sessions_.add(outcome);
   rejected_plans_ += outcome.rejected_plans;
   if (outcome.accepted) {
@@ -665,7 +664,7 @@ void PlannerNode::fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper
   status.add("api and dialect", llm_dialect_.empty() ? "(none yet)" : llm_dialect_);
   status.add("planner calls", planner_calls_);
   status.add("asks", backend_calls_);
-  status.add("re-asks", reasks_);
+  status.add("re-asks", llm_sessions_.reasks);
   status.add("http posts", http_posts_);
   status.add("http retries", http_retries_);
   status.add("fallbacks", fallbacks_);
@@ -830,7 +829,7 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
   msg.backend_calls = backend_calls_;
-  msg.reasks = reasks_;
+  msg.reasks = static_cast<std::uint32_t>(llm_sessions_.reasks);
   msg.fallbacks = fallbacks_;
   msg.llm_sessions = static_cast<std::uint32_t>(llm_sessions_.sessions);
   msg.first_asks_accepted = static_cast<std::uint32_t>(llm_sessions_.first_ask_accepted);

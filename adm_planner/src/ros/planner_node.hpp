@@ -163,14 +163,14 @@ class PlannerNode {
   CompletionVerdict completion_{false, "not judged yet"};
   bool count_warned_ = false;
   // Counters for the status topic.
-  std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, reasks_ = 0,
-                fallbacks_ = 0, rejected_plans_ = 0;
+  std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, fallbacks_ = 0,
+                rejected_plans_ = 0;
   std::uint32_t http_posts_ = 0, http_retries_ = 0;
   std::uint32_t refused_records_ = 0;  ///< memory records with a status we do not know
   std::string llm_dialect_;            ///< api and dialect of llm_client's last answer
   std::string last_fallback_reason_;
   LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
-  AskTally llm_sessions_;  ///< the LLM's planning sessions: first asks taken, ask latencies
+  AskTally llm_sessions_;  ///< the LLM's planning sessions: re-asks, first asks taken, latencies
   std::uint32_t last_query_bytes_ = 0, last_exposed_ = 0;
   std::uint64_t context_proxy_total_ = 0, input_tokens_ = 0, output_tokens_ = 0, total_tokens_ = 0;
 
