@@ -2,8 +2,8 @@
 """hiwonder_arm_bridge against the stand-in of Hiwonder's servo driver: the executor's
 radians reach the bus as the pulses worked out by hand, the feedback comes back as angles
 and a gripper closure, bad commands are refused and counted with nothing sent, a driver that
-echoes its goals is named, a driver that is not ready gets no command, and a bridge with no
-mapping does not start."""
+echoes its goals is named, a driver that is not ready gets no command, a bridge with no
+mapping does not start, and a driver gone silent is an error until it reports again."""
 from __future__ import annotations
 
 import os
@@ -160,6 +160,18 @@ class HiwonderArmBridgeTest(unittest.TestCase):
         self.assertIn("waiting for /unready/init_finish",
                       self.watch.message("/unready/hiwonder_arm_bridge"))
         self.assertEqual(self.watch.sent(), before)
+
+    def test_7_a_silent_driver_is_an_error_until_it_reports_again(self) -> None:
+        bridge = "/hiwonder_arm_bridge"
+        rospy.set_param("/hiwonder_servo_controller/silent", True)
+        try:
+            # The bridge's states_timeout is 1 s; its diagnostics come once a second.
+            self.assertTrue(wait_for(lambda: self.watch.message(bridge).startswith(
+                "no servo_states for"), 5.0), self.watch.message(bridge))
+        finally:
+            rospy.set_param("/hiwonder_servo_controller/silent", False)
+        self.assertTrue(wait_for(lambda: self.watch.message(bridge) == "servos reporting", 5.0),
+                        self.watch.message(bridge))
 
     def test_6_no_mapping_no_start(self) -> None:
         binary = find_in_workspaces(search_dirs=["libexec"], project="adm",

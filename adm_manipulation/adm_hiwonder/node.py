@@ -31,8 +31,11 @@ from trajectory_msgs.msg import JointTrajectory
 
 from adm_hiwonder.messages import servo_command_classes, servo_states_class
 from adm_hiwonder.servos import (ArmMapping, CommandError, GripperServo, MappingError,
-                                 duration_ms, fake_read_suspected, load_mapping,
+                                 driver_health, duration_ms, fake_read_suspected, load_mapping,
                                  reading_echoes_goal, trajectory_pulses)
+
+LEVELS = {"ok": DiagnosticStatus.OK, "warn": DiagnosticStatus.WARN,
+          "error": DiagnosticStatus.ERROR}
 
 
 class ServoMove:
@@ -56,6 +59,9 @@ class HiwonderArmBridge:
         self.positions: Dict[int, float] = {}
         self.moves: Dict[int, ServoMove] = {}
         self.last_states = rospy.Time(0)
+        # When the driver said it was ready: its first servo_states are due states_timeout
+        # after it, as a gap between two readings is (init_finish and the first reading race).
+        self.ready_at = rospy.Time(0)
         self.echoes = self.genuine = 0
         self.fake_read_logged = False
         self.counters: Dict[str, int] = {"commands": 0, "sent": 0, "readings": 0}
@@ -172,29 +178,30 @@ class HiwonderArmBridge:
                               self.ready_param)
             with self.lock:
                 self.ready = ready
+        with self.lock:
+            if self.ready and self.ready_at.is_zero():
+                self.ready_at = rospy.Time.now()
         self.publish_diagnostics()
 
     def publish_diagnostics(self) -> None:
         status = DiagnosticStatus(name=f"hiwonder_arm_bridge: {rospy.get_name()}",
                                   hardware_id="hiwonder_servos")
         with self.lock:
-            age = (rospy.Time.now() - self.last_states).to_sec()
+            now = rospy.Time.now()
+            heard = not self.last_states.is_zero()
+            # Silence is counted from the last reading, or from readiness before the first.
+            silent_for = (now - (self.last_states if heard else self.ready_at)).to_sec()
             fake = fake_read_suspected(self.echoes, self.genuine)
             values = dict(self.counters)
             values.update({f"rejected {k}": v for k, v in sorted(self.rejected.items())})
             values.update({"readings echoing the goal": self.echoes,
                            "readings on the way": self.genuine})
             ready = self.ready
-        if not ready:
-            status.level, status.message = DiagnosticStatus.WARN, f"waiting for {self.ready_param}"
-        elif self.last_states.is_zero() or age > self.states_timeout:
-            status.level = DiagnosticStatus.ERROR
-            status.message = "no servo_states (is the driver up, and its message the same?)"
-        elif fake:
-            status.level = DiagnosticStatus.ERROR
-            status.message = "the driver echoes goals as positions (fake_read): servo checks prove nothing"
-        else:
-            status.level, status.message = DiagnosticStatus.OK, "servos reporting"
+        if heard:
+            values["servo_states age s"] = round(silent_for, 2)
+        level, status.message = driver_health(ready, self.ready_param, heard, silent_for,
+                                              self.states_timeout, fake)
+        status.level = LEVELS[level]
         status.values = [KeyValue(k, str(v)) for k, v in values.items()]
         self.diagnostics.publish(DiagnosticArray(header=rospy.Header(stamp=rospy.Time.now()),
                                                  status=[status]))

@@ -168,3 +168,22 @@ def fake_read_suspected(echoes: int, genuine: int, needed: int = 3) -> bool:
     showed a servo on its way."""
     return echoes >= needed and genuine == 0
 
+
+
+def driver_health(ready: bool, ready_param: str, heard: bool, silent_for: float,
+                  timeout: float, fake_read: bool) -> Tuple[str, str]:
+    """The bridge's verdict on its driver, as a (level, message) pair, level one of "ok",
+    "warn", "error". `ready` is whether the driver has set `ready_param`; `silent_for` is the time since the last servo_states, or since the driver
+    said it was ready when none has come yet: the first reading is due `timeout` after
+    readiness, as each next one is after the last (the vendor sets init_finish and starts
+    reporting at about the same moment)."""
+    if not ready:
+        return "warn", f"waiting for {ready_param}"
+    if silent_for > timeout:
+        return "error", (f"no servo_states for {silent_for:.1f} s (is the driver up, and its "
+                         "message the same?)")
+    if not heard:
+        return "warn", "driver ready, no servo_states yet"
+    if fake_read:
+        return "error", "the driver echoes goals as positions (fake_read): servo checks prove nothing"
+    return "ok", "servos reporting"

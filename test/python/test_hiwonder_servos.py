@@ -8,7 +8,7 @@ import pytest
 
 from adm_hiwonder.messages import servo_command_classes, servo_states_class
 from adm_hiwonder.servos import (CommandError, GripperServo, JointServo, MappingError,
-                                 duration_ms, fake_read_suspected, load_mapping,
+                                 driver_health, duration_ms, fake_read_suspected, load_mapping,
                                  reading_echoes_goal, trajectory_pulses)
 
 STOCK = {"joints": {"joint1": {"id": 1, "sign": 1, "centre": 500},
@@ -109,3 +109,20 @@ def test_generated_classes_have_the_vendors_wire_format():
     assert raw._md5sum == "ee63665fa0c79998dcae740d86109b84"
     assert states._md5sum == "9a071e2c8f2c9207110dcfde37177dda"
     assert command._type == "hiwonder_servo_msgs/MultiRawIdPosDur"
+
+
+def test_the_drivers_health_counts_silence_from_readiness_until_its_first_reading():
+    ready = "/hiwonder_servo_manager/init_finish"
+    assert driver_health(False, ready, False, 99.0, 1.0, False) == (
+        "warn", "waiting for /hiwonder_servo_manager/init_finish")
+    # Ready 0.4 s ago and nothing yet: the first reading is not late until 1 s has passed.
+    assert driver_health(True, ready, False, 0.4, 1.0, False) == (
+        "warn", "driver ready, no servo_states yet")
+    level, message = driver_health(True, ready, False, 1.5, 1.0, False)
+    assert (level, message[:26]) == ("error", "no servo_states for 1.5 s ")
+    # A reading 0.2 s ago is a driver reporting; 1.2 s ago is a silent one.
+    assert driver_health(True, ready, True, 0.2, 1.0, False) == ("ok", "servos reporting")
+    assert driver_health(True, ready, True, 1.2, 1.0, False)[0] == "error"
+    # Silence outranks fake reads: a silent driver echoes nothing.
+    assert driver_health(True, ready, True, 0.2, 1.0, True)[1].startswith("the driver echoes")
+    assert driver_health(True, ready, True, 3.0, 1.0, True)[1].startswith("no servo_states")
