@@ -19,15 +19,24 @@ from typing import Dict, List, Optional, Tuple
 
 import rospy
 import yaml
-from adm.msg import ExecuteSkillActionResult, PlannerStatus
+from adm.msg import ExecuteSkillActionResult, PlannerStatus, SkillOutcome
 from std_msgs.msg import String
 
 
-def is_stale_target_visit(skill: str, reason: str) -> bool:
-    """The robot stood off from its target and the container was not in view: the target
-    memory gave it was stale (the executor's approach says "no <class> in view to approach")."""
-    return skill in ("approach", "align_base") and reason.startswith("no ") \
-        and reason.endswith(" in view to approach")
+APPROACH_SKILLS = ("approach", "align_base")
+FAILURE_NAMES = {getattr(SkillOutcome, name): name for name in dir(SkillOutcome)
+                 if name.isupper() and isinstance(getattr(SkillOutcome, name), int)}
+
+
+def is_stale_target_visit(skill: str, failure: int) -> bool:
+    """The robot stood off from its target and no container of its class was in view: the
+    target memory gave it was stale."""
+    return skill in APPROACH_SKILLS and failure == SkillOutcome.TARGET_NOT_IN_VIEW
+
+
+def failure_name(failure: int) -> str:
+    """SkillOutcome's name of a failure kind; a number no kind has is shown as it is."""
+    return FAILURE_NAMES.get(failure, f"failure {failure}")
 
 
 def judge_against_truth(planner_done: bool, truth: Optional[dict]) -> Tuple[bool, str]:
@@ -75,8 +84,8 @@ class MissionReport:
         outcome = msg.result.outcome
         if outcome.success:
             return
-        self.failed_skills[f"{outcome.skill}: {outcome.reason}"] += 1
-        if is_stale_target_visit(outcome.skill, outcome.reason):
+        self.failed_skills[f"{outcome.skill}: {failure_name(outcome.failure)}"] += 1
+        if is_stale_target_visit(outcome.skill, outcome.failure):
             self.stale_target_visits += 1
 
     def document(self, elapsed: float, wall: float) -> dict:

@@ -54,7 +54,9 @@ class FakeExecutor:
         while (holding and not self.released.is_set()) or rospy.Time.now() < deadline:
             if self.server.is_preempt_requested() or rospy.is_shutdown():
                 self.released.set()  # hold one goal only, however it ends
-                self.server.set_preempted(ExecuteSkillResult(outcome=self.outcome(step, False, "preempted")))
+                outcome = self.outcome(step, False, "preempted")
+                outcome.failure = SkillOutcome.PREEMPTED  # as skill_executor reports it
+                self.server.set_preempted(ExecuteSkillResult(outcome=outcome))
                 return
             rospy.sleep(0.02)
         entity = step.entity_id or (self.held if step.skill == "deliver" else 0)

@@ -40,6 +40,7 @@ class RacingExecutor:
             self.server.set_succeeded(ExecuteSkillResult(outcome=SkillOutcome(
                 skill=step.skill, entity_id=step.entity_id, station_id=step.station_id,
                 success=success, verified=True, stamp=rospy.Time.now(),
+                failure=SkillOutcome.NONE if success else SkillOutcome.GRASP_MISSED,
                 reason="racing executor" if success else "nothing within reach")))
             return
         self.finish.clear()

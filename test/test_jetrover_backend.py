@@ -20,7 +20,7 @@ import rostest
 import tf2_ros
 from catkin.find_in_workspaces import find_in_workspaces
 from adm.msg import (EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, Observation,
-                     ObservationArray, PlanStep)
+                     ObservationArray, PlanStep, SkillOutcome)
 from geometry_msgs.msg import TransformStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
@@ -154,6 +154,7 @@ class JetroverBackend(unittest.TestCase):
             self.assertTrue(client.wait_for_result(rospy.Duration(30)), skill)
             outcome = client.get_result().outcome
             self.assertTrue(outcome.success and outcome.verified, f"{skill}: {outcome.reason}")
+            self.assertEqual(outcome.failure, SkillOutcome.NONE)
             return outcome
 
         run("navigate", entity)
@@ -181,6 +182,7 @@ class JetroverBackend(unittest.TestCase):
         client.wait_for_result(rospy.Duration(30))
         outcome = client.get_result().outcome
         self.assertFalse(outcome.success)
+        self.assertEqual(outcome.failure, SkillOutcome.GRASP_MISSED, outcome.reason)
         self.assertTrue(outcome.reason.startswith("gripper closed on nothing"), outcome.reason)
         status = {r.id: r.status for r in memory.snapshot().records}
         self.assertEqual(status[other], EntityRecord.FAILED)
@@ -210,17 +212,17 @@ class JetroverBackend(unittest.TestCase):
         # A blocked joint never reaches its goal: a failure that names it.
         rospy.set_param(f"{DRIVER}/blocked_id", 2)  # servo 2 drives joint2
         outcome = attempt("extend_arm", "bin_red")
-        self.assertFalse(outcome.success)
+        self.assertEqual(outcome.failure, SkillOutcome.ARM_FAILED, outcome.reason)
         self.assertIn("arm did not reach place", outcome.reason)
         self.assertIn("joint2 at", outcome.reason)
         rospy.set_param(f"{DRIVER}/blocked_id", -1)
         # No servo state at all is a failure, never a pass: not the arm, not the gripper.
         rospy.set_param(f"{DRIVER}/silent", True)
         outcome = attempt("extend_arm")
-        self.assertFalse(outcome.success)
+        self.assertEqual(outcome.failure, SkillOutcome.ARM_FAILED, outcome.reason)
         self.assertIn("reported no position since the command", outcome.reason)
         outcome = attempt("grasp")
-        self.assertFalse(outcome.success)
+        self.assertEqual(outcome.failure, SkillOutcome.UNAVAILABLE, outcome.reason)
         self.assertIn("no gripper servo state", outcome.reason)
 
 

@@ -76,7 +76,7 @@ class TwinMission(unittest.TestCase):
             self.outcomes.append(msg)
             grasps = sum(1 for o in self.outcomes if o.skill == "grasp" and o.success)
         if SCENARIO != "faults" or not (msg.skill == "grasp" and msg.success):
-            if SCENARIO == "faults" and not msg.success and "did not reach" in msg.reason:
+            if SCENARIO == "faults" and msg.failure == SkillOutcome.ARM_FAILED:
                 self.fault.publish(String(data="unblock_arm"))
             return
         if grasps == 1:
@@ -177,10 +177,12 @@ class TwinMission(unittest.TestCase):
             outcomes = list(self.outcomes)
             levels = list(self.bridge_levels)
         if SCENARIO == "faults":
-            lost = [o for o in outcomes if o.skill == "deliver" and not o.success
-                    and "lost in transit" in o.reason]
+            lost = [o for o in outcomes if o.skill == "deliver"
+                    and o.failure == SkillOutcome.LOST_IN_TRANSIT]
             self.assertEqual(len(lost), 1, [o.reason for o in outcomes if not o.success])
-            blocked = [o for o in outcomes if not o.success and "joint2" in o.reason]
+            # The kind says the arm failed; the reason, for a person, names the joint.
+            blocked = [o for o in outcomes if o.failure == SkillOutcome.ARM_FAILED
+                       and "joint2" in o.reason]
             self.assertGreaterEqual(len(blocked), 1)
             from_above = [o for o in outcomes if o.skill == "grasp" and o.success
                           and "from above" in o.reason]

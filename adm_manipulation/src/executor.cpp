@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <utility>
 
 namespace adm::manipulation {
 
@@ -17,6 +18,62 @@ std::optional<Primitive> primitiveNamed(const std::string& name) {
   const auto found = kNamed.find(name);
   if (found == kNamed.end()) return std::nullopt;
   return found->second;
+}
+
+const char* toString(SkillFailure failure) {
+  switch (failure) {
+    case SkillFailure::kNone:
+      return "NONE";
+    case SkillFailure::kPreempted:
+      return "PREEMPTED";
+    case SkillFailure::kRefused:
+      return "REFUSED";
+    case SkillFailure::kNotLocalized:
+      return "NOT_LOCALIZED";
+    case SkillFailure::kUnavailable:
+      return "UNAVAILABLE";
+    case SkillFailure::kNavigationFailed:
+      return "NAVIGATION_FAILED";
+    case SkillFailure::kTargetNotInView:
+      return "TARGET_NOT_IN_VIEW";
+    case SkillFailure::kTargetNotCentred:
+      return "TARGET_NOT_CENTRED";
+    case SkillFailure::kOutOfReach:
+      return "OUT_OF_REACH";
+    case SkillFailure::kArmFailed:
+      return "ARM_FAILED";
+    case SkillFailure::kGraspMissed:
+      return "GRASP_MISSED";
+    case SkillFailure::kLostInTransit:
+      return "LOST_IN_TRANSIT";
+    case SkillFailure::kPlaceFailed:
+      return "PLACE_FAILED";
+  }
+  return "UNKNOWN";
+}
+
+SkillResult succeeded(std::string how, bool verified) {
+  SkillResult result;
+  result.success = true;
+  result.verified = verified;
+  result.reason = std::move(how);
+  return result;
+}
+
+SkillResult failed(SkillFailure kind, std::string why, bool verified) {
+  SkillResult result;
+  result.verified = verified;
+  result.reason = std::move(why);
+  result.failure = kind;
+  return result;
+}
+
+SkillResult failed(const Failure& why, bool verified) {
+  return failed(why.kind, why.text, verified);
+}
+
+SkillResult checked(bool ok, SkillFailure kind, std::string how, std::string why) {
+  return ok ? succeeded(std::move(how), true) : failed(kind, std::move(why), true);
 }
 
 SkillRoutes skillRoutes(const std::map<std::string, planner::SkillProfile>& profiles) {
@@ -112,7 +169,7 @@ SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
                                              {Primitive::kExtendArm, &SkillBackend::extendArm},
                                              {Primitive::kRetractArm, &SkillBackend::retractArm}};
   const SkillResult result = (backend.*kRun.at(request.primitive))(request, preempted);
-  if (preempted()) return {false, false, "preempted"};
+  if (preempted()) return failed(SkillFailure::kPreempted, "preempted");
   return result;
 }
 

@@ -303,7 +303,7 @@ class Recorder : public SkillBackend {
  private:
   SkillResult hit(const std::string& name) {
     last = name;
-    return {true, true, "ok"};
+    return succeeded("ok");
   }
 };
 
@@ -354,7 +354,31 @@ TEST(ExecuteSkill, DispatchesByNameAndReportsPreemption) {
   EXPECT_EQ(backend.last, "grasp");
   const SkillResult preempted = executeSkill(request, backend, [] { return true; });
   EXPECT_FALSE(preempted.success);
+  EXPECT_EQ(preempted.failure, SkillFailure::kPreempted);
   EXPECT_EQ(preempted.reason, "preempted");
+}
+
+TEST(SkillResults, AFailureCarriesItsKindAndASuccessNone) {
+  const SkillResult done = succeeded("arm at carry");
+  EXPECT_TRUE(done.success && done.verified);
+  EXPECT_EQ(done.failure, SkillFailure::kNone);
+  EXPECT_FALSE(succeeded("sim_world models no arm", false).verified);
+  const SkillResult missed = failed(SkillFailure::kGraspMissed, "gripper closed on nothing", true);
+  EXPECT_FALSE(missed.success);
+  EXPECT_TRUE(missed.verified);
+  EXPECT_EQ(missed.failure, SkillFailure::kGraspMissed);
+  EXPECT_EQ(failed(Failure{SkillFailure::kOutOfReach, "too far"}).failure,
+            SkillFailure::kOutOfReach);
+  // checked: the kind only when it failed; verified either way.
+  EXPECT_EQ(checked(true, SkillFailure::kPlaceFailed, "in", "not in").failure, SkillFailure::kNone);
+  EXPECT_EQ(checked(true, SkillFailure::kPlaceFailed, "in", "not in").reason, "in");
+  const SkillResult out = checked(false, SkillFailure::kPlaceFailed, "in", "not in");
+  EXPECT_EQ(out.failure, SkillFailure::kPlaceFailed);
+  EXPECT_EQ(out.reason, "not in");
+  EXPECT_TRUE(out.verified);
+  // The names are SkillOutcome.msg's constants.
+  EXPECT_STREQ(toString(SkillFailure::kTargetNotInView), "TARGET_NOT_IN_VIEW");
+  EXPECT_STREQ(toString(SkillFailure::kLostInTransit), "LOST_IN_TRANSIT");
 }
 
 TEST(ExecuteSkill, RunsThePapersPilotPlanOnTheBackendPrimitives) {

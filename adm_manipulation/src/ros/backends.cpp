@@ -84,13 +84,13 @@ bool RosBackendBase::ready(std::string& why) {
   return false;
 }
 
-std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request,
-                                                       std::string& why) {
+std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& request, Failure& why) {
   if (request.pose) return *request.pose;
   Eigen::Vector3d robot;
   double yaw = 0.0;
   if (!robotPose(robot, yaw)) {
-    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ")";
+    why = {SkillFailure::kNotLocalized,
+           "no robot pose (" + map_frame_ + " -> " + base_frame_ + ")"};
     return std::nullopt;
   }
   const bool to_entity = request.entity != 0 && request.station.empty();
@@ -99,7 +99,10 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   std::lock_guard<std::mutex> lock(mutex_);
   if (!map_) return standoffPose(robot, target, standoff);  // no map yet: trust the planner's pose
   const auto goal = freeStandoff(*map_, robot, target, standoff, footprint_radius_);
-  if (!goal) why = "every standoff pose around the target collides with the map";
+  if (!goal) {
+    why = {SkillFailure::kNavigationFailed,
+           "every standoff pose around the target collides with the map"};
+  }
   return goal;
 }
 
@@ -156,16 +159,16 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
           approachCommand(*target, grasp_distance_, approach_gain_, approach_speed_, 0.02);
       drive(c);
       if (c.done) {
-        return {true, true, "target centred " + std::to_string(grasp_distance_) + " m ahead"};
+        return succeeded("target centred " + std::to_string(grasp_distance_) + " m ahead");
       }
     }
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
-  if (preempted()) return {false, false, "preempted"};
-  return {false, false,
-          seen_class ? "target not centred in time"
-                     : "no " + request.entity_class + " in view to approach"};
+  if (preempted()) return failed(SkillFailure::kPreempted, "preempted");
+  if (seen_class) return failed(SkillFailure::kTargetNotCentred, "target not centred in time");
+  return failed(SkillFailure::kTargetNotInView,
+                "no " + request.entity_class + " in view to approach");
 }
 
 // ---------------------------------------------------------------------------------------
@@ -190,18 +193,19 @@ SkillResult SimBackend::driveTo(const planner::Pose2D& goal, const Preempted& pr
     double yaw = 0.0;
     if (robotPose(p, yaw) && std::hypot(p.x() - goal.x, p.y() - goal.y) < 0.05 &&
         std::abs(std::remainder(yaw - goal.yaw, 2 * M_PI)) < 0.08) {
-      return {true, true, "reached the goal"};
+      return succeeded("reached the goal");
     }
     rate.sleep();
   }
   stop_pub_.publish(std_msgs::Empty());
-  return {false, false, preempted() ? "preempted" : "navigation timed out"};
+  if (preempted()) return failed(SkillFailure::kPreempted, "preempted");
+  return failed(SkillFailure::kNavigationFailed, "navigation timed out");
 }
 
 SkillResult SimBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
-  std::string why;
+  Failure why;
   const auto goal = goalFor(request, why);
-  if (!goal) return {false, false, why};
+  if (!goal) return failed(why);
   return driveTo(*goal, preempted);
 }
 
@@ -212,43 +216,46 @@ SkillResult SimBackend::approach(const SkillRequest& request, const Preempted& p
 
 SkillResult SimBackend::grasp(const SkillRequest& request, const Preempted&) {
   std_srvs::Trigger srv;
-  if (!grasp_client_.call(srv)) return {false, false, "sim_world/grasp unavailable"};
-  if (!srv.response.success) return {false, true, srv.response.message};
+  if (!grasp_client_.call(srv))
+    return failed(SkillFailure::kUnavailable, "sim_world/grasp unavailable");
+  if (!srv.response.success) return failed(SkillFailure::kGraspMissed, srv.response.message, true);
   if (srv.response.message != request.entity_class) {
     release_client_.call(srv);
-    return {false, true,
-            "grasped a " + srv.response.message + ", expected " + request.entity_class};
+    return failed(SkillFailure::kGraspMissed,
+                  "grasped a " + srv.response.message + ", expected " + request.entity_class, true);
   }
-  return {true, true, "gripper closed on a " + request.entity_class};
+  return succeeded("gripper closed on a " + request.entity_class);
 }
 
 SkillResult SimBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
   std_srvs::Trigger srv;
-  if (!place_client_.call(srv)) return {false, false, "sim_world/place unavailable"};
-  return {static_cast<bool>(srv.response.success), true, srv.response.message};
+  if (!place_client_.call(srv))
+    return failed(SkillFailure::kUnavailable, "sim_world/place unavailable");
+  return checked(srv.response.success, SkillFailure::kPlaceFailed, srv.response.message,
+                 srv.response.message);
 }
 
 SkillResult SimBackend::verify(const SkillRequest& request, const Preempted&) {
   Eigen::Vector3d p;
   double yaw = 0.0;
-  if (!robotPose(p, yaw)) return {false, false, "no robot pose"};
+  if (!robotPose(p, yaw)) return failed(SkillFailure::kNotLocalized, "no robot pose");
   const Eigen::Vector3d target =
       request.entity != 0 ? request.entity_position : request.station_position;
   const bool near = (target - p).head<2>().norm() < 1.0;
-  return {near, true, near ? "target in view" : "target not in view"};
+  return checked(near, SkillFailure::kTargetNotInView, "target in view", "target not in view");
 }
 
 SkillResult SimBackend::extendArm(const SkillRequest& request, const Preempted&) {
-  return {
-      true, false,
+  return succeeded(
       "sim_world models no arm: extended over " +
-          (request.station.empty() ? "entity " + std::to_string(request.entity) : request.station)};
+          (request.station.empty() ? "entity " + std::to_string(request.entity) : request.station),
+      false);
 }
 
 SkillResult SimBackend::retractArm(const SkillRequest&, const Preempted&) {
-  return {true, false, "sim_world models no arm: retracted"};
+  return succeeded("sim_world models no arm: retracted", false);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -339,7 +346,7 @@ bool JetroverBackend::ready(std::string& why) {
 
 SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempted& preempted) {
   if (!move_base_->waitForServer(ros::Duration(2.0)))
-    return {false, false, "move_base is not running"};
+    return failed(SkillFailure::kUnavailable, "move_base is not running");
   move_base_msgs::MoveBaseGoal msg;
   msg.target_pose.header.frame_id = map_frame_;
   msg.target_pose.header.stamp = ros::Time::now();
@@ -352,31 +359,33 @@ SkillResult JetroverBackend::moveBase(const planner::Pose2D& goal, const Preempt
   while (ros::ok() && !move_base_->waitForResult(ros::Duration(0.1))) {
     if (preempted() || ros::Time::now() > deadline) {
       move_base_->cancelGoal();
-      return {false, false, preempted() ? "preempted" : "move_base timed out"};
+      if (preempted()) return failed(SkillFailure::kPreempted, "preempted");
+      return failed(SkillFailure::kNavigationFailed, "move_base timed out");
     }
   }
   const auto state = move_base_->getState();
   if (state == actionlib::SimpleClientGoalState::SUCCEEDED)
-    return {true, true, "move_base reached the goal"};
-  return {false, true, "move_base: " + state.toString() + " " + state.getText()};
+    return succeeded("move_base reached the goal");
+  return failed(SkillFailure::kNavigationFailed,
+                "move_base: " + state.toString() + " " + state.getText(), true);
 }
 
 SkillResult JetroverBackend::navigate(const SkillRequest& request, const Preempted& preempted) {
-  std::string why;
+  Failure why;
   const auto goal = goalFor(request, why);
-  if (!goal) return {false, false, why};
+  if (!goal) return failed(why);
   // Drive with the arm stowed: a grasp that failed or was preempted may have left it
   // reaching out in front of the base, where it would sweep the floor.
   const std::string stow = drivingPose(camera_on_wrist_, holding());
-  if (arm_pose_ != stow && !armTo(stow, preempted, why)) return {false, true, why};
+  if (arm_pose_ != stow && !armTo(stow, preempted, why)) return failed(why, true);
   return moveBase(*goal, preempted);
 }
 
 SkillResult JetroverBackend::approach(const SkillRequest& request, const Preempted& preempted) {
-  std::string why;
+  Failure why;
   const std::string look = drivingPose(camera_on_wrist_, false);
   if (camera_on_wrist_ && arm_pose_ != look && !armTo(look, preempted, why)) {
-    return {false, true, why};
+    return failed(why, true);
   }
   return centreOnTarget(request, preempted);
 }
@@ -386,19 +395,19 @@ bool JetroverBackend::holding() {
   return servo > capture_min_ && servo < capture_max_;
 }
 
-bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted, std::string& why) {
+bool JetroverBackend::armTo(const std::string& pose, const Preempted& preempted, Failure& why) {
   const auto joints = arm_poses_.find(pose);
   if (joints == arm_poses_.end()) {
-    why = "arm pose `" + pose + "` is missing";
+    why = {SkillFailure::kArmFailed, "arm pose `" + pose + "` is missing"};
     return false;
   }
   return armToJoints(pose, joints->second, preempted, why);
 }
 
 bool JetroverBackend::armToJoints(const std::string& pose, const std::vector<double>& goal,
-                                  const Preempted& preempted, std::string& why) {
+                                  const Preempted& preempted, Failure& why) {
   if (goal.size() != arm_joints_.size()) {
-    why = "arm pose `" + pose + "` has the wrong size";
+    why = {SkillFailure::kArmFailed, "arm pose `" + pose + "` has the wrong size"};
     return false;
   }
   trajectory_msgs::JointTrajectory trajectory;
@@ -413,12 +422,12 @@ bool JetroverBackend::armToJoints(const std::string& pose, const std::vector<dou
   const double deadline = since + arm_move_time_ + arm_settle_time_;
   while (ros::ok()) {
     if (preempted()) {
-      why = "preempted";
+      why = {SkillFailure::kPreempted, "preempted"};
       return false;
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (jointsReached(arm_joints_, goal, joints_, since, joint_tolerance_, why)) {
+      if (jointsReached(arm_joints_, goal, joints_, since, joint_tolerance_, why.text)) {
         arm_pose_ = pose;
         return true;
       }
@@ -428,7 +437,8 @@ bool JetroverBackend::armToJoints(const std::string& pose, const std::vector<dou
   }
   char limit[32];
   std::snprintf(limit, sizeof limit, "%.1f", arm_move_time_ + arm_settle_time_);
-  why = "arm did not reach " + pose + " within " + limit + " s: " + why;
+  why = {SkillFailure::kArmFailed,
+         "arm did not reach " + pose + " within " + limit + " s: " + why.text};
   return false;
 }
 
@@ -437,11 +447,11 @@ double JetroverBackend::gripperPosition() {
   return joints_[gripper_joint_].position;
 }
 
-bool JetroverBackend::settle(double seconds, const Preempted& preempted, std::string& why) {
+bool JetroverBackend::settle(double seconds, const Preempted& preempted, Failure& why) {
   const ros::Time until = ros::Time::now() + ros::Duration(seconds);
   while (ros::ok() && ros::Time::now() < until) {
     if (preempted()) {
-      why = "preempted";
+      why = {SkillFailure::kPreempted, "preempted"};
       return false;
     }
     ros::Duration(0.05).sleep();
@@ -452,14 +462,14 @@ bool JetroverBackend::settle(double seconds, const Preempted& preempted, std::st
 bool JetroverBackend::gripperReaches(double goal, double tolerance, const Preempted& preempted) {
   // A servo's state arrives with the latency of its driver; give it ~arm_settle_time more.
   const ros::Time until = ros::Time::now() + ros::Duration(arm_settle_time_);
-  std::string why;
+  Failure why;
   while (std::abs(gripperPosition() - goal) >= tolerance) {
     if (ros::Time::now() > until || !settle(0.05, preempted, why)) return false;
   }
   return true;
 }
 
-bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::string& why) {
+bool JetroverBackend::gripper(bool close, const Preempted& preempted, Failure& why) {
   std_msgs::Float64 command;
   command.data = close ? gripper_closed_ : gripper_open_;
   const double since = now();
@@ -468,14 +478,15 @@ bool JetroverBackend::gripper(bool close, const Preempted& preempted, std::strin
   std::lock_guard<std::mutex> lock(mutex_);
   const auto reading = joints_.find(gripper_joint_);
   if (reading == joints_.end() || reading->second.received < since) {
-    why = "no gripper servo state (" + gripper_joint_ + " in joint_states) since the command";
+    why = {SkillFailure::kUnavailable,
+           "no gripper servo state (" + gripper_joint_ + " in joint_states) since the command"};
     return false;
   }
   return true;
 }
 
 std::optional<BaseDetection> JetroverBackend::seenTarget(const SkillRequest& request,
-                                                         const ros::Time& since, std::string& why) {
+                                                         const ros::Time& since, Failure& why) {
   std::optional<BaseDetection> target;
   {
     // The frames since `since`: the base stands still while the gripper opens.
@@ -490,17 +501,19 @@ std::optional<BaseDetection> JetroverBackend::seenTarget(const SkillRequest& req
                              averagedLyingAxis(frames, request.entity_class, *position, 0.05)};
     }
   }
-  if (!target) why = "no " + request.entity_class + " in view to grasp";
+  if (!target)
+    why = {SkillFailure::kTargetNotInView, "no " + request.entity_class + " in view to grasp"};
   return target;
 }
 
 bool JetroverBackend::graspJoints(const BaseDetection& target, GraspJoints& joints,
-                                  bool& out_of_reach, std::string& why) {
+                                  bool& out_of_reach, Failure& why) {
   out_of_reach = false;
   if (!arm_geometry_) {
     const auto fixed_pre = arm_poses_.find("pre_grasp"), fixed_at = arm_poses_.find("grasp");
     if (fixed_pre == arm_poses_.end() || fixed_at == arm_poses_.end()) {
-      why = "arm poses `pre_grasp` and `grasp` are missing, and there is no ~arm_geometry";
+      why = {SkillFailure::kArmFailed,
+             "arm poses `pre_grasp` and `grasp` are missing, and there is no ~arm_geometry"};
       return false;
     }
     joints = {fixed_pre->second, fixed_at->second, false};
@@ -529,7 +542,8 @@ bool JetroverBackend::graspJoints(const BaseDetection& target, GraspJoints& join
     char where[64];
     std::snprintf(where, sizeof where, "(%.3f, %.3f, %.3f)", grasp_point.x(), grasp_point.y(),
                   grasp_point.z());
-    why = "the " + target.class_name + " at " + where + " is out of the arm's reach";
+    why = {SkillFailure::kOutOfReach,
+           "the " + target.class_name + " at " + where + " is out of the arm's reach"};
     out_of_reach = true;
     return false;
   }
@@ -538,11 +552,12 @@ bool JetroverBackend::graspJoints(const BaseDetection& target, GraspJoints& join
 }
 
 bool JetroverBackend::closeInOnLyingCan(BaseDetection& target, const Preempted& preempted,
-                                        std::string& why) {
+                                        Failure& why) {
   Eigen::Vector3d robot;
   double yaw = 0.0;
   if (!robotPose(robot, yaw)) {
-    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to close in on the can";
+    why = {SkillFailure::kNotLocalized,
+           "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to close in on the can"};
     return false;
   }
   const Eigen::Vector2d in_map = robot.head<2>() + Eigen::Rotation2Dd(yaw) * target.position;
@@ -550,7 +565,7 @@ bool JetroverBackend::closeInOnLyingCan(BaseDetection& target, const Preempted& 
   // The pose is read once the base has come to rest: it coasts on after the last command.
   if (!alignOn(in_map, lying_grasp_distance_, preempted, why) || !settle(0.3, preempted, why) ||
       !robotPose(robot, yaw)) {
-    why = "closing in on the lying " + target.class_name + ": " + why;
+    why.text = "closing in on the lying " + target.class_name + ": " + why.text;
     return false;
   }
   target.position = inBaseFrame(in_map, robot.head<2>(), yaw);
@@ -585,21 +600,22 @@ std::vector<Eigen::Vector2d> JetroverBackend::readSlots(XmlRpc::XmlRpcValue& slo
 }
 
 bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
-                              const Preempted& preempted, std::string& why) {
+                              const Preempted& preempted, Failure& why) {
   const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
   ros::Rate rate(20.0);
   geometry_msgs::Twist stop;
   while (ros::ok() && ros::Time::now() < deadline) {
     if (preempted()) {
       cmd_vel_pub_.publish(stop);
-      why = "preempted";
+      why = {SkillFailure::kPreempted, "preempted"};
       return false;
     }
     Eigen::Vector3d robot;
     double yaw = 0.0;
     if (!robotPose(robot, yaw)) {
       cmd_vel_pub_.publish(stop);
-      why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on";
+      why = {SkillFailure::kNotLocalized,
+             "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on"};
       return false;
     }
     const ApproachCommand c = approachCommand(inBaseFrame(point, robot.head<2>(), yaw), distance,
@@ -609,16 +625,17 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
-  why = "the base did not align in time";
+  why = {SkillFailure::kNavigationFailed, "the base did not align in time"};
   return false;
 }
 
 bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<double>& above,
-                                  std::vector<double>& at, std::string& why) {
+                                  std::vector<double>& at, Failure& why) {
   if (!arm_geometry_) {
     const auto fixed = arm_poses_.find("place");
     if (fixed == arm_poses_.end()) {
-      why = "arm pose `place` is missing, and there is no ~arm_geometry";
+      why = {SkillFailure::kArmFailed,
+             "arm pose `place` is missing, and there is no ~arm_geometry"};
       return false;
     }
     above = at = fixed->second;
@@ -627,7 +644,8 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
   Eigen::Vector3d robot;
   double yaw = 0.0;
   if (!robotPose(robot, yaw)) {
-    why = "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to place from";
+    why = {SkillFailure::kNotLocalized,
+           "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to place from"};
     return false;
   }
   const Eigen::Vector2d in_base = inBaseFrame(slot, robot.head<2>(), yaw);
@@ -642,8 +660,8 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
   if (!over || !solved) {
     char where[64];
     std::snprintf(where, sizeof where, "(%.3f, %.3f)", in_base.x(), in_base.y());
-    why =
-        std::string("the bin's slot at ") + where + " in the base frame is out of the arm's reach";
+    why = {SkillFailure::kOutOfReach, std::string("the bin's slot at ") + where +
+                                          " in the base frame is out of the arm's reach"};
     return false;
   }
   above = *over;
@@ -652,16 +670,16 @@ bool JetroverBackend::placeJoints(const Eigen::Vector2d& slot, std::vector<doubl
 }
 
 SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted& preempted) {
-  std::string why;
+  Failure why;
   GraspJoints joints;
   bool out_of_reach = false;
   const ros::Time since = ros::Time::now();
-  if (!gripper(false, preempted, why)) return {false, false, why};
+  if (!gripper(false, preempted, why)) return failed(why);
   // The fixed poses of an arm without ~arm_geometry aim at no detection.
   BaseDetection target{request.entity_class, Eigen::Vector2d::Zero()};
   if (arm_geometry_) {
     const auto seen = seenTarget(request, since, why);
-    if (!seen) return {false, false, why};
+    if (!seen) return failed(why);
     target = *seen;
   }
   if (target.lying_yaw) {
@@ -671,28 +689,30 @@ SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted&
                                                     << " lies on its side, axis at yaw "
                                                     << *target.lying_yaw
                                                     << " in the base frame; grasping from above");
-    if (!closeInOnLyingCan(target, preempted, why)) return {false, false, why};
+    if (!closeInOnLyingCan(target, preempted, why)) return failed(why);
   }
   if (!graspJoints(target, joints, out_of_reach, why)) {
-    if (!out_of_reach || target.lying_yaw) return {false, false, why};
+    if (!out_of_reach || target.lying_yaw) return failed(why);
     // The base came to rest nearer or farther than the arm reaches (it coasts on after the
     // approach's last command): centre on the can once more and solve from the new frames.
-    ROS_INFO_STREAM_NAMED("executor", "grasp: " << why << "; centring on it again");
+    ROS_INFO_STREAM_NAMED("executor", "grasp: " << why.text << "; centring on it again");
     const SkillResult centred = centreOnTarget(request, preempted);
-    if (!centred.success) return {false, false, why + "; centring again: " + centred.reason};
+    if (!centred.success) {
+      return failed(centred.failure, why.text + "; centring again: " + centred.reason);
+    }
     const ros::Time again = ros::Time::now();
-    if (!settle(grasp_average_window_, preempted, why)) return {false, false, why};
+    if (!settle(grasp_average_window_, preempted, why)) return failed(why);
     const auto seen = seenTarget(request, again, why);
-    if (!seen) return {false, false, why};
+    if (!seen) return failed(why);
     target = *seen;
-    if (!graspJoints(target, joints, out_of_reach, why)) return {false, false, why};
+    if (!graspJoints(target, joints, out_of_reach, why)) return failed(why);
   }
   // The arm counts as there within ~joint_tolerance; it closes that last gap before the
   // fingers close, or they close off the can's axis.
   if (!armToJoints("pre_grasp", joints.pre, preempted, why) ||
       !armToJoints("grasp", joints.at, preempted, why) || !settle(grasp_settle_, preempted, why) ||
       !gripper(true, preempted, why)) {
-    return {false, false, why};
+    return failed(why);
   }
   // The servo, read at the lift's end, says whether the can came along. A lift that stops
   // short fails the skill only when the hand is empty: with the can held, the next navigation
@@ -703,30 +723,30 @@ SkillResult JetroverBackend::grasp(const SkillRequest& request, const Preempted&
                       armTo("carry", preempted, why);
   const double servo = gripperPosition();
   const bool captured = servo > capture_min_ && servo < capture_max_;
-  if (!lifted && !captured) return {false, false, why};
+  if (!lifted && !captured) return failed(why);
   char aimed[96] = "";
   if (arm_geometry_) {
     std::snprintf(aimed, sizeof aimed, " (aimed at (%.3f, %.3f) in the base frame%s)",
                   target.position.x(), target.position.y(),
                   joints.from_above ? ", from above: it lay on its side" : "");
   }
-  const std::string after = lifted ? "" : "; the lift stopped short: " + why;
-  return {captured, true,
-          (captured ? "gripper servo stopped on the can" : "gripper closed on nothing") +
-              std::string(aimed) + after};
+  const std::string after = lifted ? "" : "; the lift stopped short: " + why.text;
+  return checked(captured, SkillFailure::kGraspMissed,
+                 "gripper servo stopped on the can" + std::string(aimed) + after,
+                 "gripper closed on nothing" + std::string(aimed) + after);
 }
 
 SkillResult JetroverBackend::extendArm(const SkillRequest& request, const Preempted& preempted) {
   const std::string pose = request.station.empty() ? "pre_grasp" : "place";
-  std::string why;
-  if (!armTo(pose, preempted, why)) return {false, true, why};
-  return {true, true, "arm at " + pose};
+  Failure why;
+  if (!armTo(pose, preempted, why)) return failed(why, true);
+  return succeeded("arm at " + pose);
 }
 
 SkillResult JetroverBackend::retractArm(const SkillRequest&, const Preempted& preempted) {
-  std::string why;
-  if (!armTo("carry", preempted, why)) return {false, true, why};
-  return {true, true, "arm at carry"};
+  Failure why;
+  if (!armTo("carry", preempted, why)) return failed(why, true);
+  return succeeded("arm at carry");
 }
 
 SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempted& preempted) {
@@ -742,13 +762,12 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
     // The servo's state came late: it shows now that the last release over this bin opened.
     unconfirmed_release_.reset();
     ++placed_[request.station];
-    return {true, true,
-            "the gripper servo shows that it opened over " + request.station +
-                " at the last delivery: the can went in then"};
+    return succeeded("the gripper servo shows that it opened over " + request.station +
+                     " at the last delivery: the can went in then");
   }
   const SkillResult reached = navigate(request, preempted);
   if (!reached.success) return reached;
-  std::string why;
+  Failure why;
   // The can goes in over the walls, then down to ~place_height: swung in at that height
   // straight from carry, the can would brush the near wall and shift in the fingers.
   std::vector<double> above, place;
@@ -757,8 +776,8 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   Eigen::Vector3d robot;
   double yaw = 0.0;
   if (!robotPose(robot, yaw)) {
-    return {false, false,
-            "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to place from"};
+    return failed(SkillFailure::kNotLocalized,
+                  "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to place from");
   }
   const double distance =
       placeDistance(request, slot, yaw, base_outline_, place_clearance_, place_distance_);
@@ -766,24 +785,26 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   if (!alignOn(slot, distance, preempted, why) || !settle(0.3, preempted, why) ||
       !placeJoints(slot, above, place, why) ||
       !armToJoints("over the bin", above, preempted, why)) {
-    return {false, false, why};
+    return failed(why);
   }
   std::string lowered;
   if (!armToJoints("place", place, preempted, why)) {
-    if (preempted()) return {false, false, why};
+    if (preempted()) return failed(why);
     // Something in the bin (a can that did not land on its slot) stops this one on its way
     // down. It is over the bin's inside already: it is let go of from where it stopped.
-    lowered = "; let go of where it stopped on its way down (" + why + ")";
+    lowered = "; let go of where it stopped on its way down (" + why.text + ")";
   }
   // The servo stops short of closed only while a can is between the fingers.
   const double servo = gripperPosition();
   if (!(servo > capture_min_ && servo < capture_max_)) {
-    return {false, true,
-            "the can was lost in transit (gripper servo at " + std::to_string(servo) +
-                ", closed on nothing)",
-            true};
+    SkillResult lost = failed(SkillFailure::kLostInTransit,
+                              "the can was lost in transit (gripper servo at " +
+                                  std::to_string(servo) + ", closed on nothing)",
+                              true);
+    lost.hand_empty = true;
+    return lost;
   }
-  if (!gripper(false, preempted, why)) return {false, false, why};
+  if (!gripper(false, preempted, why)) return failed(why);
   // Once the servo shows the gripper open over the bin, the can is in: an arm that then does
   // not get back to carry fails the next navigation (which stows it first), not this delivery.
   const bool released = gripperReaches(gripper_open_, release_tolerance_, preempted);
@@ -797,14 +818,16 @@ SkillResult JetroverBackend::deliver(const SkillRequest& request, const Preempte
   // catch the top of the can they let go of and tip it out over the near wall.
   const bool back =
       armToJoints("over the bin", above, preempted, why) && armTo("carry", preempted, why);
-  const std::string after = back ? "" : "; the arm did not get back to carry: " + why;
-  return {released, true,
-          (released ? "gripper opened over the bin" : "gripper did not open") + lowered + after};
+  const std::string after = back ? "" : "; the arm did not get back to carry: " + why.text;
+  return checked(released, SkillFailure::kPlaceFailed,
+                 "gripper opened over the bin" + lowered + after,
+                 "gripper did not open" + lowered + after);
 }
 
 SkillResult JetroverBackend::verify(const SkillRequest& request, const Preempted& preempted) {
   const SkillResult seen = centreOnTarget(request, preempted);
-  return {seen.success, true, seen.success ? "target seen by the RGB-D camera" : seen.reason};
+  if (!seen.success) return failed(seen.failure, seen.reason, true);
+  return succeeded("target seen by the RGB-D camera");
 }
 
 }  // namespace adm::manipulation

@@ -29,7 +29,7 @@ class RosBackendBase : public SkillBackend {
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
   /// A collision-free standoff goal for the request's target (entity, station or pose).
-  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, std::string& why);
+  std::optional<planner::Pose2D> goalFor(const SkillRequest& request, Failure& why);
   /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
   /// with yaw held (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
@@ -115,39 +115,39 @@ class JetroverBackend : public RosBackendBase {
   /// Send one named arm pose from ~arm_poses and wait until joint_states report every arm
   /// joint within ~joint_tolerance of it (~arm_move_time + ~arm_settle_time at most). False
   /// with `why` when a joint does not get there or reports nothing.
-  bool armTo(const std::string& pose, const Preempted& preempted, std::string& why);
+  bool armTo(const std::string& pose, const Preempted& preempted, Failure& why);
   /// The same for joint goals computed at run time; `label` names them in `why`.
   bool armToJoints(const std::string& label, const std::vector<double>& goal,
-                   const Preempted& preempted, std::string& why);
+                   const Preempted& preempted, Failure& why);
   /// The requested class's detection (back-projected by onboard_detector, base frame),
   /// averaged over the frames since `since`, and whether it lies on its side; nullopt with
   /// `why` when none is in view.
   std::optional<BaseDetection> seenTarget(const SkillRequest& request, const ros::Time& since,
-                                          std::string& why);
+                                          Failure& why);
   /// The pre-grasp and grasp joints for `target`: with ~arm_geometry, inverse kinematics to
   /// it at ~grasp_height, the pre-grasp ~pre_grasp_back nearer and ~pre_grasp_lift above; a
   /// can that lies on its side from straight above at ~lying_grasp_height (topGraspIk), the
   /// pre-grasp ~pre_grasp_lift above it; without, the fixed ~arm_poses pre_grasp and grasp.
   /// `out_of_reach`: the target was seen, but the arm cannot reach it from here.
   bool graspJoints(const BaseDetection& target, GraspJoints& joints, bool& out_of_reach,
-                   std::string& why);
+                   Failure& why);
   /// Translate the base, yaw held, until a lying can seen at `target` is
   /// ~lying_grasp_distance ahead, and bring `target` into the base frame where it stopped.
-  bool closeInOnLyingCan(BaseDetection& target, const Preempted& preempted, std::string& why);
+  bool closeInOnLyingCan(BaseDetection& target, const Preempted& preempted, Failure& why);
   /// ~place_slots: a list of [x, y] pairs; anything else refuses the start with a reason.
   static std::vector<Eigen::Vector2d> readSlots(XmlRpc::XmlRpcValue& slots);
   /// Translate the base, yaw held, until `point` (map) is `distance` ahead (within 1 cm).
   bool alignOn(const Eigen::Vector2d& point, double distance, const Preempted& preempted,
-               std::string& why);
+               Failure& why);
   /// The place poses: with ~arm_geometry, IK to `slot` (map) from the base's pose now,
   /// ~pre_place_lift above ~place_height and at it; else the fixed `place` pose for both.
   bool placeJoints(const Eigen::Vector2d& slot, std::vector<double>& above, std::vector<double>& at,
-                   std::string& why);
+                   Failure& why);
   /// Wait `seconds` of ROS time, standing still; false when preempted.
-  bool settle(double seconds, const Preempted& preempted, std::string& why);
+  bool settle(double seconds, const Preempted& preempted, Failure& why);
   /// Command the gripper and give the servo time to move; false with `why` when the servo
   /// has reported no position since the command.
-  bool gripper(bool close, const Preempted& preempted, std::string& why);
+  bool gripper(bool close, const Preempted& preempted, Failure& why);
   double gripperPosition();
   /// Whether the gripper servo reports `goal` within `tolerance`, waiting ~arm_settle_time
   /// for it at most.

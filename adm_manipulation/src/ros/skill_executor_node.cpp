@@ -7,6 +7,7 @@
 #include <adm/GetSnapshot.h>
 #include <ros/ros.h>
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
 
@@ -15,6 +16,24 @@
 #include "backends.hpp"
 
 namespace adm::manipulation {
+
+// SkillOutcome.failure carries SkillFailure's numbers as they are.
+static_assert(adm::SkillOutcome::NONE == static_cast<int>(SkillFailure::kNone));
+static_assert(adm::SkillOutcome::PREEMPTED == static_cast<int>(SkillFailure::kPreempted));
+static_assert(adm::SkillOutcome::REFUSED == static_cast<int>(SkillFailure::kRefused));
+static_assert(adm::SkillOutcome::NOT_LOCALIZED == static_cast<int>(SkillFailure::kNotLocalized));
+static_assert(adm::SkillOutcome::UNAVAILABLE == static_cast<int>(SkillFailure::kUnavailable));
+static_assert(adm::SkillOutcome::NAVIGATION_FAILED ==
+              static_cast<int>(SkillFailure::kNavigationFailed));
+static_assert(adm::SkillOutcome::TARGET_NOT_IN_VIEW ==
+              static_cast<int>(SkillFailure::kTargetNotInView));
+static_assert(adm::SkillOutcome::TARGET_NOT_CENTRED ==
+              static_cast<int>(SkillFailure::kTargetNotCentred));
+static_assert(adm::SkillOutcome::OUT_OF_REACH == static_cast<int>(SkillFailure::kOutOfReach));
+static_assert(adm::SkillOutcome::ARM_FAILED == static_cast<int>(SkillFailure::kArmFailed));
+static_assert(adm::SkillOutcome::GRASP_MISSED == static_cast<int>(SkillFailure::kGraspMissed));
+static_assert(adm::SkillOutcome::LOST_IN_TRANSIT == static_cast<int>(SkillFailure::kLostInTransit));
+static_assert(adm::SkillOutcome::PLACE_FAILED == static_cast<int>(SkillFailure::kPlaceFailed));
 
 class SkillExecutorNode {
  public:
@@ -87,7 +106,7 @@ class SkillExecutorNode {
     SkillResult result;
     const Resolution resolution = resolveStep(step, records, statics_, routes_);
     if (!resolution.request) {
-      result = {false, false, "refused: " + resolution.error};
+      result = failed(SkillFailure::kRefused, "refused: " + resolution.error);
     } else {
       adm::ExecuteSkillFeedback feedback;
       feedback.phase = "running";
@@ -104,6 +123,7 @@ class SkillExecutorNode {
     outcome.station_id = step.station;
     outcome.success = result.success;
     outcome.verified = result.verified;
+    outcome.failure = static_cast<std::uint8_t>(result.failure);
     outcome.reason = result.reason;
     outcome.stamp = ros::Time::now();
     // Memory first: the planner reads it back as soon as the goal finishes.
@@ -122,7 +142,7 @@ class SkillExecutorNode {
     action_result.outcome = outcome;
     ROS_INFO_STREAM_NAMED(
         "executor", step.skill << (result.success ? " succeeded: " : " failed: ") << result.reason);
-    if (result.reason == "preempted") {
+    if (result.failure == SkillFailure::kPreempted) {
       server_.setPreempted(action_result, result.reason);
     } else {
       server_.setSucceeded(action_result, result.reason);
@@ -137,6 +157,7 @@ class SkillExecutorNode {
     apply.request.outcome.entity_id = held;
     apply.request.outcome.success = false;
     apply.request.outcome.verified = true;
+    apply.request.outcome.failure = adm::SkillOutcome::LOST_IN_TRANSIT;
     apply.request.outcome.reason = why;
     apply.request.outcome.stamp = ros::Time::now();
     if (!apply_.call(apply) || !apply.response.accepted) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
@@ -48,13 +49,48 @@ struct SkillRequest {
   std::optional<planner::Pose2D> pose;
 };
 
-/// What a skill did. `verified` means a sensor confirmed it (gripper servo, camera).
+/// Why a skill failed (SkillOutcome.failure carries it, with the same numbers). The planner,
+/// the mission report and the tests read the kind; the reason is for a person.
+enum class SkillFailure : std::uint8_t {
+  kNone = 0,
+  kPreempted = 1,         ///< the planner cancelled the goal
+  kRefused = 2,           ///< the step could not be resolved against memory and M^s
+  kNotLocalized = 3,      ///< no robot pose
+  kUnavailable = 4,       ///< a driver or service the skill needs did not answer
+  kNavigationFailed = 5,  ///< the base did not get where it was sent, or not in time
+  kTargetNotInView = 6,   ///< no container of the target's class in view
+  kTargetNotCentred = 7,  ///< the target was seen, but not centred in time
+  kOutOfReach = 8,        ///< the arm cannot reach the target from where the base stands
+  kArmFailed = 9,         ///< the arm did not reach its pose
+  kGraspMissed = 10,      ///< the gripper closed on nothing, or on the wrong container
+  kLostInTransit = 11,    ///< the container left the gripper before the bin
+  kPlaceFailed = 12,      ///< the container was not put into the bin
+};
+/// The kind's name in SkillOutcome.msg (PREEMPTED, ...).
+const char* toString(SkillFailure failure);
+
+/// What a skill did. `verified` means a sensor confirmed it (gripper servo, camera). A
+/// failure always has a kind; a success has none.
 struct SkillResult {
   bool success = false;
   bool verified = false;
   std::string reason;
   bool hand_empty = false;  ///< a sensor showed the gripper holds nothing it was thought to
+  SkillFailure failure = SkillFailure::kNone;
 };
+/// Why one step of a skill failed, on its way to the skill's result.
+struct Failure {
+  SkillFailure kind = SkillFailure::kNone;
+  std::string text;
+};
+
+/// A skill that did what it was asked: `how` says how that was checked, if `verified`.
+SkillResult succeeded(std::string how, bool verified = true);
+/// A skill that failed for a reason of kind `kind` (never kNone).
+SkillResult failed(SkillFailure kind, std::string why, bool verified = false);
+SkillResult failed(const Failure& why, bool verified = false);
+/// `how` when `ok`, else a failure of kind `kind` saying `why`; verified either way.
+SkillResult checked(bool ok, SkillFailure kind, std::string how, std::string why);
 
 /// Returns true once the goal has been preempted; backends poll it while they work.
 using Preempted = std::function<bool()>;
@@ -97,7 +133,7 @@ Resolution resolveStep(const planner::Step& step, const std::vector<planner::Mem
                        const memory::StaticMemory& statics, const SkillRoutes& routes);
 
 /// Run a resolved request's primitive on a backend. A preempted skill reports failure
-/// "preempted".
+/// kPreempted, whatever the backend said.
 SkillResult executeSkill(const SkillRequest& request, SkillBackend& backend,
                          const Preempted& preempted);
 
