@@ -8,6 +8,7 @@ add_library(${PLANNER_CORE}
   src/controller.cpp
   src/llm_health.cpp
   src/llm_transport.cpp
+  src/memory_mirror.cpp
   src/plan_io.cpp
   src/planning_session.cpp
   src/policy.cpp
@@ -38,6 +39,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_llm_health.cpp
     test/test_llm_transport.cpp
     test/test_main.cpp
+    test/test_memory_mirror.cpp
     test/test_plan_io.cpp
     test/test_planning_session.cpp
     test/test_policy.cpp

@@ -100,7 +100,8 @@ class MissionReport:
                "failed_skills": dict(self.failed_skills)}
         if s is not None:
             doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
-                       planner_calls=s.planner_calls, llm_sessions=s.llm_sessions,
+                       planner_calls=s.planner_calls, snapshot_calls=s.snapshot_calls,
+                       llm_sessions=s.llm_sessions,
                        asks=s.backend_calls, reasks=s.reasks, fallbacks=s.fallbacks,
                        first_asks_accepted=s.first_asks_accepted,
                        ask_latency_p50=round(s.ask_latency_p50, 3),
@@ -133,6 +134,9 @@ class MissionReport:
             f"  planner calls {s.planner_calls}: backend asks {s.backend_calls} (re-asks {s.reasks}), "
             f"HTTP posts {s.http_posts} (retries {s.http_retries}), fallbacks {s.fallbacks}, "
             f"rejected plans {s.rejected_plans}",
+            f"  memory snapshots {s.snapshot_calls}"
+            + (f" ({s.snapshot_calls / s.skills_executed:.2f} an executed skill)"
+               if s.skills_executed else ""),
         ] + ([f"  LLM sessions {s.llm_sessions}: first asks accepted {s.first_asks_accepted}, "
               f"ask latency p50 {s.ask_latency_p50:.2f} s, p95 {s.ask_latency_p95:.2f} s"]
              if s.llm_sessions else []) + [

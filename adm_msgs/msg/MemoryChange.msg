@@ -4,3 +4,5 @@ Header header                # stamp: when memory applied the update
 uint64 seq                   # increases by one per published change set
 time evidence_stamp          # stamp of the evidence that caused it
 FieldChange[] changes
+EntityRecord[] records       # each changed entity's record after the change set, so that a
+                             # subscriber keeps memory's values without asking for a snapshot

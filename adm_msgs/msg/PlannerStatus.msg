@@ -16,6 +16,8 @@ float64 ask_latency_p95
 uint32 http_posts            # HTTP POSTs llm_client made for the asks: retries and probes included
 uint32 http_retries          # of them, repeats after a transient failure
 uint32 rejected_plans        # plans the validator refused
+uint32 snapshot_calls        # memory_server/snapshot calls: one a planning decision, and one
+                             # whenever the records may miss a change (a lost change set)
 string[] replan_reasons
 uint32[] replan_counts
 uint32 last_query_bytes

@@ -129,7 +129,8 @@ class SkillExecutorNode {
     // Memory first: the planner reads it back as soon as the goal finishes.
     adm::ApplyOutcome apply;
     apply.request.outcome = outcome;
-    if (!apply_.call(apply)) {
+    const bool applied = apply_.call(apply);
+    if (!applied) {
       ROS_ERROR_STREAM_NAMED("executor", "memory_server/apply_outcome unavailable: outcome of "
                                              << step.skill << " not written");
     } else if (!apply.response.accepted) {
@@ -137,9 +138,14 @@ class SkillExecutorNode {
                                                                          << apply.response.reason);
     }
     executed_pub_.publish(outcome);
-    if (result.hand_empty && held != 0) reportLostGrasp(held, result.reason);
     adm::ExecuteSkillResult action_result;
     action_result.outcome = outcome;
+    // The planner takes memory's values from these and the change sets, not from a snapshot.
+    action_result.memory_updated = applied;
+    action_result.records = apply.response.records;
+    if (result.hand_empty && held != 0) {
+      action_result.memory_updated &= reportLostGrasp(held, result.reason, action_result.records);
+    }
     ROS_INFO_STREAM_NAMED(
         "executor", step.skill << (result.success ? " succeeded: " : " failed: ") << result.reason);
     if (result.failure == SkillFailure::kPreempted) {
@@ -150,8 +156,10 @@ class SkillExecutorNode {
   }
 
   /// The gripper was found empty while memory holds `held` as grasped: a verified failed
-  /// grasp of it tells memory the can is loose again (memory marks it failed).
-  void reportLostGrasp(EntityId held, const std::string& why) {
+  /// grasp of it tells memory the can is loose again (memory marks it failed). Appends the
+  /// records it changed to `records`; false when memory did not take it.
+  bool reportLostGrasp(EntityId held, const std::string& why,
+                       std::vector<adm::EntityRecord>& records) {
     adm::ApplyOutcome apply;
     apply.request.outcome.skill = "grasp";
     apply.request.outcome.entity_id = held;
@@ -160,10 +168,13 @@ class SkillExecutorNode {
     apply.request.outcome.failure = adm::SkillOutcome::LOST_IN_TRANSIT;
     apply.request.outcome.reason = why;
     apply.request.outcome.stamp = ros::Time::now();
-    if (!apply_.call(apply) || !apply.response.accepted) {
+    const bool taken = apply_.call(apply) && apply.response.accepted;
+    if (!taken) {
       ROS_ERROR_STREAM_NAMED("executor", "memory did not take the lost grasp of entity " << held);
     }
     executed_pub_.publish(apply.request.outcome);
+    records.insert(records.end(), apply.response.records.begin(), apply.response.records.end());
+    return taken;
   }
 
   ros::NodeHandle nh_;

@@ -1,6 +1,7 @@
 #include "conversions.hpp"
 
 #include <algorithm>
+#include <set>
 #include <sstream>
 
 namespace adm::memory::ros_conversions {
@@ -79,8 +80,22 @@ adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& fr
   return msg;
 }
 
-adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
-                            const ros::Time& evidence_stamp, const ros::Time& stamp) {
+std::vector<adm::EntityRecord> changedRecords(const ChangeSet& changes,
+                                              const DynamicMemory& memory) {
+  std::vector<adm::EntityRecord> records;
+  std::set<EntityId> seen;
+  for (const auto& change : changes) {
+    if (!seen.insert(change.entity).second) continue;
+    if (const EntityRecord* record = memory.record(change.entity)) {
+      records.push_back(toMessage(*record, memory.config().decay_horizon));
+    }
+  }
+  return records;
+}
+
+adm::MemoryChange toMessage(const ChangeSet& changes, const DynamicMemory& memory,
+                            std::uint64_t seq, const ros::Time& evidence_stamp,
+                            const ros::Time& stamp) {
   adm::MemoryChange msg;
   msg.header.stamp = stamp;
   msg.seq = seq;
@@ -92,6 +107,7 @@ adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
     field.field = toString(change.field);
     msg.changes.push_back(field);
   }
+  msg.records = changedRecords(changes, memory);
   return msg;
 }
 

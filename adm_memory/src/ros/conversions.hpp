@@ -22,8 +22,13 @@ SkillOutcome fromMessage(const adm::SkillOutcome& msg, double stamp);
 adm::EntityRecord toMessage(const EntityRecord& record, double beta);
 adm::MemorySnapshot toMessage(const DynamicMemory& memory, const std::string& frame,
                               const ros::Time& stamp);
-adm::MemoryChange toMessage(const ChangeSet& changes, std::uint64_t seq,
-                            const ros::Time& evidence_stamp, const ros::Time& stamp);
+/// The change set, with the record of each entity it changed as `memory` holds it now.
+adm::MemoryChange toMessage(const ChangeSet& changes, const DynamicMemory& memory,
+                            std::uint64_t seq, const ros::Time& evidence_stamp,
+                            const ros::Time& stamp);
+/// The records of the entities `changes` touched, each once, in the order first touched.
+std::vector<adm::EntityRecord> changedRecords(const ChangeSet& changes,
+                                              const DynamicMemory& memory);
 
 /// A short human-readable description of an observation, for the journal and logs.
 std::string describe(const adm::Observation& msg);

@@ -375,6 +375,7 @@ bool MemoryServer::onApplyOutcome(adm::ApplyOutcome::Request& req,
       res.changed_entities.push_back(change.entity);
     }
   }
+  res.records = conv::changedRecords(result.changes, *memory_);
   return true;
 }
 
@@ -437,13 +438,16 @@ bool MemoryServer::syncJournal() {
 
 void MemoryServer::publishChanges(const ChangeSet& changes, const ros::Time& evidence_stamp) {
   if (changes.empty()) return;
-  changes_pub_.publish(conv::toMessage(changes, ++change_seq_, evidence_stamp, ros::Time::now()));
+  changes_pub_.publish(
+      conv::toMessage(changes, *memory_, ++change_seq_, evidence_stamp, ros::Time::now()));
   records_dirty_ = markers_dirty_ = true;
 }
 
 bool MemoryServer::onSnapshot(adm::GetSnapshot::Request&, adm::GetSnapshot::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
   res.snapshot = conv::toMessage(*memory_, settings_.map_frame, ros::Time::now());
+  res.snapshot.change_seq = change_seq_;
+  ++snapshots_served_;
   return true;
 }
 
@@ -502,7 +506,9 @@ bool MemoryServer::onLoadStaticMemory(adm::LoadStaticMemory::Request& req,
 void MemoryServer::publishRecordsIfDirty(const ros::TimerEvent&) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!records_dirty_) return;
-  records_pub_.publish(conv::toMessage(*memory_, settings_.map_frame, ros::Time::now()));
+  adm::MemorySnapshot records = conv::toMessage(*memory_, settings_.map_frame, ros::Time::now());
+  records.change_seq = change_seq_;
+  records_pub_.publish(records);
   records_dirty_ = false;
 }
 
@@ -543,6 +549,7 @@ void MemoryServer::fillDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& 
   status.add("outcomes refused for the journal", outcomes_not_journaled_);
   status.add("journal compactions", file_journal_ ? file_journal_->compactions() : 0);
   status.add("change sets published", change_seq_);
+  status.add("snapshots served", snapshots_served_);
   dropped_reported_ = dropped_messages_;
 }
 

@@ -122,6 +122,7 @@ class MemoryServer {
   std::map<std::string, std::optional<std::uint32_t>> last_seq_;  ///< by publisher and topic
   ros::WallTimer sync_timer_;
   std::uint64_t change_seq_ = 0;
+  std::uint64_t snapshots_served_ = 0;  ///< ~snapshot calls answered
   bool records_dirty_ = true;
   bool markers_dirty_ = true;
   MarkerBuilder markers_;

@@ -67,7 +67,6 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh_.param("tick_stall_timeout", tick_stall_timeout_, tick_stall_timeout_);
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
-  records_sub_ = nh_.subscribe("memory/records", 1, &PlannerNode::onRecords, this);
   map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
   changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
   sweep_sub_ = nh_.subscribe("aerial/sweeps", 10, &PlannerNode::onSweep, this);
@@ -208,26 +207,20 @@ std::map<EntityId, MemoryRecord> PlannerNode::recordsOf(
   return std::move(records.by_id);
 }
 
-void PlannerNode::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  records_ = recordsOf(msg->records);
-}
-
-std::optional<std::map<EntityId, MemoryRecord>> PlannerNode::fetchRecords() {
+bool PlannerNode::refreshRecords(std::unique_lock<std::mutex>& lock) {
+  ++snapshot_calls_;
+  mirror_.beginSnapshot();
   adm::GetSnapshot srv;
-  if (!snapshot_client_.call(srv)) {
-    ROS_WARN_THROTTLE_NAMED(5.0, "planner", "memory_server/snapshot unavailable");
-    return std::nullopt;
-  }
-  std::lock_guard<std::mutex> lock(mutex_);
-  return recordsOf(srv.response.snapshot.records);
-}
-
-void PlannerNode::refreshRecords(std::unique_lock<std::mutex>& lock) {
   lock.unlock();  // a slow memory_server must not freeze the status or the callbacks
-  auto fresh = fetchRecords();
+  const bool answered = snapshot_client_.call(srv);
   lock.lock();
-  if (fresh) records_ = std::move(*fresh);
+  if (!answered) {
+    mirror_.abandonSnapshot();
+    ROS_WARN_THROTTLE_NAMED(5.0, "planner", "memory_server/snapshot unavailable");
+    return false;
+  }
+  mirror_.takeSnapshot(recordsOf(srv.response.snapshot.records), srv.response.snapshot.change_seq);
+  return true;
 }
 
 std::map<EntityId, Status> PlannerNode::memoryStatuses() const {
@@ -242,13 +235,15 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
   for (const auto& c : msg->changes) {
     if (const auto field = fieldFromName(c.field)) changes.push_back({c.entity_id, *field});
   }
-  // Most change sets touch nothing the plan reads; only those that do need the values they
-  // changed to, fresh from memory. The rest are judged on the cached records.
-  EntityId held = 0;
-  for (const auto& [id, r] : records_) {
-    if (r.status == Status::kGrasped) held = id;
+  // The change set carries the values it changed to: the plan is judged on them. A gap in
+  // the numbering (a lost change set) makes the mirror stale.
+  const bool was_stale = mirror_.stale();
+  mirror_.takeChangeSet(msg->seq, recordsOf(msg->records));
+  if (mirror_.stale() && !was_stale) {
+    ROS_WARN_STREAM_NAMED("planner", "memory change set " << msg->seq
+                                                          << " does not follow the last one: the "
+                                                             "next decision reads a snapshot");
   }
-  if (loop_->needsValues(changes, held)) refreshRecords(lock);
   MemoryView view;
   view.sigma_min = retrieval_.sigma_min;
   const double now = ros::Time::now().toSec();
@@ -375,7 +370,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
   setTickPhase("deciding");
   const bool connected = dry_run_ || executor_->isServerConnected();
   std::unique_lock<std::mutex> lock(mutex_);
-  if (planning_ || dispatching_) return;
+  if (planning_ || refreshing_) return;
   Eigen::Vector3d position;
   double yaw = 0.0;
   if (!robotPose(position, yaw)) return;
@@ -390,6 +385,13 @@ void PlannerNode::tick(const ros::TimerEvent&) {
     return;
   }
   executor_lost_since_ = ros::Time();
+  if (mirror_.stale()) {
+    refreshing_ = true;
+    setTickPhase("reading a memory snapshot");
+    const bool fresh = refreshRecords(lock);
+    refreshing_ = false;
+    if (!fresh) return;  // no decision on records that may miss a change
+  }
   completion_ = judgeCompletion();
   loop_->setComplete(completion_.complete);
   const Decision decision = loop_->decide(now);
@@ -433,9 +435,6 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       return;
     }
     case Decision::Action::kDispatch: {
-      dispatching_ = true;
-      refreshRecords(lock);
-      dispatching_ = false;
       // Recheck the remaining plan against the latest memory before committing its head.
       // Every way out either sends the goal or tells the loop that nothing is in flight.
       if (loop_->remaining().empty()) {
@@ -631,6 +630,7 @@ void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatus
   status.add("sweeps since memory showed no work left", sweep_starts_.size());
   status.add("sweeps required", sweeps_required_);
   status.add("memory records refused (unknown status)", refused_records_);
+  status.add("memory snapshots", snapshot_calls_);
   for (const auto& [reason, count] : rejected_sweeps_) {
     status.add("rejected sweeps/" + reason, count);
   }
@@ -782,12 +782,14 @@ void PlannerNode::applyFinishedSkills() {
     finished.swap(finished_);
   }
   if (finished.empty()) return;
-  // The executor wrote each outcome to memory before finishing its goal; read it back first,
-  // without the lock.
-  auto fresh = fetchRecords();
   std::lock_guard<std::mutex> lock(mutex_);
-  if (fresh) records_ = std::move(*fresh);
-  for (const auto& f : finished) applyOutcome(f);
+  for (const auto& f : finished) {
+    // The executor wrote the outcome to memory before finishing its goal, and the result
+    // carries what it changed: the change set that says so may come after the result.
+    mirror_.takeResult(f.result && f.result->memory_updated,
+                       f.result ? recordsOf(f.result->records) : Records{});
+    applyOutcome(f);
+  }
 }
 
 void PlannerNode::applyOutcome(const FinishedSkill& finished) {
@@ -828,6 +830,7 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.total = static_cast<std::uint32_t>(containersKnown(completionInputs(), statics_));
   msg.skills_executed = skills_executed_;
   msg.planner_calls = planner_calls_;
+  msg.snapshot_calls = snapshot_calls_;
   msg.backend_calls = backend_calls_;
   msg.reasks = static_cast<std::uint32_t>(llm_sessions_.reasks);
   msg.fallbacks = fallbacks_;

@@ -27,6 +27,7 @@
 #include "adm/planner/completion.hpp"
 #include "adm/planner/controller.hpp"
 #include "adm/planner/llm_health.hpp"
+#include "adm/planner/memory_mirror.hpp"
 #include "adm/planner/plan_io.hpp"
 #include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
@@ -66,7 +67,6 @@ class PlannerNode {
   };
 
   bool readParameters();
-  void onRecords(const adm::MemorySnapshot::ConstPtr& msg);
   void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
   void onChanges(const adm::MemoryChange::ConstPtr& msg);
   void onSweep(const adm::AerialSweep::ConstPtr& msg);
@@ -74,19 +74,18 @@ class PlannerNode {
   void tick(const ros::TimerEvent& event);
   void publishStatus(const ros::TimerEvent& event);
 
-  /// Fresh records from memory_server (service, called without the lock), or nothing with
-  /// a log line.
-  std::optional<std::map<EntityId, MemoryRecord>> fetchRecords();
   /// A snapshot's records through the message layer; counts and warns of those refused.
   /// Call with mutex_ held.
   std::map<EntityId, MemoryRecord> recordsOf(const std::vector<adm::EntityRecord>& msgs);
-  /// Replaces records_ with fresh ones; releases `lock` during the call.
-  void refreshRecords(std::unique_lock<std::mutex>& lock);
+  /// A snapshot from memory_server into the mirror; releases `lock` during the call. False
+  /// (with a log line) when memory_server did not answer.
+  bool refreshRecords(std::unique_lock<std::mutex>& lock);
   std::map<EntityId, Status> memoryStatuses() const;
   /// Whether the goal in flight is to be given up: the executor has been gone for
   /// executor_lost_timeout_. The loop is told; the caller stops tracking it without the lock.
   bool abandonLostGoal();
-  /// Applies the results actionlib delivered since the last tick (reads memory first).
+  /// Applies the results actionlib delivered since the last tick, with the records each
+  /// carries (a result without them leaves records_ stale).
   void applyFinishedSkills();
   void applyOutcome(const FinishedSkill& finished);
   /// Memory and retrieval's parameters as the completion rule reads them (mutex_ held).
@@ -143,10 +142,13 @@ class PlannerNode {
   RetrievalConfig retrieval_;
   std::string backend_ = "policy";
   int max_reasks_ = 2;
-  std::map<EntityId, MemoryRecord> records_;
+  /// Memory's records: a snapshot at each planning decision (and whenever the copy may miss
+  /// a change), kept current between them by the records change sets and results carry.
+  MemoryMirror mirror_;
+  const Records& records_ = mirror_.records();  ///< what the mirror holds, for its readers
   std::unique_ptr<RecedingHorizon> loop_;
   bool planning_ = false;
-  bool dispatching_ = false;   ///< between kDispatch and the goal being sent
+  bool refreshing_ = false;    ///< a tick's snapshot is on its way (the lock is released)
   std::uint64_t goal_id_ = 0;  ///< the goal whose result we wait for
   ros::Time executor_lost_since_;
   double executor_lost_timeout_ = 5.0;
@@ -167,6 +169,7 @@ class PlannerNode {
                 rejected_plans_ = 0;
   std::uint32_t http_posts_ = 0, http_retries_ = 0;
   std::uint32_t refused_records_ = 0;  ///< memory records with a status we do not know
+  std::uint32_t snapshot_calls_ = 0;   ///< memory_server/snapshot calls made
   std::string llm_dialect_;            ///< api and dialect of llm_client's last answer
   std::string last_fallback_reason_;
   LlmHealth llm_health_{/*window=*/60.0, /*warn_period=*/10.0};
@@ -178,7 +181,6 @@ class PlannerNode {
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<ActionClient> executor_;
   std::unique_ptr<dynamic_reconfigure::Server<adm::PlannerConfig>> reconfigure_;
-  ros::Subscriber records_sub_;
   ros::Subscriber map_sub_;
   nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
   ros::Subscriber changes_sub_;
