@@ -31,11 +31,8 @@ max_stamp_age: 60.0
 sources:
   aerial: {weight: 0.8, remote: true}
   onboard: {weight: 1.0, remote: false}
-# Verified successes of these skills advance the status.
-status_skills:
-  grasp: grasped
-  deliver: delivered
-  place_inside_bin: delivered
+# Which skills' verified successes advance the status is the skills file's `effect` (pick:
+# grasped, place: delivered), read from memory_server's ~skills_file (launch/memory.launch).
 
 # ROS side.
 map_frame: map

@@ -4,6 +4,8 @@
   <arg name="expected_entities" default="0"
        doc="a known count of containers, checked against memory (0: unknown); never ends the mission"/>
   <arg name="skill_profile" default="default"/>
+  <arg name="skills_file" default="$(find adm)/config/skills.yaml"
+       doc="the skills' signatures and the primitive each runs; skill_executor reads the same"/>
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
   <arg name="base_url" default="https://api.openai.com"/>
   <arg name="model" default="gpt-5-mini"/>
@@ -24,7 +26,7 @@
     <param name="skill_profile" value="$(arg skill_profile)"/>
     <param name="query_schema" value="$(arg query_schema)"/>
     <param name="static_memory" value="$(arg static_memory)"/>
-    <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
+    <param name="skills_file" value="$(arg skills_file)"/>
     <param name="plan_schema" value="$(find adm)/config/plan.schema.json"/>
   </node>
 

@@ -8,6 +8,8 @@
   <arg name="model" default="gpt-5-mini"/>
   <arg name="dialect" default="auto" doc="auto, openai, json_object_schema or json_object"/>
   <arg name="skill_profile" default="default" doc="default, or live_pilot (the paper's seven skills)"/>
+  <arg name="skills_file" default="$(find adm)/config/skills.yaml"
+       doc="the skills' signatures and primitives (a new skill on an existing primitive is one entry)"/>
   <arg name="query_schema" default="true" doc="false: every ask under config/plan.schema.json"/>
   <arg name="mission" default="$(find adm)/config/sim_mission.yaml"/>
   <arg name="robot_speed" default="0.0" doc="m/s; 0 takes the mission file's"/>
@@ -27,6 +29,7 @@
     <arg name="respawn" value="$(arg respawn_memory)"/>
     <arg name="respawn_delay" value="$(arg respawn_delay_memory)"/>
     <arg name="resume" value="$(arg resume)"/>
+    <arg name="skills_file" value="$(arg skills_file)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find adm)/launch/planner.launch">
@@ -35,6 +38,7 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="dialect" value="$(arg dialect)"/>
     <arg name="skill_profile" value="$(arg skill_profile)"/>
+    <arg name="skills_file" value="$(arg skills_file)"/>
     <arg name="query_schema" value="$(arg query_schema)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
@@ -42,7 +46,7 @@
         respawn="$(arg respawn_executor)" respawn_delay="0.5">
     <param name="backend" value="sim"/>
     <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
-    <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
+    <param name="skills_file" value="$(arg skills_file)"/>
   </node>
   <node pkg="adm" type="sim_world" name="sim_world" output="$(arg output)">
     <param name="mission" value="$(arg mission)"/>

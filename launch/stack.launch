@@ -14,6 +14,8 @@
   <arg name="expected_entities" default="0"
        doc="a known count of containers, checked against memory (0: unknown); never ends the mission"/>
   <arg name="static_memory" default="$(find adm)/config/static_memory.yaml"/>
+  <arg name="skills_file" default="$(find adm)/config/skills.yaml"
+       doc="the skills' signatures and primitives, for the planner and skill_executor"/>
   <arg name="executor_overrides" default="" doc="a yaml loaded over config/jetrover/executor.yaml"/>
   <arg name="perception" default="true" doc="run onboard_detector and tello_bridge"/>
   <arg name="camera" default="d435i"
@@ -35,6 +37,7 @@
     <arg name="respawn" value="$(arg respawn_memory)"/>
     <arg name="resume" value="$(arg resume)"/>
     <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="skills_file" value="$(arg skills_file)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <include file="$(find adm)/launch/planner.launch">
@@ -44,6 +47,7 @@
     <arg name="dialect" value="$(arg dialect)"/>
     <arg name="expected_entities" value="$(arg expected_entities)"/>
     <arg name="static_memory" value="$(arg static_memory)"/>
+    <arg name="skills_file" value="$(arg skills_file)"/>
     <arg name="output" value="$(arg output)"/>
   </include>
   <!-- A baseline's values over memory.yaml and planner.yaml: loaded after them, so they win. -->
@@ -74,7 +78,7 @@
     <!-- Where the camera rides (on_wrist) decides the arm's pose to drive and to look in. -->
     <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml" ns="camera"/>
     <param name="static_memory" value="$(arg static_memory)"/>
-    <param name="skills_file" value="$(find adm)/config/skills.yaml"/>
+    <param name="skills_file" value="$(arg skills_file)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
   </node>

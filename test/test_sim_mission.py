@@ -12,6 +12,8 @@ and under injected faults:
                     call) or fall back, and the mission completes.
   pilot             skill_profile live_pilot: the loopback server answers with the paper's
                     ten-action plans; the executor runs exactly the pilot's seven skills.
+  added_skill       test/fixtures/skills_added.yaml adds drop_in_bin (runs: deliver): the
+                    loopback server plans with it, and the executor delivers every can by it.
   reset             memory_server ~reset during an approach: the approach's outcome is
                     refused by memory (unknown entity), the next step fails its recheck, and
                     the planner plans again on the next evidence instead of waiting forever.
@@ -172,6 +174,11 @@ class SimMission(unittest.TestCase):
             self.assertEqual(set(self.dispatched), {
                 "navigate_to_container", "align_base", "extend_arm", "grasp", "retract_arm",
                 "navigate_to_bin", "place_inside_bin"})
+        if SCENARIO == "added_skill":
+            self.assertEqual(self.status.fallbacks, 0, self.status)
+            self.assertEqual(self.status.rejected_plans, 0, self.status)
+            self.assertNotIn("deliver", self.dispatched)
+            self.assertGreaterEqual(self.dispatched.count("drop_in_bin"), 5, self.dispatched)
 
     def check_local_llm(self) -> None:
         s = self.status
@@ -233,7 +240,8 @@ class SimMission(unittest.TestCase):
 if __name__ == "__main__":
     parser = argparse.ArgumentParser()
     parser.add_argument("--scenario", default="policy",
-                        choices=["policy", "restart", "llm", "local_llm", "pilot", "reset"]
+                        choices=["policy", "restart", "llm", "local_llm", "pilot", "reset",
+                                 "added_skill"]
                         + list(FAULTS))
     args, rest = parser.parse_known_args(rospy.myargv(sys.argv)[1:])
     SCENARIO = args.scenario

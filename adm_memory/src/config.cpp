@@ -1,7 +1,10 @@
 #include "adm/memory/config.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
+
+#include <yaml-cpp/yaml.h>
 
 namespace adm::memory {
 namespace {
@@ -42,6 +45,50 @@ std::vector<std::string> MemoryConfig::problems() const {
     require(source.weight > 0.0 && source.weight <= 1.0, message.str());
   }
   return out;
+}
+
+std::map<std::string, Status> statusSkillsOf(const std::string& skills_yaml) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(skills_yaml);
+  } catch (const YAML::Exception& e) {
+    throw MemoryError(std::string("skills file: not YAML: ") + e.what());
+  }
+  if (!root.IsMap()) throw MemoryError("skills file: expected profiles of skills");
+  std::map<std::string, Status> statuses;
+  for (const auto& profile : root) {
+    if (!profile.second.IsMap()) {
+      throw MemoryError("skills file: profile '" + profile.first.as<std::string>() +
+                        "' is not a map of skills");
+    }
+    for (const auto& skill : profile.second) {
+      const std::string name = skill.first.as<std::string>();
+      const YAML::Node effect = skill.second.IsMap() ? skill.second["effect"] : YAML::Node();
+      if (!effect) continue;
+      const std::string kind = effect.as<std::string>();
+      if (kind != "pick" && kind != "place") {
+        throw MemoryError("skills file: " + name + ": unknown effect '" + kind + "'");
+      }
+      const Status status = kind == "pick" ? Status::kGrasped : Status::kDelivered;
+      const auto [known, added] = statuses.emplace(name, status);
+      if (!added && known->second != status) {
+        throw MemoryError("skills file: " + name + " has a different effect in another profile");
+      }
+    }
+  }
+  return statuses;
+}
+
+std::map<std::string, Status> loadStatusSkills(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw MemoryError("skills file " + path + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return statusSkillsOf(text.str());
+  } catch (const MemoryError& e) {
+    throw MemoryError(path + ": " + e.what());
+  }
 }
 
 }  // namespace adm::memory

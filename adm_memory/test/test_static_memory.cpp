@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "adm/memory/config.hpp"
 #include "adm/memory/static_memory.hpp"
 
 namespace adm::memory {
@@ -132,6 +133,32 @@ TEST(StaticMemory, OnlyRegularFilesOfBoundedSizeAreRead) {
   refused(big, "more than the limit of 1048576");
   EXPECT_FALSE(checkInputFile((dir / "missing").string(), 10, "x"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(StatusSkills, ComeFromTheSkillsEffects) {
+  const auto statuses = statusSkillsOf(
+      "default:\n"
+      "  grasp: {runs: grasp, effect: pick}\n"
+      "  navigate: {runs: navigate}\n"
+      "  drop_in_bin: {runs: deliver, effect: place}\n"
+      "pilot:\n"
+      "  grasp: {runs: grasp, effect: pick}\n"
+      "  place_inside_bin: {runs: deliver, effect: place}\n");
+  const std::map<std::string, Status> expected{{"grasp", Status::kGrasped},
+                                               {"drop_in_bin", Status::kDelivered},
+                                               {"place_inside_bin", Status::kDelivered}};
+  EXPECT_EQ(statuses, expected);
+  EXPECT_THROW(statusSkillsOf("a: {grasp: {effect: pick}}\nb: {grasp: {effect: place}}\n"),
+               MemoryError);
+  EXPECT_THROW(statusSkillsOf("a: {grasp: {effect: squeeze}}\n"), MemoryError);
+  EXPECT_THROW(statusSkillsOf("- not profiles\n"), MemoryError);
+  EXPECT_THROW(loadStatusSkills("/nonexistent/skills.yaml"), MemoryError);
+}
+
+TEST(StatusSkills, TheShippedFileGivesTheCoresDefaults) {
+  // The benchmark's memory reads no file: its defaults are config/skills.yaml's effects.
+  EXPECT_EQ(loadStatusSkills(std::string(ADM_CONFIG_DIR) + "/skills.yaml"),
+            MemoryConfig().status_skills);
 }
 
 }  // namespace

@@ -109,6 +109,7 @@ class FakeLlm:
         self.retry_after = "1"
         self.stall_seconds = 3.0
         self.profile = "openai"
+        self.renamed: Dict[str, str] = {}  # skill names of its plans -> the names it answers
         self.requests: List[Dict[str, Any]] = []
 
     def next_behaviour(self) -> str:
@@ -127,6 +128,8 @@ class FakeLlm:
             e = (query.get("records") or [{"id": 1}])[0]["id"]
             plan["steps"] = [step("navigate", e), step("approach", e), step("grasp", e),
                              step("grasp", e)]
+        for planned in plan["steps"]:
+            planned["skill"] = self.renamed.get(planned["skill"], planned["skill"])
         return json.dumps(plan)
 
     def profile_refusal(self, path: str,
@@ -303,9 +306,16 @@ def main() -> None:
     parser.add_argument("--script", default="", help="comma-separated behaviours")
     parser.add_argument("--default", default="valid", choices=BEHAVIOURS)
     parser.add_argument("--profile", default="openai", choices=PROFILES)
+    parser.add_argument("--rename", default="",
+                        help="comma-separated OLD=NEW: answer NEW where a plan names skill OLD "
+                             "(for a skills file that adds its own)")
     args, _ = parser.parse_known_args()
     server = FakeLlmServer(args.port)
     server.script([b for b in args.script.split(",") if b], args.default, profile=args.profile)
+    try:
+        server.state.renamed = dict(pair.split("=", 1) for pair in args.rename.split(",") if pair)
+    except ValueError:
+        parser.error(f"--rename {args.rename!r}: each entry is OLD=NEW")
     print(f"fake LLM server on {server.base_url}", flush=True)
     try:
         server.httpd.serve_forever()

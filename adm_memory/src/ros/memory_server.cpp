@@ -110,24 +110,14 @@ bool MemoryServer::readParameters() {
       config_.sources[name] = source;
     }
   }
-  XmlRpc::XmlRpcValue skills;
-  if (pnh_.getParam("status_skills", skills)) {
-    if (skills.getType() != XmlRpc::XmlRpcValue::TypeStruct) {
-      ROS_ERROR_NAMED("memory", "Parameter `status_skills` must map skill names to statuses.");
-      return false;
-    }
-    config_.status_skills.clear();
-    for (auto& [skill, value] : skills) {
-      const auto status = value.getType() == XmlRpc::XmlRpcValue::TypeString
-                              ? statusFromString(static_cast<std::string>(value))
-                              : std::nullopt;
-      if (!status || (*status != Status::kGrasped && *status != Status::kDelivered)) {
-        ROS_ERROR_STREAM_NAMED("memory",
-                               "status_skills/" << skill << " must be grasped or delivered.");
-        ok = false;
-        continue;
-      }
-      config_.status_skills[skill] = *status;
+  // Which skills advance a status is the skills file's (their `effect`), read here too.
+  std::string skills_file;
+  if (pnh_.getParam("skills_file", skills_file)) {
+    try {
+      config_.status_skills = loadStatusSkills(skills_file);
+    } catch (const MemoryError& e) {
+      ROS_ERROR_STREAM_NAMED("memory", e.what());
+      ok = false;
     }
   }
 

@@ -42,6 +42,8 @@ struct MemoryConfig {
   double max_stamp_age = 60.0;    ///< evidence older than now - this is rejected
   std::map<std::string, SourceConfig> sources{{"aerial", {0.8, true}}, {"onboard", {1.0, false}}};
   /// Verified successes of these skills advance the status (skill name -> new status).
+  /// memory_server takes them from the skills file's effects (statusSkillsOf); these are
+  /// config/skills.yaml's, for the cores that read no file.
   std::map<std::string, Status> status_skills{{"grasp", Status::kGrasped},
                                               {"deliver", Status::kDelivered},
                                               {"place_inside_bin", Status::kDelivered}};
@@ -49,5 +51,13 @@ struct MemoryConfig {
   /// Every inconsistency of the parameters, one message each; empty when usable.
   std::vector<std::string> problems() const;
 };
+
+/// The skills whose verified success advances a status, from the text of a skills file
+/// (config/skills.yaml: profiles of skills): `effect: pick` -> grasped, `effect: place` ->
+/// delivered, over every profile. Throws MemoryError for text that is not such a file, or a
+/// skill that two profiles give different effects.
+std::map<std::string, Status> statusSkillsOf(const std::string& skills_yaml);
+/// The same from a file; throws MemoryError naming it when it cannot be read.
+std::map<std::string, Status> loadStatusSkills(const std::string& path);
 
 }  // namespace adm::memory
