@@ -18,6 +18,19 @@ class ColourClass:
 
 
 @dataclass
+class DetectionConfig:
+    """config/perception_classes.yaml, read as onboard_detector's loadDetectorConfig reads it,
+    with the drone's own smallest blob (min_area_aerial)."""
+    classes: List[ColourClass]
+    size_tolerance: float = 0.5
+    relative_value_floor: float = 0.3
+    min_value: int = 12
+    white_patch_share: float = 0.05
+    max_white_gain: float = 3.0
+    min_area: float = 12.0
+
+
+@dataclass
 class Blob:
     cls: ColourClass
     u: float          # centroid, pixels
@@ -36,7 +49,7 @@ class GroundDetection:
     confidence: float
 
 
-def load_classes(path: str) -> Tuple[List[ColourClass], float]:
+def load_detection_config(path: str) -> DetectionConfig:
     with open(path, encoding="utf-8") as f:
         table = yaml.safe_load(f)
     classes = []
@@ -46,7 +59,16 @@ def load_classes(path: str) -> Tuple[List[ColourClass], float]:
             ranges.append(tuple(map(tuple, c["hsv_wrap"])))
         classes.append(ColourClass(c["name"], ranges, float(c["diameter"]),
                                    float(c.get("height", 0.0))))
-    return classes, float(table.get("size_tolerance", 0.5))
+    defaults = DetectionConfig(classes)
+    return DetectionConfig(
+        classes,
+        size_tolerance=float(table.get("size_tolerance", defaults.size_tolerance)),
+        relative_value_floor=float(table.get("relative_value_floor",
+                                             defaults.relative_value_floor)),
+        min_value=int(table.get("min_value", defaults.min_value)),
+        white_patch_share=float(table.get("white_patch_share", defaults.white_patch_share)),
+        max_white_gain=float(table.get("max_white_gain", defaults.max_white_gain)),
+        min_area=float(table.get("min_area_aerial", defaults.min_area)))
 
 
 def white_patch_gains(bgr: np.ndarray, share: float = 0.05, max_gain: float = 3.0) -> np.ndarray:
@@ -81,23 +103,28 @@ def touches_border(x: int, y: int, w: int, h: int, width: int, height: int) -> b
     return x <= 0 or y <= 0 or x + w >= width or y + h >= height
 
 
-def detect_blobs(bgr: np.ndarray, classes: Sequence[ColourClass], min_area: float = 12.0) -> List[Blob]:
-    """Connected regions of each class's colour, larger than min_area pixels, after white
-    balance and with each range's V floor lowered in a dim scene (the onboard detector's
-    rules): a warm room or a dim one would otherwise shift or cut every can's colour."""
-    balanced = np.clip(bgr.astype(np.float32) * white_patch_gains(bgr), 0, 255).astype(np.uint8)
+def detect_blobs(bgr: np.ndarray, config: DetectionConfig,
+                 classes: Optional[Sequence[ColourClass]] = None) -> List[Blob]:
+    """Connected regions of each class's colour (all of config's, or `classes`), of at least
+    config.min_area pixels, after white balance and with each range's V floor lowered in a dim
+    scene (the onboard detector's rules): a warm room or a dim one would otherwise shift or
+    cut every can's colour."""
+    gains = white_patch_gains(bgr, config.white_patch_share, config.max_white_gain)
+    balanced = np.clip(bgr.astype(np.float32) * gains, 0, 255).astype(np.uint8)
     hsv = cv2.cvtColor(balanced, cv2.COLOR_BGR2HSV)
     bright = float(np.quantile(hsv[..., 2], 0.9))
     blobs = []
-    for cls in classes:
+    for cls in config.classes if classes is None else classes:
         mask = np.zeros(hsv.shape[:2], np.uint8)
         for low, high in cls.ranges:
-            low = (low[0], low[1], adaptive_value_floor(int(low[2]), bright))
+            floor = adaptive_value_floor(int(low[2]), bright, config.relative_value_floor,
+                                         config.min_value)
+            low = (low[0], low[1], floor)
             mask |= cv2.inRange(hsv, np.array(low, np.uint8), np.array(high, np.uint8))
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         for contour in contours:
             area = cv2.contourArea(contour)
-            if area < min_area:
+            if area < config.min_area:
                 continue
             m = cv2.moments(contour)
             (_, _), radius = cv2.minEnclosingCircle(contour)

@@ -26,7 +26,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
-from adm_drone.detection import (detect_blobs, load_classes, pixel_ray, ray_passes_near,
+from adm_drone.detection import (detect_blobs, load_detection_config, pixel_ray, ray_passes_near,
                                  to_ground)
 from adm_drone.schedule import FrameSchedule
 
@@ -43,7 +43,7 @@ def quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
 
 class TelloBridge:
     def __init__(self) -> None:
-        self.classes, self.size_tolerance = load_classes(rospy.get_param("~classes"))
+        self.detector_config = load_detection_config(rospy.get_param("~classes"))
         self.map_frame = rospy.get_param("~map_frame", "map")
         self.max_rate = float(rospy.get_param("~max_rate", 5.0))
         self.frame_timeout = float(rospy.get_param("~frame_timeout", 1.0))
@@ -195,7 +195,7 @@ class TelloBridge:
         gripper = self.gripper_position(stamp)
         out = ObservationArray()
         out.header.stamp = stamp
-        for blob in detect_blobs(np.ascontiguousarray(image), self.classes):
+        for blob in detect_blobs(np.ascontiguousarray(image), self.detector_config):
             if blob.at_border:  # cut by the frame's edge: its centroid is not the can's
                 self.reject("at_border", warn=False)
                 continue
@@ -203,7 +203,7 @@ class TelloBridge:
                                                        gripper, self.gripper_radius):
                 self.reject("in_gripper", warn=False)  # expected while the robot carries a can
                 continue
-            detection, reason = to_ground(blob, K, R, t, self.size_tolerance)
+            detection, reason = to_ground(blob, K, R, t, self.detector_config.size_tolerance)
             if detection is None:
                 self.reject(reason)
                 continue

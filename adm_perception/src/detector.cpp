@@ -35,6 +35,9 @@ DetectorConfig loadDetectorConfig(const std::string& path) {
   if (root["relative_value_floor"])
     config.relative_value_floor = root["relative_value_floor"].as<double>();
   if (root["min_value"]) config.min_value = root["min_value"].as<int>();
+  if (root["white_patch_share"]) config.white_patch_share = root["white_patch_share"].as<double>();
+  if (root["max_white_gain"]) config.max_white_gain = root["max_white_gain"].as<double>();
+  if (root["min_area_onboard"]) config.min_area = root["min_area_onboard"].as<double>();
   if (!root["classes"] || !root["classes"].IsSequence()) {
     throw std::runtime_error("perception classes: `classes` must be a list");
   }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/imgproc.hpp>
 
 #include "adm/perception/detector.hpp"
@@ -31,6 +33,30 @@ struct Scene {
 
 DetectorConfig config() {
   return loadDetectorConfig(std::string(ADM_CONFIG_DIR) + "/perception_classes.yaml");
+}
+
+TEST(Config, TheSegmentationValuesComeFromTheSharedFile) {
+  // config/perception_classes.yaml, which tello_bridge reads too (test_drone_detection.py).
+  const DetectorConfig shipped = config();
+  EXPECT_DOUBLE_EQ(shipped.relative_value_floor, 0.3);
+  EXPECT_EQ(shipped.min_value, 12);
+  EXPECT_DOUBLE_EQ(shipped.white_patch_share, 0.05);
+  EXPECT_DOUBLE_EQ(shipped.max_white_gain, 3.0);
+  EXPECT_DOUBLE_EQ(shipped.min_area, 30.0);  // min_area_onboard; the drone's is 12
+  EXPECT_DOUBLE_EQ(shipped.size_tolerance, 0.5);
+  const std::string path = ::testing::TempDir() + "adm_classes.yaml";
+  {
+    std::ofstream out(path);
+    out << "relative_value_floor: 0.4\nmin_value: 20\nwhite_patch_share: 0.1\n"
+           "max_white_gain: 2.0\nmin_area_onboard: 50\n"
+           "classes:\n  - {name: red_can, hsv: [[0, 120, 70], [8, 255, 255]], diameter: 0.066}\n";
+  }
+  const DetectorConfig changed = loadDetectorConfig(path);
+  EXPECT_DOUBLE_EQ(changed.relative_value_floor, 0.4);
+  EXPECT_EQ(changed.min_value, 20);
+  EXPECT_DOUBLE_EQ(changed.white_patch_share, 0.1);
+  EXPECT_DOUBLE_EQ(changed.max_white_gain, 2.0);
+  EXPECT_DOUBLE_EQ(changed.min_area, 50.0);
 }
 
 TEST(Geometry, BackProjectionAndFrustumByHand) {

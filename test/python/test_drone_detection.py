@@ -11,7 +11,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
                                  touches_border,
-                                 load_classes, pixel_ray, ray_passes_near, to_ground,
+                                 load_detection_config, pixel_ray, ray_passes_near, to_ground,
                                  white_patch_gains)
 
 K = np.array([[250.0, 0, 160], [0, 250.0, 120], [0, 0, 1]])
@@ -56,11 +56,11 @@ def test_a_ray_above_the_horizon_has_no_ground_point():
 def test_detection_localizes_a_can_and_rejects_a_wrong_size():
     sys.path.insert(0, str(ROOT / "scripts"))
     import make_perception_bags as bags
-    classes, tolerance = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
+    config = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
     results = {}
     rejected = []
-    for blob in detect_blobs(bags.render(), classes):
-        detection, reason = to_ground(blob, K, R, T, tolerance)
+    for blob in detect_blobs(bags.render(), config):
+        detection, reason = to_ground(blob, K, R, T, config.size_tolerance)
         if detection is None:
             rejected.append(reason)
         else:
@@ -95,7 +95,7 @@ def test_tilted_forward_views_localize_upright_cans():
     the plane at half the can's height."""
     sys.path.insert(0, str(ROOT / "scripts"))
     import make_perception_bags as bags
-    classes, tolerance = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
+    config = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
     K = np.array([[550.0, 0, 480], [0, 550.0, 360], [0, 0, 1]])
     for pitch in (30, 45, 60, 90):
         R_map_opt = forward_camera(pitch) if pitch < 90 else np.diag([1.0, -1.0, -1.0])
@@ -105,8 +105,8 @@ def test_tilted_forward_views_localize_upright_cans():
         cans = [(cls.split("_")[0], xy, 0.066) for cls, xy in truth.items()]
         image = bags.render_view(K, R_map_opt, camera, 960, 720, cans)
         found = {}
-        for blob in detect_blobs(image, classes):
-            detection, reason = to_ground(blob, K, R_map_opt, camera, tolerance)
+        for blob in detect_blobs(image, config):
+            detection, reason = to_ground(blob, K, R_map_opt, camera, config.size_tolerance)
             assert detection is not None, (pitch, blob.cls.name, reason)
             found[detection.cls] = detection
         for cls, (x, y) in truth.items():
@@ -116,9 +116,9 @@ def test_tilted_forward_views_localize_upright_cans():
             assert abs(found[cls].diameter - 0.066) < 0.02, (pitch, cls, found[cls].diameter)
         # The flat-object check that was here before rejects a tilted can as the wrong size.
         if pitch <= 45:
-            flat = [type(c)(c.name, c.ranges, c.diameter, 0.0) for c in classes]
-            reasons = {to_ground(b, K, R_map_opt, camera, tolerance)[1]
-                       for b in detect_blobs(image, flat)}
+            flat = [type(c)(c.name, c.ranges, c.diameter, 0.0) for c in config.classes]
+            reasons = {to_ground(b, K, R_map_opt, camera, config.size_tolerance)[1]
+                       for b in detect_blobs(image, config, flat)}
             assert reasons == {"wrong_size"}, (pitch, reasons)
 
 
@@ -145,13 +145,13 @@ def test_white_patch_gains_neutralise_a_warm_illuminant():
 def test_a_can_in_dim_warm_light_is_still_found():
     sys.path.insert(0, str(ROOT / "scripts"))
     import make_perception_bags as bags
-    classes, tolerance = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
+    config = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
     # The bag scene at a quarter of its brightness, tinted warm: without the rules, V of the
     # cans falls under the floor of 70 and nothing segments.
     dim = np.clip(bags.render().astype(np.float32) * np.array([0.15, 0.22, 0.3]), 0, 255)
     found = {}
-    for blob in detect_blobs(dim.astype(np.uint8), classes):
-        detection, _ = to_ground(blob, K, R, T, tolerance)
+    for blob in detect_blobs(dim.astype(np.uint8), config):
+        detection, _ = to_ground(blob, K, R, T, config.size_tolerance)
         if detection is not None:
             found[detection.cls] = detection
     assert math.hypot(found["red_can"].x - 0.8, found["red_can"].y - 0.3) < 0.02, found
@@ -167,7 +167,34 @@ def test_a_blob_that_touches_the_frame_edge_is_marked():
     image = np.full((120, 160, 3), 110, np.uint8)
     image[50:70, 0:15] = (30, 30, 220)     # a red can cut by the left edge
     image[50:70, 80:95] = (30, 30, 220)    # one inside the frame
-    classes, _ = load_classes(str(ROOT / "config" / "perception_classes.yaml"))
-    blobs = sorted(detect_blobs(image, classes), key=lambda b: b.u)
+    config = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
+    blobs = sorted(detect_blobs(image, config), key=lambda b: b.u)
     assert [b.at_border for b in blobs] == [True, False]
 
+
+
+def test_the_segmentation_values_all_come_from_the_shared_file(tmp_path):
+    shipped = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
+    assert (shipped.relative_value_floor, shipped.min_value, shipped.white_patch_share,
+            shipped.max_white_gain, shipped.min_area, shipped.size_tolerance) == (
+        0.3, 12, 0.05, 3.0, 12.0, 0.5)
+    # Changed in the file, each is read (onboard_detector reads the same keys; its
+    # min_area is min_area_onboard).
+    text = (ROOT / "config" / "perception_classes.yaml").read_text()
+    for old, new in (("relative_value_floor: 0.3", "relative_value_floor: 0.4"),
+                     ("min_value: 12", "min_value: 20"),
+                     ("white_patch_share: 0.05", "white_patch_share: 0.1"),
+                     ("max_white_gain: 3.0", "max_white_gain: 2.0"),
+                     ("min_area_aerial: 12", "min_area_aerial: 40")):
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "classes.yaml"
+    path.write_text(text)
+    changed = load_detection_config(str(path))
+    assert (changed.relative_value_floor, changed.min_value, changed.white_patch_share,
+            changed.max_white_gain, changed.min_area) == (0.4, 20, 0.1, 2.0, 40.0)
+    # A 6 x 5 pixel patch (contour area 20) passes the shipped floor of 12, not the changed 40.
+    image = np.full((60, 80, 3), 110, np.uint8)
+    image[20:26, 30:35] = (30, 30, 220)
+    assert len(detect_blobs(image, shipped)) == 1
+    assert detect_blobs(image, changed) == []

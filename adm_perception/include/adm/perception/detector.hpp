@@ -23,7 +23,7 @@ struct ColourClass {
 struct DetectorConfig {
   std::vector<ColourClass> classes;
   double size_tolerance = 0.5;  ///< relative diameter error accepted
-  double min_area = 30.0;       ///< pixels
+  double min_area = 30.0;       ///< pixels (the file's min_area_onboard)
   double min_depth = 0.15;      ///< metres: the D435i's minimum range
   double max_depth = 3.0;
   int outlier_neighbours = 20;  ///< PCL statistical outlier removal
