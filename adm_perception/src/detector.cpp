@@ -283,12 +283,8 @@ int sampleStride(std::size_t pixels, std::size_t max_points) {
   return stride;
 }
 
-std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const CameraModel& camera,
-                              const DetectorConfig& config, std::vector<std::string>* rejections) {
-  auto reject = [rejections](const std::string& reason) {
-    if (rejections != nullptr) rejections->push_back(reason);
-  };
-  std::vector<Detection> out;
+std::vector<ColourBlob> segment(const cv::Mat& bgr, const DetectorConfig& config) {
+  std::vector<ColourBlob> blobs;
   cv::Mat balanced, hsv_image;
   const cv::Vec3d gains = whitePatchGains(bgr, config.white_patch_share, config.max_white_gain);
   bgr.convertTo(balanced, CV_32FC3);
@@ -306,62 +302,80 @@ std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const 
     }
     std::vector<std::vector<cv::Point>> contours;
     cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-    for (const auto& contour : contours) {
+    for (auto& contour : contours) {
       const double area = cv::contourArea(contour);
       if (area < config.min_area) continue;
-      const cv::Rect box = cv::boundingRect(contour);
-      cv::Mat blob = cv::Mat::zeros(bgr.size(), CV_8UC1);
-      cv::drawContours(blob, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
-                       cv::FILLED);
-      const auto pixels = static_cast<std::size_t>(cv::countNonZero(blob(box)));
-      const int stride = sampleStride(pixels, config.max_blob_points);
-      pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-      std::size_t sampled = 0;
-      for (int v = box.y; v < box.y + box.height; v += stride) {
-        for (int u = box.x; u < box.x + box.width; u += stride) {
-          if (blob.at<std::uint8_t>(v, u) == 0) continue;
-          ++sampled;
-          const float z = depth_m.at<float>(v, u);
-          if (!std::isfinite(z) || z < config.min_depth || z > config.max_depth) continue;
-          const Eigen::Vector3d p = backProject(u, v, z, camera);
-          cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                         static_cast<float>(p.z())));
-        }
-      }
-      const double valid = sampled == 0 ? 0.0 : static_cast<double>(cloud->size()) / sampled;
-      if (cloud->size() < 10 || valid < 0.3) {
-        reject("no_valid_depth");
-        continue;
-      }
-      pcl::PointCloud<pcl::PointXYZ> inliers;
-      pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
-      filter.setInputCloud(cloud);
-      filter.setMeanK(config.outlier_neighbours);
-      filter.setStddevMulThresh(config.outlier_stddev);
-      filter.filter(inliers);
-      Eigen::Vector4f centroid;
-      if (inliers.empty() || pcl::compute3DCentroid(inliers, centroid) == 0) {
-        reject("no_valid_depth");
-        continue;
-      }
-      Eigen::Matrix3f covariance;
-      pcl::computeCovarianceMatrixNormalized(inliers, centroid, covariance);
-      const Eigen::Vector3d surface = centroid.head<3>().cast<double>();
-      const double width = box.width * surface.z() / camera.fx;
-      const double height = box.height * surface.z() / camera.fy;
-      const BlobCuts cuts = blobCuts(blob, box, depth_m, config.cut_margin);
-      if (!sizeFits(width, height, cuts, cls, config.size_tolerance)) {
-        reject("wrong_size");
-        continue;
-      }
-      const double seen = cuts.horizontal() ? height
-                          : cuts.vertical() ? width
-                                            : std::min(width, height);
-      const double fill = area / std::max(1.0, static_cast<double>(box.area()));
-      out.push_back({cls.name, axisBehindSurface(surface, cls.diameter / 2.0), seen,
-                     detectionConfidence(fill, valid), pixels,
-                     canAxis(covariance.cast<double>(), config.axis_elongation)});
+      const cv::Moments m = cv::moments(contour);
+      ColourBlob blob{&cls, {}, area, {m.m10 / m.m00, m.m01 / m.m00}, cv::boundingRect(contour)};
+      blob.contour = std::move(contour);
+      blobs.push_back(std::move(blob));
     }
+  }
+  return blobs;
+}
+
+std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const CameraModel& camera,
+                              const DetectorConfig& config, std::vector<std::string>* rejections) {
+  auto reject = [rejections](const std::string& reason) {
+    if (rejections != nullptr) rejections->push_back(reason);
+  };
+  std::vector<Detection> out;
+  for (const ColourBlob& found : segment(bgr, config)) {
+    const ColourClass& cls = *found.cls;
+    const std::vector<cv::Point>& contour = found.contour;
+    const double area = found.area;
+    const cv::Rect box = found.box;
+    cv::Mat blob = cv::Mat::zeros(bgr.size(), CV_8UC1);
+    cv::drawContours(blob, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255),
+                     cv::FILLED);
+    const auto pixels = static_cast<std::size_t>(cv::countNonZero(blob(box)));
+    const int stride = sampleStride(pixels, config.max_blob_points);
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    std::size_t sampled = 0;
+    for (int v = box.y; v < box.y + box.height; v += stride) {
+      for (int u = box.x; u < box.x + box.width; u += stride) {
+        if (blob.at<std::uint8_t>(v, u) == 0) continue;
+        ++sampled;
+        const float z = depth_m.at<float>(v, u);
+        if (!std::isfinite(z) || z < config.min_depth || z > config.max_depth) continue;
+        const Eigen::Vector3d p = backProject(u, v, z, camera);
+        cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                       static_cast<float>(p.z())));
+      }
+    }
+    const double valid = sampled == 0 ? 0.0 : static_cast<double>(cloud->size()) / sampled;
+    if (cloud->size() < 10 || valid < 0.3) {
+      reject("no_valid_depth");
+      continue;
+    }
+    pcl::PointCloud<pcl::PointXYZ> inliers;
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> filter;
+    filter.setInputCloud(cloud);
+    filter.setMeanK(config.outlier_neighbours);
+    filter.setStddevMulThresh(config.outlier_stddev);
+    filter.filter(inliers);
+    Eigen::Vector4f centroid;
+    if (inliers.empty() || pcl::compute3DCentroid(inliers, centroid) == 0) {
+      reject("no_valid_depth");
+      continue;
+    }
+    Eigen::Matrix3f covariance;
+    pcl::computeCovarianceMatrixNormalized(inliers, centroid, covariance);
+    const Eigen::Vector3d surface = centroid.head<3>().cast<double>();
+    const double width = box.width * surface.z() / camera.fx;
+    const double height = box.height * surface.z() / camera.fy;
+    const BlobCuts cuts = blobCuts(blob, box, depth_m, config.cut_margin);
+    if (!sizeFits(width, height, cuts, cls, config.size_tolerance)) {
+      reject("wrong_size");
+      continue;
+    }
+    const double seen = cuts.horizontal() ? height
+                        : cuts.vertical() ? width
+                                          : std::min(width, height);
+    const double fill = area / std::max(1.0, static_cast<double>(box.area()));
+    out.push_back({cls.name, axisBehindSurface(surface, cls.diameter / 2.0), seen,
+                   detectionConfidence(fill, valid), pixels,
+                   canAxis(covariance.cast<double>(), config.axis_elongation)});
   }
   return mergeParts(std::move(out), config.classes);
 }

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
+#include <tuple>
 
+#include <yaml-cpp/yaml.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "adm/perception/detector.hpp"
@@ -57,6 +61,31 @@ TEST(Config, TheSegmentationValuesComeFromTheSharedFile) {
   EXPECT_DOUBLE_EQ(changed.white_patch_share, 0.1);
   EXPECT_DOUBLE_EQ(changed.max_white_gain, 2.0);
   EXPECT_DOUBLE_EQ(changed.min_area, 50.0);
+}
+
+TEST(Segment, SharedVectors) {
+  // test/fixtures/segmentation: the PNGs and the blobs worked out by hand in vectors.yaml,
+  // which tello_bridge's detect_blobs matches too (test_drone_detection.py).
+  const std::string dir = std::string(ADM_SOURCE_DIR) + "/test/fixtures/segmentation/";
+  const YAML::Node vectors = YAML::LoadFile(dir + "vectors.yaml");
+  ASSERT_GE(vectors["cases"].size(), 5U);
+  for (const auto& c : vectors["cases"]) {
+    const std::string image = c["image"].as<std::string>();
+    const cv::Mat bgr = cv::imread(dir + image);
+    ASSERT_FALSE(bgr.empty()) << image;
+    DetectorConfig cfg = config();
+    cfg.min_area = c["min_area"].as<double>();
+    using Found = std::tuple<std::string, double, double, double>;
+    std::multiset<Found> found, expected;
+    for (const ColourBlob& b : segment(bgr, cfg)) {
+      found.emplace(b.cls->name, b.area, b.centroid.x, b.centroid.y);
+    }
+    for (const auto& b : c["blobs"]) {
+      expected.emplace(b["class"].as<std::string>(), b["area"].as<double>(), b["u"].as<double>(),
+                       b["v"].as<double>());
+    }
+    EXPECT_EQ(found, expected) << image << " at min_area " << cfg.min_area;
+  }
 }
 
 TEST(Geometry, BackProjectionAndFrustumByHand) {

@@ -5,8 +5,10 @@ import math
 import sys
 from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
@@ -198,3 +200,22 @@ def test_the_segmentation_values_all_come_from_the_shared_file(tmp_path):
     image[20:26, 30:35] = (30, 30, 220)
     assert len(detect_blobs(image, shipped)) == 1
     assert detect_blobs(image, changed) == []
+
+
+def segmentation_cases():
+    vectors = ROOT / "test" / "fixtures" / "segmentation"
+    return [(vectors / case["image"], case) for case in
+            yaml.safe_load((vectors / "vectors.yaml").read_text())["cases"]]
+
+
+@pytest.mark.parametrize("image,case", segmentation_cases(),
+                         ids=lambda x: x.name if isinstance(x, Path) else "")
+def test_the_shared_segmentation_vectors(image, case):
+    """The vectors onboard_detector's segment matches too (gtest Segment.SharedVectors)."""
+    config = load_detection_config(str(ROOT / "config" / "perception_classes.yaml"))
+    config.min_area = float(case["min_area"])
+    found = sorted((b.cls.name, b.area, round(b.u, 9), round(b.v, 9))
+                   for b in detect_blobs(cv2.imread(str(image)), config))
+    expected = sorted((b["class"], float(b["area"]), float(b["u"]), float(b["v"]))
+                      for b in case["blobs"])
+    assert found == expected

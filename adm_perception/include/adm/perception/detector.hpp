@@ -178,6 +178,21 @@ double detectionConfidence(double fill, double valid_depth_ratio);
 /// HSV segmentation, depth back-projection, outlier removal and centroid. Blobs of the
 /// right colour but the wrong size, or without valid depth, are rejected with a reason.
 /// `depth_m` is CV_32FC1 in metres, aligned to `bgr`.
+/// One connected region of a class's colour.
+struct ColourBlob {
+  const ColourClass* cls = nullptr;
+  std::vector<cv::Point> contour;
+  double area = 0.0;     ///< of the contour, pixels
+  cv::Point2d centroid;  ///< of the contour (its moments)
+  cv::Rect box;
+};
+
+/// The colour segmentation, tello_bridge's detect_blobs's too: white balance (white patch),
+/// each class's HSV ranges with the V floor lowered in a dim scene, the outer contours of at
+/// least config.min_area, class by class in the config's order. Both are held to the vectors
+/// of test/fixtures/segmentation.
+std::vector<ColourBlob> segment(const cv::Mat& bgr, const DetectorConfig& config);
+
 std::vector<Detection> detect(const cv::Mat& bgr, const cv::Mat& depth_m, const CameraModel& camera,
                               const DetectorConfig& config, std::vector<std::string>* rejections);
 
