@@ -10,6 +10,7 @@ scenarios:
 
 # Shared by all scenarios.
 report_period: 4          # the drone sweeps the arena every 4 steps (a Tello lap of a small arena)
+relocation_unit: container  # "relocation 0 to 0.025" is per container a step (our reading); arena: one container a step
 relocation_radius: 2      # a relocated container lands within 2 cells (pushed, not teleported)
 pick_failure: 0.05        # PICK fails with this probability (gripper slip), drawn on the tape
 view_radius: 1            # onboard camera: the robot's cell and its 8 neighbours

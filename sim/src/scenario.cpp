@@ -66,6 +66,14 @@ BenchmarkConfig loadBenchmarkConfig(const std::string& path) {
   Scenario shared;
   read(root, "report_period", shared.report_period, "root");
   read(root, "relocation_radius", shared.relocation_radius, "root");
+  if (root["relocation_unit"]) {
+    const std::string unit = root["relocation_unit"].as<std::string>();
+    if (unit != "container" && unit != "arena") {
+      throw memory::MemoryError(
+          "benchmark config: relocation_unit must be container or arena, not '" + unit + "'");
+    }
+    shared.relocation_unit = unit == "arena" ? RelocationUnit::kArena : RelocationUnit::kContainer;
+  }
   read(root, "pick_failure", shared.pick_failure, "root");
   read(root, "view_radius", shared.view_radius, "root");
   read(root, "onboard_confidence", shared.onboard_confidence, "root");

@@ -69,21 +69,28 @@ Tape makeTape(const Scenario& s, std::uint64_t seed) {
     cells.push_back(c);
   }
   tape.positions.push_back(cells);
+  // A relocated container lands within relocation_radius cells, off the stations.
+  const auto relocate = [&](Cell& c) {
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      const Cell moved{
+          std::clamp(c.x + rng.below(2 * s.relocation_radius + 1) - s.relocation_radius, 0,
+                     s.grid - 1),
+          std::clamp(c.y + rng.below(2 * s.relocation_radius + 1) - s.relocation_radius, 0,
+                     s.grid - 1)};
+      if (moved != c && !isStation(tape, moved)) {
+        c = moved;
+        return;
+      }
+    }
+  };
   for (int t = 1; t < s.budget; ++t) {
     std::vector<Cell> next = tape.positions.back();
-    for (auto& c : next) {
-      if (rng.uniform() >= s.relocation) continue;
-      for (int attempt = 0; attempt < 10; ++attempt) {
-        const Cell moved{
-            std::clamp(c.x + rng.below(2 * s.relocation_radius + 1) - s.relocation_radius, 0,
-                       s.grid - 1),
-            std::clamp(c.y + rng.below(2 * s.relocation_radius + 1) - s.relocation_radius, 0,
-                       s.grid - 1)};
-        if (moved != c && !isStation(tape, moved)) {
-          c = moved;
-          break;
-        }
+    if (s.relocation_unit == RelocationUnit::kContainer) {
+      for (auto& c : next) {
+        if (rng.uniform() < s.relocation) relocate(c);
       }
+    } else if (rng.uniform() < s.relocation && !next.empty()) {
+      relocate(next[static_cast<std::size_t>(rng.below(static_cast<int>(next.size())))]);
     }
     tape.positions.push_back(next);
   }

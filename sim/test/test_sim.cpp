@@ -74,6 +74,41 @@ TEST(Tape, StaticScenarioNeverRelocates) {
   EXPECT_EQ(t.positions.front(), t.positions.back());
 }
 
+/// The share of containers that never moved in the first `steps` steps, over `seeds` tapes.
+double untouchedShare(const Scenario& s, int seeds, int steps) {
+  int untouched = 0, total = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Tape tape = makeTape(s, static_cast<std::uint64_t>(seed));
+    for (int c = 0; c < s.containers; ++c) {
+      bool moved = false;
+      for (int t = 1; t <= steps; ++t)
+        moved = moved || tape.positions[t][c] != tape.positions[0][c];
+      untouched += moved ? 0 : 1;
+      ++total;
+    }
+  }
+  return static_cast<double>(untouched) / total;
+}
+
+TEST(Tape, RelocationIsPerContainerOrPerArenaAsConfigured) {
+  // DN-14's 0.025 a step. Per container, one stays put for 40 steps with probability
+  // 0.975^40 = 0.363; per arena, one of the 14 moves a step: (1 - 0.025 / 14)^40 = 0.931.
+  Scenario s = config().scenarios.at("DN-14");
+  ASSERT_EQ(s.relocation_unit, RelocationUnit::kContainer);  // the repository's reading
+  EXPECT_NEAR(untouchedShare(s, 300, 40), 0.363, 0.03);
+  s.relocation_unit = RelocationUnit::kArena;
+  EXPECT_NEAR(untouchedShare(s, 300, 40), 0.931, 0.02);
+  // At probability 1, per arena exactly one container moves each step.
+  s.relocation = 1.0;
+  const Tape tape = makeTape(s, 5);
+  for (int t = 1; t < s.budget; ++t) {
+    int moved = 0;
+    for (int c = 0; c < s.containers; ++c)
+      moved += tape.positions[t][c] != tape.positions[t - 1][c];
+    EXPECT_EQ(moved, 1) << "step " << t;
+  }
+}
+
 TEST(Episode, IsDeterministicAndTheSameForEveryRun) {
   const auto c = config();
   const Scenario& s = c.scenarios.at("D-10");

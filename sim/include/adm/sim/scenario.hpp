@@ -8,6 +8,11 @@
 
 namespace adm::sim {
 
+/// What the paper's "relocation 0 to 0.025" is a probability of, which it leaves open: that
+/// each container moves in a step (the repository's reading), or that one container of the
+/// arena does.
+enum class RelocationUnit { kContainer, kArena };
+
 /// One scenario of the task-level benchmark and the choices shared by all of them
 /// (config/benchmark.yaml, documented in docs/benchmark.md).
 struct Scenario {
@@ -15,7 +20,8 @@ struct Scenario {
   int containers = 6;
   int grid = 5;
   int budget = 80;
-  double relocation = 0.0;     ///< per container and step
+  double relocation = 0.0;  ///< per step, of each container or of the arena (relocation_unit)
+  RelocationUnit relocation_unit = RelocationUnit::kContainer;
   double false_report = 0.05;  ///< share of aerial reports that are false
   int latency = 2;             ///< steps from a sweep to its reports arriving
   double detection = 0.85;     ///< per container and sweep
