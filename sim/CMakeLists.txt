@@ -4,6 +4,7 @@ set(SIM_CORE ${PROJECT_NAME}_sim_core)
 add_library(${SIM_CORE}
   src/episode.cpp
   src/llm_chooser.cpp
+  src/readings.cpp
   src/scenario.cpp
   src/stats.cpp
   src/tape.cpp

@@ -23,6 +23,7 @@
 #include "adm/planner/llm_transport.hpp"
 #include "adm/sim/episode.hpp"
 #include "adm/sim/llm_chooser.hpp"
+#include "adm/sim/readings.hpp"
 #include "adm/sim/stats.hpp"
 
 namespace {
@@ -37,6 +38,7 @@ struct Options {
   int first_seed = 1;
   unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   bool ablations = true;
+  bool readings = false;  ///< Table II under each reading of what the paper leaves open
   bool quiet = false;
   /// Progress as one \r-updated line on a terminal; elsewhere (a CI log) one line per run.
   bool tty = isatty(fileno(stderr)) != 0;
@@ -202,6 +204,8 @@ int parse(int argc, char** argv, Options& o) {
       o.threads = static_cast<unsigned>(std::max(1, std::stoi(value())));
     else if (a == "--no-ablations")
       o.ablations = false;
+    else if (a == "--readings")
+      o.readings = true;
     else if (a == "--no-plot")
       o.plot.clear();
     else if (a == "--quiet")
@@ -224,6 +228,7 @@ int parse(int argc, char** argv, Options& o) {
       std::printf(
           "usage: adm_bench [--out DIR] [--seeds N] [--first-seed S] [--threads T]\n"
           "                 [--config benchmark.yaml] [--no-ablations] [--no-plot] [--quiet]\n"
+          "                 [--readings]\n"
           "                 [--live-url URL [--live-api openai_responses|openai_chat]\n"
           "                  [--live-model M] [--live-dialect "
           "auto|openai|json_object_schema|json_object]\n"
@@ -239,6 +244,75 @@ int parse(int argc, char** argv, Options& o) {
   }
   if (o.seeds < 1) throw std::runtime_error("--seeds must be >= 1");
   return -1;
+}
+
+/// Table II under the repository's reading, each other reading alone, and every combination
+/// of them; readings.csv, and the combination closest to the paper.
+int runReadings(const Options& o, const BenchmarkConfig& base) {
+  const std::vector<Reading> all = readings();
+  Options quiet = o;
+  quiet.quiet = true;
+  std::ofstream csv(o.out + "/readings.csv");
+  csv << "readings,cells_inside,cells,orderings_kept,orderings,orderings_broken";
+  for (const auto& scenario : {"D-10", "DN-14"})
+    for (const Method m : allMethods()) csv << ',' << scenario << ' ' << toString(m);
+  csv << ",DN-14 context adm,DN-14 context unfiltered\n";
+  std::printf(
+      "Table II under each reading (%d seeds); paper cells inside our 95%% intervals of 20, "
+      "orderings kept of 9\n",
+      o.seeds);
+  std::printf("  %-44s %5s %5s  DN-14 success (none/static/unfiltered/ADM/oracle), ADM context\n",
+              "readings", "cells", "order");
+  std::string best_name;
+  Closeness best;
+  for (std::size_t subset = 0; subset < (std::size_t{1} << all.size()); ++subset) {
+    BenchmarkConfig config = base;
+    std::string name;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if ((subset >> i & 1U) == 0) continue;
+      all[i].apply(config);
+      name += (name.empty() ? "" : "+") + all[i].name;
+    }
+    if (name.empty()) name = "repository";
+    TableResult table;
+    for (const auto& scenario : {"S-6", "D-10", "DN-14"}) {
+      for (const Method m : allMethods()) {
+        const auto episodes = runSeeds(config.scenarios.at(scenario), config.adm, m, quiet, "");
+        table[scenario][m] = {successes(episodes), static_cast<int>(episodes.size()),
+                              column(episodes, kContext)};
+      }
+    }
+    const Closeness c = closeness(table);
+    std::string broken;
+    for (const auto& b : c.orderings_broken) broken += (broken.empty() ? "" : "; ") + b;
+    csv << name << ',' << c.cells_inside << ',' << c.cells << ',' << c.orderings_kept << ','
+        << c.orderings << ",\"" << broken << '"';
+    for (const auto& scenario : {"D-10", "DN-14"})
+      for (const Method m : allMethods()) csv << ',' << table[scenario][m].successes;
+    const auto contextOf = [&](Method m) {
+      const auto& v = table["DN-14"][m].context;
+      double sum = 0.0;
+      for (const double x : v) sum += x;
+      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    };
+    csv << ',' << contextOf(Method::kAdm) << ',' << contextOf(Method::kUnfiltered) << '\n';
+    const auto& dn = table["DN-14"];
+    std::printf("  %-44s %2d/20 %2d/9   %3d %3d %3d %3d %3d   %6.0f\n", name.c_str(),
+                c.cells_inside, c.orderings_kept, dn.at(Method::kNoMemory).successes,
+                dn.at(Method::kStatic).successes, dn.at(Method::kUnfiltered).successes,
+                dn.at(Method::kAdm).successes, dn.at(Method::kOracle).successes,
+                contextOf(Method::kAdm));
+    if (best_name.empty() ||
+        c.cells_inside + c.orderings_kept > best.cells_inside + best.orderings_kept) {
+      best_name = name;
+      best = c;
+    }
+  }
+  std::printf("closest to the paper: %s (%d of 20 cells, %d of 9 orderings)\n", best_name.c_str(),
+              best.cells_inside, best.orderings_kept);
+  for (const auto& reading : all)
+    std::printf("  %s: %s\n", reading.name.c_str(), reading.sentence.c_str());
+  return 0;
 }
 
 /// The paper's live pilot: paired seeds planned by an LLM, ADM against unfiltered memory.
@@ -323,6 +397,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto start = std::chrono::steady_clock::now();
+  if (o.readings) {
+    const int code = runReadings(o, config);
+    std::printf("wall time %.1f s on %u threads; CSV in %s/readings.csv\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+                o.threads, o.out.c_str());
+    return code;
+  }
   if (!o.live_url.empty()) {
     try {
       runLive(o, config);

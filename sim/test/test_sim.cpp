@@ -6,6 +6,7 @@
 
 #include "adm/sim/episode.hpp"
 #include "adm/sim/llm_chooser.hpp"
+#include "adm/sim/readings.hpp"
 #include "adm/sim/stats.hpp"
 #include "fake_llm_process.hpp"
 
@@ -107,6 +108,47 @@ TEST(Tape, RelocationIsPerContainerOrPerArenaAsConfigured) {
       moved += tape.positions[t][c] != tape.positions[t - 1][c];
     EXPECT_EQ(moved, 1) << "step " << t;
   }
+}
+
+TEST(Readings, MeanIntervalByHand) {
+  // 1..5: mean 3, s = sqrt(2.5) = 1.5811, 1.96 s / sqrt(5) = 1.3859.
+  const auto [lo, hi] = meanInterval({1, 2, 3, 4, 5});
+  EXPECT_NEAR(lo, 1.6141, 1e-4);
+  EXPECT_NEAR(hi, 4.3859, 1e-4);
+}
+
+TEST(Readings, ThePapersOwnTableIsInsideEveryIntervalAndKeepsEveryOrdering) {
+  TableResult table;
+  for (const auto& scenario : {"S-6", "D-10", "DN-14"}) {
+    for (const Method m : allMethods()) {
+      table[scenario][m] = {static_cast<int>(paperSuccess(scenario, m)), 100,
+                            std::vector<double>(100, paperContext(m))};
+    }
+  }
+  Closeness c = closeness(table);
+  EXPECT_EQ(c.cells_inside, 20);
+  EXPECT_EQ(c.orderings_kept, 9);
+  // No memory at 70 of 100 on DN-14: Wilson [0.604, 0.781] leaves out the paper's 0.11, and
+  // 70 > 62 breaks no memory < static.
+  table["DN-14"][Method::kNoMemory].successes = 70;
+  c = closeness(table);
+  EXPECT_EQ(c.cells_inside, 19);
+  EXPECT_EQ(c.orderings_kept, 8);
+  ASSERT_EQ(c.orderings_broken.size(), 1u);
+  EXPECT_EQ(c.orderings_broken[0], "no memory < static at DN-14");
+}
+
+TEST(Readings, D10WithS6NoiseKeepsItsOwnRelocation) {
+  BenchmarkConfig c = config();
+  for (const auto& reading : readings()) {
+    if (reading.name == "d10_with_s6_noise") reading.apply(c);
+  }
+  const Scenario& d10 = c.scenarios.at("D-10");
+  EXPECT_DOUBLE_EQ(d10.false_report, 0.05);
+  EXPECT_EQ(d10.latency, 2);
+  EXPECT_DOUBLE_EQ(d10.detection, 0.85);
+  EXPECT_DOUBLE_EQ(d10.relocation, 0.0125);
+  EXPECT_EQ(c.scenarios.at("DN-14").false_report, config().scenarios.at("DN-14").false_report);
 }
 
 TEST(Episode, IsDeterministicAndTheSameForEveryRun) {
