@@ -289,19 +289,14 @@ int runReadings(const Options& o, const BenchmarkConfig& base) {
         << c.orderings << ",\"" << broken << '"';
     for (const auto& scenario : {"D-10", "DN-14"})
       for (const Method m : allMethods()) csv << ',' << table[scenario][m].successes;
-    const auto contextOf = [&](Method m) {
-      const auto& v = table["DN-14"][m].context;
-      double sum = 0.0;
-      for (const double x : v) sum += x;
-      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
-    };
-    csv << ',' << contextOf(Method::kAdm) << ',' << contextOf(Method::kUnfiltered) << '\n';
+    csv << ',' << meanContext(table["DN-14"][Method::kAdm]) << ','
+        << meanContext(table["DN-14"][Method::kUnfiltered]) << '\n';
     const auto& dn = table["DN-14"];
     std::printf("  %-44s %2d/20 %2d/9   %3d %3d %3d %3d %3d   %6.0f\n", name.c_str(),
                 c.cells_inside, c.orderings_kept, dn.at(Method::kNoMemory).successes,
                 dn.at(Method::kStatic).successes, dn.at(Method::kUnfiltered).successes,
                 dn.at(Method::kAdm).successes, dn.at(Method::kOracle).successes,
-                contextOf(Method::kAdm));
+                meanContext(dn.at(Method::kAdm)));
     if (best_name.empty() ||
         c.cells_inside + c.orderings_kept > best.cells_inside + best.orderings_kept) {
       best_name = name;

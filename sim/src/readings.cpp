@@ -79,13 +79,13 @@ double successRate(const TableCell& cell) {
   return cell.trials > 0 ? 100.0 * cell.successes / cell.trials : 0.0;
 }
 
-double meanOf(const std::vector<double>& values) {
-  double sum = 0.0;
-  for (const double v : values) sum += v;
-  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
-}
-
 }  // namespace
+
+double meanContext(const TableCell& cell) {
+  double sum = 0.0;
+  for (const double v : cell.context) sum += v;
+  return cell.context.empty() ? 0.0 : sum / static_cast<double>(cell.context.size());
+}
 
 Closeness closeness(const TableResult& table) {
   Closeness out;
@@ -121,10 +121,9 @@ Closeness closeness(const TableResult& table) {
     keep(unfiltered <= adm, "unfiltered <= ADM" + at);
   }
   const auto& dn = table.at("DN-14");
-  const double adm = meanOf(dn.at(Method::kAdm).context),
-               oracle = meanOf(dn.at(Method::kOracle).context),
-               fixed = meanOf(dn.at(Method::kStatic).context),
-               unfiltered = meanOf(dn.at(Method::kUnfiltered).context);
+  const double adm = meanContext(dn.at(Method::kAdm)), oracle = meanContext(dn.at(Method::kOracle)),
+               fixed = meanContext(dn.at(Method::kStatic)),
+               unfiltered = meanContext(dn.at(Method::kUnfiltered));
   keep(adm < oracle, "context ADM < oracle");
   keep(oracle < fixed, "context oracle < static");
   keep(fixed < unfiltered, "context static < unfiltered");

@@ -230,7 +230,7 @@ std::map<EntityId, Status> PlannerNode::memoryStatuses() const {
 }
 
 void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);
   std::vector<FieldChange> changes;
   for (const auto& c : msg->changes) {
     if (const auto field = fieldFromName(c.field)) changes.push_back({c.entity_id, *field});

@@ -44,6 +44,9 @@ struct Closeness {
 double paperSuccess(const std::string& scenario, Method method);
 double paperContext(Method method);
 
+/// A cell's mean context.
+double meanContext(const TableCell& cell);
+
 /// The 95 % interval of a mean context: mean +- 1.96 s / sqrt(n).
 std::pair<double, double> meanInterval(const std::vector<double>& values);
 
