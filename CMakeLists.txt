@@ -158,7 +158,7 @@ if(CATKIN_ENABLE_TESTING)
       sim_mission_policy sim_mission_restart sim_mission_memory_down sim_mission_executor_restart
       sim_mission_tf_gap sim_mission_llm_down sim_mission_reset memory_server_hostile
       llm_client_key planner_deadline sim_mission_local_llm sim_mission_pilot
-      tello_driver_compat tello_bridge_link twin_mission_rendered twin_mission_faults
+      tello_driver_compat tello_bridge_gripper tello_bridge_link twin_mission_rendered twin_mission_faults
       planner_preempt_race hiwonder_arm_bridge sim_mission_smollm2 twin_mission_stock
       sim_mission_added_skill)
     add_rostest(test/${rostest_name}.test)

@@ -56,8 +56,14 @@ class TelloBridge:
         # passes within ~gripper_radius of the gripper's frame is that can: the can's centre
         # is up to 0.07 m along the fingers from it, and the blob's centroid up to its half
         # height (0.06 m) from the centre. Empty frame: no check.
+        # The check needs the gripper where it was at the frame's stamp, never its newest pose:
+        # the gripper's TF comes through the arm's joint_states and robot_state_publisher, up
+        # to 0.37 s behind the drone's in a busy twin run, and the arm swings a can 0.1 m or
+        # more in that time. So the bridge waits up to ~gripper_timeout for that transform,
+        # and refuses the frame when it has not come.
         self.gripper_frame = rospy.get_param("~gripper_frame", "")
         self.gripper_radius = float(rospy.get_param("~gripper_radius", 0.2))
+        self.gripper_timeout = float(rospy.get_param("~gripper_timeout", 0.5))
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
         self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
@@ -192,7 +198,10 @@ class TelloBridge:
         q, p = transform.transform.rotation, transform.transform.translation
         R = quaternion_matrix(q.x, q.y, q.z, q.w)
         t = np.array([p.x, p.y, p.z])
-        gripper = self.gripper_position(stamp)
+        gripper = self.gripper_position(stamp) if self.gripper_frame else None
+        if self.gripper_frame and gripper is None:
+            self.reject("no_gripper_pose")  # a can the robot carries would pass as one on the floor
+            return
         out = ObservationArray()
         out.header.stamp = stamp
         for blob in detect_blobs(np.ascontiguousarray(image), self.detector_config):
@@ -216,22 +225,19 @@ class TelloBridge:
                 self.counters["published"] += len(out.observations)
 
     def gripper_position(self, stamp: rospy.Time) -> Optional[np.ndarray]:
-        """The robot's gripper in the map at `stamp` (its newest pose if TF has none then), or
-        None without ~gripper_frame or its transform."""
-        if not self.gripper_frame:
+        """The robot's gripper (~gripper_frame) in the map at `stamp`, waiting up to
+        ~gripper_timeout for its transform; None when TF has none by then."""
+        try:
+            p = self.tf_buffer.lookup_transform(self.map_frame, self.gripper_frame, stamp,
+                                                rospy.Duration(self.gripper_timeout)).transform.translation
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as error:
+            rospy.logwarn_throttle(10.0, f"tello_bridge: no gripper pose ({self.map_frame} -> "
+                                         f"{self.gripper_frame}) at the frame's stamp: frame "
+                                         f"refused, lest a can the robot carries be reported "
+                                         f"as one on the floor: {error}")
             return None
-        for at in (stamp, rospy.Time(0)):
-            try:
-                p = self.tf_buffer.lookup_transform(self.map_frame, self.gripper_frame,
-                                                    at).transform.translation
-                return np.array([p.x, p.y, p.z])
-            except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
-                    tf2_ros.ConnectivityException) as error:
-                problem = error
-        rospy.logwarn_throttle(10.0, f"tello_bridge: no gripper pose ({self.map_frame} -> "
-                                     f"{self.gripper_frame}): a can the robot carries may be "
-                                     f"reported as one on the floor: {problem}")
-        return None
+        return np.array([p.x, p.y, p.z])
 
     def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()
