@@ -3,6 +3,7 @@
 set(CORE ${PROJECT_NAME}_memory_core)
 
 add_library(${CORE}
+  src/absence.cpp
   src/belief.cpp
   src/config.cpp
   src/dynamic_memory.cpp
@@ -57,6 +58,7 @@ endif()
 if(CATKIN_ENABLE_TESTING)
   expect_test_result(gtest-test_memory_core.xml)
   catkin_add_gtest(test_memory_core
+    test/test_absence.cpp
     test/test_belief.cpp
     test/test_dynamic_memory.cpp
     test/test_journal.cpp
@@ -64,7 +66,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_rules.cpp
     test/test_static_memory.cpp
   )
-  target_link_libraries(test_memory_core ${CORE})
+  target_link_libraries(test_memory_core ${CORE} ${YAML_CPP_LIBRARIES})
   target_compile_definitions(test_memory_core PRIVATE
-    ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+    ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" ADM_TEST_DIR="${PROJECT_SOURCE_DIR}/test")
 endif()

@@ -1,10 +1,11 @@
 # adm_perception: onboard_detector. A ROS-free core (OpenCV segmentation, PCL centroid,
-# frustum and occlusion geometry) and the node.
+# frustum and occlusion geometry; the verified absence is memory's rule) and the node.
 set(PERCEPTION_CORE ${PROJECT_NAME}_perception_core)
 
 add_library(${PERCEPTION_CORE} src/detector.cpp)
 target_include_directories(${PERCEPTION_CORE} PUBLIC include)
-target_link_libraries(${PERCEPTION_CORE} ${OpenCV_LIBRARIES} ${PCL_LIBRARIES} ${YAML_CPP_LIBRARIES})
+target_link_libraries(${PERCEPTION_CORE} ${PROJECT_NAME}_memory_core ${OpenCV_LIBRARIES} ${PCL_LIBRARIES}
+  ${YAML_CPP_LIBRARIES})
 
 add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
 add_dependencies(onboard_detector ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})

@@ -3,10 +3,10 @@
 # metres (tello_bridge expects the silhouette of that cylinder at the view's tilt).
 # A blob of the right colour whose size is off by more than size_tolerance is rejected.
 # Both detectors (onboard_detector, C++; tello_bridge, Python) segment by the same rules and
-# read every value below: each frame is white-balanced first (white patch: the illuminant is
-# the mean of the brightest white_patch_share of the less saturated pixels, a channel raised
-# by at most max_white_gain) and, in a dim scene, the V floor drops to relative_value_floor of
-# the scene's bright level, never below min_value.
+# read every segmentation value below: each frame is white-balanced first (white patch: the
+# illuminant is the mean of the brightest white_patch_share of the less saturated pixels, a
+# channel raised by at most max_white_gain) and, in a dim scene, the V floor drops to
+# relative_value_floor of the scene's bright level, never below min_value.
 size_tolerance: 0.5         # relative: accept 0.5x .. 1.5x the expected diameter
 relative_value_floor: 0.3
 min_value: 12
@@ -16,6 +16,13 @@ max_white_gain: 3.0
 # 0.2-2 m as hundreds to thousands of pixels; the drone, from metres up, as a few dozen.
 min_area_onboard: 30
 min_area_aerial: 12
+# Verified absence (adm/memory/absence.hpp, one rule for onboard_detector and the synthetic
+# sensors; tello_bridge reports none): a candidate that a can standing there would make
+# clearly visible, with no can of its class sighted within absence_match_radius (metres) of
+# it, is reported absent with absence_confidence. 0.15 m is several times the wrist camera's
+# centroid noise and well under the 0.5 m between two containers.
+absence_match_radius: 0.15
+absence_confidence: 0.9
 classes:
   - name: red_can
     hsv: [[0, 120, 70], [8, 255, 255]]            # brown and orange start at H 11-15

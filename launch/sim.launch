@@ -52,6 +52,8 @@
     <param name="mission" value="$(arg mission)"/>
     <param name="static_memory" value="$(find adm)/config/static_memory.yaml"/>
     <param name="robot_speed" value="$(arg robot_speed)"/>
+    <!-- the synthetic sensors' verified absence: onboard_detector's radius and confidence -->
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
   </node>
   <node if="$(arg report)" pkg="adm" type="mission_report.py" name="mission_report"
         output="screen" required="true" args="--end-launch --timeout $(arg timeout) --truth sim_world/truth --json '$(arg report_json)'"/>

@@ -43,6 +43,8 @@
     <param name="mission" value="$(arg mission)"/>
     <param name="static_memory" value="$(arg static_memory)"/>
     <param name="urdf" value="$(arg urdf)"/>
+    <!-- the synthetic sensors' verified absence: onboard_detector's radius and confidence -->
+    <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
     <param name="robot" value="$(arg robot)"/>
     <param name="camera" value="$(arg camera)"/>
     <param name="sensors" value="$(arg sensors)"/>

@@ -38,6 +38,10 @@ DetectorConfig loadDetectorConfig(const std::string& path) {
   if (root["white_patch_share"]) config.white_patch_share = root["white_patch_share"].as<double>();
   if (root["max_white_gain"]) config.max_white_gain = root["max_white_gain"].as<double>();
   if (root["min_area_onboard"]) config.min_area = root["min_area_onboard"].as<double>();
+  if (root["absence_match_radius"])
+    config.absence.match_radius = root["absence_match_radius"].as<double>();
+  if (root["absence_confidence"])
+    config.absence.confidence = root["absence_confidence"].as<double>();
   if (!root["classes"] || !root["classes"].IsSequence()) {
     throw std::runtime_error("perception classes: `classes` must be a list");
   }

@@ -63,6 +63,25 @@ TEST(Config, TheSegmentationValuesComeFromTheSharedFile) {
   EXPECT_DOUBLE_EQ(changed.min_area, 50.0);
 }
 
+TEST(Config, TheAbsenceRuleComesFromTheSharedFile) {
+  // The synthetic sensors read the same two values (test_absence.py); the file's are the
+  // core's defaults, which the benchmark's camera does not use (its unit is a cell).
+  const DetectorConfig shipped = config();
+  EXPECT_DOUBLE_EQ(shipped.absence.match_radius, 0.15);
+  EXPECT_DOUBLE_EQ(shipped.absence.confidence, 0.9);
+  EXPECT_DOUBLE_EQ(shipped.absence.match_radius, memory::AbsenceRule{}.match_radius);
+  EXPECT_DOUBLE_EQ(shipped.absence.confidence, memory::AbsenceRule{}.confidence);
+  const std::string path = ::testing::TempDir() + "adm_absence.yaml";
+  {
+    std::ofstream out(path);
+    out << "absence_match_radius: 0.25\nabsence_confidence: 0.8\n"
+           "classes:\n  - {name: red_can, hsv: [[0, 120, 70], [8, 255, 255]], diameter: 0.066}\n";
+  }
+  const DetectorConfig changed = loadDetectorConfig(path);
+  EXPECT_DOUBLE_EQ(changed.absence.match_radius, 0.25);
+  EXPECT_DOUBLE_EQ(changed.absence.confidence, 0.8);
+}
+
 TEST(Segment, SharedVectors) {
   // test/fixtures/segmentation: the PNGs and the blobs worked out by hand in vectors.yaml,
   // which tello_bridge's detect_blobs matches too (test_drone_detection.py).

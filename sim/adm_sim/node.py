@@ -20,6 +20,7 @@ from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import Duration, Empty, String
 from std_srvs.srv import Trigger, TriggerResponse
 
+from adm_sim.absence import AbsenceRule, load_absence_rule, verified_absent
 from adm_sim.world import Container, Station, World, WorldConfig, laps_ended, yaw_quaternion
 
 
@@ -71,8 +72,9 @@ class SyntheticSensors:
     absences of the RealSense's view, and the approach targets. sim_world and bullet_world's
     `sensors:=synthetic` mode publish through this one class."""
 
-    def __init__(self, world: World, base_frame: str = "base_link") -> None:
+    def __init__(self, world: World, absence: AbsenceRule, base_frame: str = "base_link") -> None:
         self.world = world
+        self.absence = absence
         self.base_frame = base_frame
         self.aerial = rospy.Publisher("observations/aerial", ObservationArray, queue_size=10)
         self.onboard = rospy.Publisher("observations/onboard", ObservationArray, queue_size=10)
@@ -107,18 +109,22 @@ class SyntheticSensors:
         for c in seen:
             bx, by = w.to_base(c.x + w.rng.gauss(0, 0.01), c.y + w.rng.gauss(0, 0.01))
             observations.append(self.observation(c.cls, bx, by, 0.9, "onboard", self.base_frame, now))
-        # Verified absence: a memory candidate in view with no container of its class there.
+        # Verified absence (memory's rule), per candidate of every record, as onboard_detector
+        # judges: "seen whole" is in the camera's field of view and range, short of its edge.
+        sightings = [(c.cls, c.x, c.y) for c in seen]
         for r in records:
-            if r.status in (EntityRecord.GRASPED, EntityRecord.DELIVERED) or r.num_candidates == 0:
+            if r.num_candidates == 0:
                 continue
-            px, py = r.pose.position.x, r.pose.position.y
-            if not w.in_camera(px, py) or math.hypot(px - w.x, py - w.y) > w.config.camera_range - 0.2:
-                continue
-            if any(c.cls == r.class_name and math.hypot(c.x - px, c.y - py) < 0.3 for c in seen):
-                continue
-            bx, by = w.to_base(px, py)
-            observations.append(self.observation(r.class_name, bx, by, 0.9, "onboard", self.base_frame,
-                                                 now, absent=True))
+            spots = [(c.position.x, c.position.y) for c in r.candidates] or \
+                [(r.pose.position.x, r.pose.position.y)]
+            for px, py in spots:
+                if not verified_absent(r.status, r.class_name, px, py, sightings, self.absence,
+                                       lambda: w.in_camera(px, py) and
+                                       math.hypot(px - w.x, py - w.y) <= w.config.camera_range - 0.2):
+                    continue
+                bx, by = w.to_base(px, py)
+                observations.append(self.observation(r.class_name, bx, by, self.absence.confidence,
+                                                     "onboard", self.base_frame, now, absent=True))
         if observations:
             msg = ObservationArray()
             msg.header.stamp = now
@@ -152,7 +158,7 @@ class SimWorldNode:
         self.rate = rate
         self.records: List[EntityRecord] = []
         self.tf = tf2_ros.TransformBroadcaster()
-        self.sensors = SyntheticSensors(world)
+        self.sensors = SyntheticSensors(world, load_absence_rule(rospy.get_param("~classes")))
         self.map_pub = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
         self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
         self.truth_pub = rospy.Publisher("sim_world/truth", String, queue_size=1, latch=True)

@@ -53,6 +53,7 @@ from std_msgs.msg import Float64, String
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
+from adm_sim.absence import load_absence_rule
 from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.render_worker import RenderWorker
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, STEP_HZ, Camera,
@@ -181,7 +182,8 @@ class BulletWorldNode:
         self.world: Optional[World] = None
         if self.sensors_mode == "synthetic":
             self.world = self._synthetic_world(statics)
-            self.synthetic = SyntheticSensors(self.world, self.base_frame)
+            self.synthetic = SyntheticSensors(self.world, load_absence_rule(rospy.get_param("~classes")),
+                                              self.base_frame)
         # The streams published many times a simulated second go out synchronously
         # (queue_size None): a queued rospy publisher hands each message to a thread per
         # subscriber and sleeps(0) for it, and that switching cost more than the physics

@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "adm/memory/absence.hpp"
 #include "adm/memory/dynamic_memory.hpp"
 #include "adm/planner/controller.hpp"
 #include "adm/planner/policy.hpp"
@@ -177,20 +178,26 @@ class AdmMemory : public MethodMemory {
   void view(const std::vector<Sighting>& seen, const std::vector<Cell>& cells, int t) override {
     visits_.view(seen, cells, t);
     for (const auto& s : seen) observe(s.cls, s.cell, onboard_confidence_, "onboard", t, false, t);
-    // Verified absence: a record in view whose class is not seen at its cell.
+    // Verified absence (memory's rule): "seen whole" is a cell in view, and a sighting
+    // matches the record's cell alone (half a cell). The benchmark judges a record's best
+    // candidate, where onboard_detector judges each candidate.
+    const memory::AbsenceRule rule{0.5, onboard_confidence_};
+    std::vector<memory::Sighting> sightings;
+    for (const auto& s : seen) sightings.push_back({kClassNames[s.cls], cellPosition(s.cell)});
+    const auto in_view = [&](const memory::Position& p) {
+      return std::find(cells.begin(), cells.end(), cellOf(p)) != cells.end();
+    };
     std::vector<std::pair<int, Cell>> absent;
     for (const auto& r : memory_.records()) {
-      if (r.belief.empty() || !planner::isRetrievable(r.status)) continue;
+      if (r.belief.empty()) continue;
       const Cell cell = cellOf(r.position);
-      if (std::find(cells.begin(), cells.end(), cell) == cells.end()) continue;
-      const int cls = r.class_name == kClassNames[0] ? 0 : 1;
-      const bool there = std::any_of(seen.begin(), seen.end(), [&](const Sighting& s) {
-        return s.cls == cls && s.cell == cell;
-      });
-      if (!there) absent.emplace_back(cls, cell);
+      if (memory::verifiedAbsent(r.status, r.class_name, cellPosition(cell), sightings, rule,
+                                 in_view)) {
+        absent.emplace_back(r.class_name == kClassNames[0] ? 0 : 1, cell);
+      }
     }
     for (const auto& [cls, cell] : absent) {
-      observe(cls, cell, onboard_confidence_, "onboard", t, true, t);
+      observe(cls, cell, rule.confidence, "onboard", t, true, t);
     }
   }
 
@@ -286,6 +293,9 @@ class AdmMemory : public MethodMemory {
   static Cell cellOf(const Eigen::Vector3d& p) {
     return {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))};
   }
+  static Eigen::Vector3d cellPosition(const Cell& cell) {
+    return {double(cell.x), double(cell.y), 0};
+  }
 
   void forward(const std::vector<planner::FieldChange>& changes) {
     for (const auto& c : changes) changed(static_cast<int>(c.entity), c.field);
@@ -295,7 +305,7 @@ class AdmMemory : public MethodMemory {
                bool absent, int now) {
     memory::Observation obs;
     obs.class_name = kClassNames[cls];
-    obs.position = Eigen::Vector3d(cell.x, cell.y, 0);
+    obs.position = cellPosition(cell);
     obs.confidence = confidence;
     obs.source = source;
     obs.absent = absent;

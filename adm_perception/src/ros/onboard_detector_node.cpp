@@ -21,6 +21,7 @@
 #include <map>
 #include <mutex>
 
+#include "adm/memory/ros/status.hpp"
 #include "adm/perception/detector.hpp"
 
 namespace adm::perception {
@@ -165,7 +166,7 @@ class OnboardDetector {
       o.absent = absent;
       return o;
     };
-    std::vector<std::pair<std::string, Eigen::Vector3d>> seen;
+    std::vector<memory::Sighting> seen;
     std::vector<std::pair<const Detection*, Eigen::Quaterniond>> on_floor;  // in the base frame
     const Eigen::Quaterniond map_from_base(map_from_camera.linear() *
                                            base_from_camera.linear().transpose());
@@ -184,33 +185,27 @@ class OnboardDetector {
       const Eigen::Quaterniond in_base_orientation = containerOrientation(lying);
       on_floor.emplace_back(&d, in_base_orientation);
       const Eigen::Vector3d in_map = map_from_camera * d.position;
-      seen.emplace_back(d.class_name, in_map);
+      seen.push_back({d.class_name, in_map});
       out.observations.push_back(observation(d.class_name, in_map, d.confidence, false, map_frame_,
                                              map_from_base * in_base_orientation));
     }
-    // Verified absence, per candidate of every record: only where a can would be clearly
-    // visible (its whole silhouette in view and in range) and the camera sees through it.
+    // Verified absence (memory's rule), per candidate of every record: "seen whole" is where
+    // a can would be clearly visible (its whole silhouette in view and in range) and the
+    // camera sees through it.
     if (records) {
       const Eigen::Isometry3d camera_from_map = map_from_camera.inverse();
       const Eigen::Vector3d eye = map_from_camera.translation();
       for (const auto& r : records->records) {
-        if (r.num_candidates == 0 || r.status == adm::EntityRecord::GRASPED ||
-            r.status == adm::EntityRecord::DELIVERED) {
-          continue;
-        }
+        const auto status = messages::statusFromMessage(r.status);
+        const ColourClass* cls = findClass(config_, r.class_name);
+        // No colour to look for, or a status of another version: never judged absent.
+        if (r.num_candidates == 0 || !status || cls == nullptr) continue;
         std::vector<Eigen::Vector3d> spots;  // where each candidate's centroid was seen
         for (const auto& c : r.candidates)
           spots.emplace_back(c.position.x, c.position.y, c.position.z);
         if (spots.empty())
           spots.emplace_back(r.pose.position.x, r.pose.position.y, r.pose.position.z);
-        for (const auto& spot : spots) {
-          const bool detected = std::any_of(
-              seen.begin(), seen.end(), [&](const std::pair<std::string, Eigen::Vector3d>& s) {
-                return s.first == r.class_name && (s.second - spot).head<2>().norm() < 0.15;
-              });
-          if (detected) continue;
-          const ColourClass* cls = findClass(config_, r.class_name);
-          if (cls == nullptr) continue;  // no colour to look for: never absent
+        const auto seen_whole = [&](const Eigen::Vector3d& spot) {
           // The can stands with its centroid at the candidate's height (on the floor: half
           // its height; an aerial report says 0, the floor).
           const Eigen::Vector3d base(spot.x(), spot.y(), std::max(0.0, spot.z() - cls->height / 2));
@@ -218,12 +213,16 @@ class OnboardDetector {
           for (const auto& p : silhouettePoints(base, eye, cls->diameter / 2, cls->height)) {
             silhouette.push_back(camera_from_map * p);
           }
-          if (!clearlyEmpty(silhouette, depth_m, camera, config_.min_depth, config_.absence_range,
-                            config_.see_through_margin)) {
+          return clearlyEmpty(silhouette, depth_m, camera, config_.min_depth, config_.absence_range,
+                              config_.see_through_margin);
+        };
+        for (const auto& spot : spots) {
+          if (!memory::verifiedAbsent(*status, r.class_name, spot, seen, config_.absence,
+                                      seen_whole)) {
             continue;
           }
-          out.observations.push_back(observation(r.class_name, spot, 0.9, true, map_frame_,
-                                                 Eigen::Quaterniond::Identity()));
+          out.observations.push_back(observation(r.class_name, spot, config_.absence.confidence,
+                                                 true, map_frame_, Eigen::Quaterniond::Identity()));
         }
       }
     }

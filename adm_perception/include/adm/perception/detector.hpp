@@ -10,6 +10,8 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "adm/memory/absence.hpp"
+
 namespace adm::perception {
 
 /// A container colour class (config/perception_classes.yaml).
@@ -32,7 +34,8 @@ struct DetectorConfig {
   /// filter: a can filling a close-up frame has 20,000, and the filter's k-d tree search on
   /// them cost 0.1 s a frame, while its centroid and covariance need far fewer.
   std::size_t max_blob_points = 1500;
-  double absence_range = 2.0;  ///< candidates farther away are not judged absent
+  memory::AbsenceRule absence;  ///< the file's absence_match_radius, absence_confidence
+  double absence_range = 2.0;   ///< candidates farther away are not judged absent
   /// How much farther than a silhouette point the depth must read for the camera to see
   /// through it; well below a can's radius, so a can that HSV missed is never "seen through".
   double see_through_margin = 0.02;
