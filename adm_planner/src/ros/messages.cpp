@@ -1,5 +1,7 @@
 #include "adm/planner/ros/messages.hpp"
 
+#include "adm/planner/memory_mirror.hpp"
+
 namespace adm::messages {
 
 std::optional<planner::MemoryRecord> recordFromMessage(const adm::EntityRecord& msg) {
@@ -16,12 +18,7 @@ std::optional<planner::MemoryRecord> recordFromMessage(const adm::EntityRecord& 
   return r;
 }
 
-memory::EntityId Records::held() const {
-  for (const auto& [id, r] : by_id) {
-    if (r.status == memory::Status::kGrasped) return id;
-  }
-  return 0;
-}
+memory::EntityId Records::held() const { return planner::heldEntity(by_id); }
 
 Records recordsFromMessage(const std::vector<adm::EntityRecord>& msgs) {
   Records records;

@@ -250,8 +250,8 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
   for (const auto& [id, r] : records_) {
     view.status[id] = r.status;
     view.confidence[id] = decayedConfidence(r, now, retrieval_.decay_horizon);
-    if (r.status == Status::kGrasped) view.held = id;
   }
+  view.held = heldEntity(records_);
   loop_->onChanges(changes, view);
 }
 
@@ -319,13 +319,8 @@ bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
 ExecutionState PlannerNode::executionState() {
   ExecutionState state = last_outcome_;
   robotPose(state.robot_position, state.robot_yaw);
-  state.held = 0;
-  state.held_class.clear();
-  for (const auto& [id, r] : records_) {
-    if (r.status != Status::kGrasped) continue;
-    state.held = id;
-    state.held_class = r.class_name;
-  }
+  state.held = heldEntity(records_);
+  state.held_class = state.held != 0 ? records_.at(state.held).class_name : "";
   return state;
 }
 
@@ -731,13 +726,12 @@ void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lo
 }
 
 adm::ExecuteSkillGoal PlannerNode::prepareDispatch(const Step& step) {
-  EntityId held = 0;
-  for (const auto& [id, r] : records_) {
-    if (r.status == Status::kGrasped) held = id;
-  }
+  const EntityId held = heldEntity(records_);
   loop_->expectOutcomesOf(step, held);
+  const SkillSignature* skill = skills_.find(step.skill);
   adm::ExecuteSkillGoal goal;
-  goal.step = messages::toMessage(step);
+  goal.step = messages::toMessage(
+      boundToHeld(step, skill != nullptr && skill->effect == Effect::kPlace, held));
   current_skill_ = step.skill;
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);
