@@ -41,6 +41,7 @@ find_package(Threads REQUIRED)
 find_package(CURL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common filters)
+find_package(octomap REQUIRED)
 
 catkin_python_setup()
 
@@ -88,7 +89,8 @@ include_directories(
   ${PROJECT_NAME}_planner/include
   ${catkin_INCLUDE_DIRS}
 )
-include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS}
+  ${OCTOMAP_INCLUDE_DIRS})
 
 # rosmsg and rossrv look for definitions in <package>/msg, /srv and /action; ours live under
 # adm_msgs/, so publish copies in share/ of devel and install space.

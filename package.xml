@@ -25,6 +25,7 @@
   <depend>move_base_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>libpcl-all-dev</depend>
+  <depend>liboctomap-dev</depend>
   <depend>nav_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>trajectory_msgs</depend>

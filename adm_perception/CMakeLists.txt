@@ -1,11 +1,12 @@
 # adm_perception: onboard_detector. A ROS-free core (OpenCV segmentation, PCL centroid,
-# frustum and occlusion geometry; the verified absence is memory's rule) and the node.
+# frustum and occlusion geometry; the verified absence is memory's rule; SeenSpace, the
+# stamped OctoMap of what the depth camera saw) and the node.
 set(PERCEPTION_CORE ${PROJECT_NAME}_perception_core)
 
-add_library(${PERCEPTION_CORE} src/detector.cpp)
+add_library(${PERCEPTION_CORE} src/detector.cpp src/seen_space.cpp)
 target_include_directories(${PERCEPTION_CORE} PUBLIC include)
 target_link_libraries(${PERCEPTION_CORE} ${PROJECT_NAME}_memory_core ${OpenCV_LIBRARIES} ${PCL_LIBRARIES}
-  ${YAML_CPP_LIBRARIES})
+  ${OCTOMAP_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
 add_dependencies(onboard_detector ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -23,7 +24,8 @@ install(TARGETS ${PERCEPTION_CORE} detect_frame onboard_detector
 
 if(CATKIN_ENABLE_TESTING)
   expect_test_result(gtest-test_perception_core.xml)
-  catkin_add_gtest(test_perception_core test/test_detector.cpp test/test_main.cpp)
+  catkin_add_gtest(test_perception_core test/test_detector.cpp test/test_seen_space.cpp
+    test/test_main.cpp)
   target_link_libraries(test_perception_core ${PERCEPTION_CORE})
   target_compile_definitions(test_perception_core PRIVATE ADM_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
     ADM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

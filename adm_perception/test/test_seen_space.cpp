@@ -1,0 +1,155 @@
+// SeenSpace: the depth camera's stamped occupancy octree, on hand-worked scenes. The can's
+// volume is the one onboard_detector would ask about: radius 0.033 m, from z 0.03 (above the
+// floor's voxel) to the can's height 0.12, at (1.0, 0.0). Of the 2 cm voxels, those it fills
+// whole are the columns x 0.99 and 1.01 by y -0.01 and 0.01 (centres 0.0141 m from the axis,
+// corners 0.0283 <= 0.033; the next column's centre is 0.03 away) in the layers [0.04, 0.06]
+// .. [0.10, 0.12] ([0.02, 0.04] starts below 0.03): 4 x 4 = 16 voxels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "adm/perception/seen_space.hpp"
+
+namespace adm::perception {
+namespace {
+
+const Eigen::Vector3d kCanBase(1.0, 0.0, 0.03);
+constexpr double kRadius = 0.033;
+constexpr double kHeight = 0.09;
+const Eigen::Vector3d kEye(0.0, 0.0, 0.5);
+
+SeenSpaceConfig config() {
+  SeenSpaceConfig c;
+  c.pixel_stride = 1;
+  return c;
+}
+
+/// Floor points (z = 0) at x 1.0..1.6 and y in [y_from, y_to], 4 mm apart: seen from kEye,
+/// their rays cross x = 1.0 between z 0.03 and 0.12 for x_end = 1 / (1 - 2 z), 1.06..1.32.
+std::vector<Eigen::Vector3d> floorBehindTheCan(double y_from, double y_to) {
+  std::vector<Eigen::Vector3d> points;
+  for (double x = 1.0; x <= 1.6; x += 0.004) {
+    for (double y = y_from; y <= y_to; y += 0.004) points.emplace_back(x, y, 0.0);
+  }
+  return points;
+}
+
+/// The can's own surface: a point in each of the 16 voxels (their centres).
+std::vector<Eigen::Vector3d> theCansVoxels() {
+  std::vector<Eigen::Vector3d> points;
+  for (double x : {0.99, 1.01}) {
+    for (double y : {-0.01, 0.01}) {
+      for (double z : {0.05, 0.07, 0.09, 0.11}) points.emplace_back(x, y, z);
+    }
+  }
+  return points;
+}
+
+TEST(SeenSpace, WholeVoxelsInsideACylinderByHand) {
+  const Eigen::Vector3d base(1.0, 0.0, 0.03);
+  // Centre 0.0141 from the axis, plus half a diagonal 0.0141: 0.0283 <= 0.033.
+  EXPECT_TRUE(wholeVoxelInside({0.99, 0.01, 0.05}, 0.02, base, 0.033, 0.09));
+  // 0.0316 + 0.0141 = 0.0458: the can half fills it.
+  EXPECT_FALSE(wholeVoxelInside({0.97, 0.01, 0.05}, 0.02, base, 0.033, 0.09));
+  EXPECT_FALSE(wholeVoxelInside({0.99, 0.01, 0.03}, 0.02, base, 0.033, 0.09));  // from 0.02
+  EXPECT_TRUE(wholeVoxelInside({0.99, 0.01, 0.11}, 0.02, base, 0.033, 0.09));   // to 0.12
+  EXPECT_FALSE(wholeVoxelInside({0.99, 0.01, 0.13}, 0.02, base, 0.033, 0.09));
+  // 3 cm voxels: the nearest centre, 0.016 from the axis, plus 0.0212 is 0.037.
+  EXPECT_FALSE(wholeVoxelInside({1.005, 0.015, 0.045}, 0.03, base, 0.033, 0.09));
+}
+
+TEST(SeenSpace, TheCansVolumeIsSixteenVoxels) {
+  const SeenSpace space(config());
+  const VolumeEvidence nothing = space.cylinder(kCanBase, kRadius, kHeight, 0.0);
+  EXPECT_EQ(nothing.voxels, 16u);
+  EXPECT_EQ(nothing.unknown, 16u);  // never seen
+  EXPECT_FALSE(nothing.seenEmpty());
+}
+
+TEST(SeenSpace, ACanSeenOnlyInHalvesOverTwoFramesIsJudged) {
+  SeenSpace space(config());
+  // Frame 1 sees past the can's y < 0 half only (a ray to a floor point of y < 0 stays at
+  // y < 0): the y = +0.01 columns stay unknown.
+  space.insert(floorBehindTheCan(-0.1, -0.002), kEye, 1.0);
+  const VolumeEvidence half = space.cylinder(kCanBase, kRadius, kHeight, 0.0);
+  EXPECT_EQ(half.unknown, 8u);
+  EXPECT_EQ(half.occupied, 0u);
+  EXPECT_FALSE(half.seenEmpty());
+  // Frame 2 sees past the other half: together they cover it, and it is judged empty.
+  space.insert(floorBehindTheCan(0.002, 0.1), kEye, 2.0);
+  EXPECT_TRUE(space.cylinder(kCanBase, kRadius, kHeight, 0.0).seenEmpty());
+  // Not since 1.5, though: half of it was last seen at 1.0.
+  EXPECT_EQ(space.cylinder(kCanBase, kRadius, kHeight, 1.5).stale, 8u);
+}
+
+TEST(SeenSpace, OneFrameOfNoiseDoesNotEmptyWhatOtherFramesSawOccupied) {
+  SeenSpace space(config());
+  for (double t : {1.0, 2.0, 3.0}) space.insert(theCansVoxels(), kEye, t);
+  // One frame that sees through it, as a glint would: log-odds 3 x 0.8473 - 0.4055 = 2.136,
+  // p = 0.894, still occupied.
+  space.insert(floorBehindTheCan(-0.1, 0.1), kEye, 4.0);
+  const VolumeEvidence after = space.cylinder(kCanBase, kRadius, kHeight, 3.5);
+  EXPECT_EQ(after.occupied, 16u);
+  EXPECT_FALSE(after.seenEmpty());
+  // Its rays reach the floor at x 1.25..1.34, y 0..0.027: inside the frame's floor.
+  const octomap::OcTreeNode* node = space.tree().search(1.01, 0.01, 0.11);
+  ASSERT_NE(node, nullptr);
+  EXPECT_NEAR(node->getOccupancy(), 0.894, 1e-3);
+}
+
+/// A camera 1 m above (1.0, 0.0) looking straight down: its optical x is map -y, y is -x.
+Eigen::Isometry3d lookingDown() {
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0);
+  R.col(1) = Eigen::Vector3d(-1, 0, 0);
+  R.col(2) = Eigen::Vector3d(0, 0, -1);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = Eigen::Vector3d(1.0, 0.0, 1.0);
+  return T;
+}
+
+TEST(SeenSpace, ACanThatDepthHitsIsNeverJudgedAbsentWhateverSegmentationSaw) {
+  // 64 x 64 pixels at fx 500: 2 mm a pixel on the floor 1 m below, x 0.936..1.064.
+  const CameraModel camera{500.0, 500.0, 32.0, 32.0, 64, 64};
+  SeenSpace space(config());
+  const cv::Mat floor(64, 64, CV_32FC1, cv::Scalar(1.0F));
+  space.insertDepth(floor, camera, lookingDown(), 1.0);
+  EXPECT_TRUE(space.cylinder(kCanBase, kRadius, kHeight, 0.0).seenEmpty());
+  EXPECT_EQ(space.cylinder(kCanBase, kRadius, kHeight, 0.5).stale, 0u);
+  // Then a can stands there: the depth reads its top, 0.875 m, within its radius. The rays
+  // end at z 0.125, in the layer above the volume, and never see the volume below again; a
+  // ray that misses the top passes the volume's columns (0.0283 from the axis) at 0.036 or
+  // more. So it is not observed free after 5 s, and the can is not absent, whether or not
+  // segmentation found it.
+  cv::Mat with_can = floor.clone();
+  for (int v = 0; v < 64; ++v) {
+    for (int u = 0; u < 64; ++u) {
+      const Eigen::Vector3d ray((u - 32.0) / 500.0, (v - 32.0) / 500.0, 1.0);
+      if (ray.head<2>().norm() * 0.875 <= kRadius) with_can.at<float>(v, u) = 0.875F;
+    }
+  }
+  space.insertDepth(with_can, camera, lookingDown(), 6.0);
+  const VolumeEvidence seen = space.cylinder(kCanBase, kRadius, kHeight, 5.0);
+  EXPECT_FALSE(seen.seenEmpty());
+  EXPECT_EQ(seen.occupied, 0u);
+  EXPECT_EQ(seen.stale, 16u);                     // last seen free at 1 s, before the can came
+  EXPECT_FALSE(space.occupiedCentres().empty());  // its top, and the floor around it
+}
+
+TEST(SeenSpace, NoReturnClearsNothingAndBeyondMaxRangeOnlyClears) {
+  SeenSpaceConfig short_range = config();
+  short_range.max_range = 0.8;
+  const CameraModel camera{500.0, 500.0, 32.0, 32.0, 64, 64};
+  SeenSpace space(short_range);
+  space.insertDepth(cv::Mat(64, 64, CV_32FC1, cv::Scalar(0.0F)), camera, lookingDown(), 1.0);
+  EXPECT_EQ(space.tree().size(), 0u);  // 0: the camera had no return there
+  // The floor 1 m away is past the range: the rays clear 0.8 m, down to z 0.2, and mark
+  // nothing occupied; the can's volume (below 0.12) stays unknown.
+  space.insertDepth(cv::Mat(64, 64, CV_32FC1, cv::Scalar(1.0F)), camera, lookingDown(), 2.0);
+  EXPECT_TRUE(space.occupiedCentres().empty());
+  EXPECT_EQ(space.cylinder(kCanBase, kRadius, kHeight, 0.0).unknown, 16u);
+}
+
+}  // namespace
+}  // namespace adm::perception
