@@ -41,7 +41,10 @@ find_package(Threads REQUIRED)
 find_package(CURL REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common filters)
-find_package(octomap REQUIRED)
+# OctoMap, the system library (rosdep key liboctomap-dev), through its pkg-config file: a
+# find_package(octomap) reads to catkin_lint as the ROS package of that name.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OCTOMAP REQUIRED octomap)
 
 catkin_python_setup()
 

@@ -6,7 +6,7 @@ set(PERCEPTION_CORE ${PROJECT_NAME}_perception_core)
 add_library(${PERCEPTION_CORE} src/detector.cpp src/seen_space.cpp)
 target_include_directories(${PERCEPTION_CORE} PUBLIC include)
 target_link_libraries(${PERCEPTION_CORE} ${PROJECT_NAME}_memory_core ${OpenCV_LIBRARIES} ${PCL_LIBRARIES}
-  ${OCTOMAP_LIBRARIES} ${YAML_CPP_LIBRARIES})
+  ${OCTOMAP_LINK_LIBRARIES} ${YAML_CPP_LIBRARIES})
 
 add_executable(onboard_detector src/ros/onboard_detector_node.cpp)
 add_dependencies(onboard_detector ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
