@@ -22,18 +22,15 @@ import cv2
 import rospy
 import rostest
 import tf2_ros
-from adm.msg import ObservationArray
 from cv_bridge import CvBridge
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TransformStamped
-from sensor_msgs.msg import Image
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "scripts"))
 from make_perception_bags import render  # noqa: E402
 from memory_helpers import wait_for  # noqa: E402
-from test_tello_driver_compat import through_the_lens  # noqa: E402
+from test_tello_driver_compat import through_the_lens, tello_driver_and_bridge_output  # noqa: E402
 
 HELD = (0.8, 0.3)  # the red can of the synthetic scene, now in the gripper
 BLUE = (1.3, 0.7)
@@ -69,13 +66,8 @@ class GripperTf(threading.Thread):
 class TelloBridgeGripper(unittest.TestCase):
     def test_the_held_can_is_never_reported(self) -> None:
         rospy.init_node("test_tello_bridge_gripper")
-        observations, diagnostics = [], []
-        rospy.Subscriber("observations/aerial", ObservationArray,
-                         lambda m: observations.extend(m.observations))
-        rospy.Subscriber("/diagnostics", DiagnosticArray,
-                         lambda m: diagnostics.extend(s for s in m.status if s.name.startswith("tello")))
-        driver = rospy.Publisher("tello/image_raw", Image, queue_size=FRAMES)
-        self.assertTrue(wait_for(lambda: driver.get_num_connections() > 0, timeout=20))
+        driver, connected, observations, diagnostics = tello_driver_and_bridge_output(FRAMES)
+        self.assertTrue(connected)
         gripper = GripperTf(gripped_at=rospy.Time.now().to_sec() + 0.5)
         gripper.start()
         rospy.sleep(1.0)  # TF now has the gripper, far away; the can is gripped since 0.5 s

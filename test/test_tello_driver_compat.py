@@ -44,16 +44,24 @@ def through_the_lens(ideal: np.ndarray) -> np.ndarray:
     return cv2.remap(ideal, source[..., 0], source[..., 1], cv2.INTER_LINEAR)
 
 
+def tello_driver_and_bridge_output(queue_size: int):
+    """The driver's stand-in publisher, once the bridge has subscribed, and the lists the
+    bridge's aerial observations and tello diagnostics collect in (the node is initialized)."""
+    observations, diagnostics = [], []
+    rospy.Subscriber("observations/aerial", ObservationArray,
+                     lambda m: observations.extend(m.observations))
+    rospy.Subscriber("/diagnostics", DiagnosticArray,
+                     lambda m: diagnostics.extend(s for s in m.status if s.name.startswith("tello")))
+    driver = rospy.Publisher("tello/image_raw", Image, queue_size=queue_size)
+    connected = wait_for(lambda: driver.get_num_connections() > 0, timeout=20)
+    return driver, connected, observations, diagnostics
+
+
 class TelloDriverCompat(unittest.TestCase):
     def test_frames_as_tello_driver_publishes_them(self) -> None:
         rospy.init_node("test_tello_driver_compat")
-        observations, diagnostics = [], []
-        rospy.Subscriber("observations/aerial", ObservationArray,
-                         lambda m: observations.extend(m.observations))
-        rospy.Subscriber("/diagnostics", DiagnosticArray,
-                         lambda m: diagnostics.extend(s for s in m.status if s.name.startswith("tello")))
-        driver = rospy.Publisher("tello/image_raw", Image, queue_size=FRAMES)
-        self.assertTrue(wait_for(lambda: driver.get_num_connections() > 0, timeout=20))
+        driver, connected, observations, diagnostics = tello_driver_and_bridge_output(FRAMES)
+        self.assertTrue(connected)
         rgb = cv2.cvtColor(through_the_lens(render()), cv2.COLOR_BGR2RGB)
         bridge = CvBridge()
         streaming_since = len(diagnostics)
