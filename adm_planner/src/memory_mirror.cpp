@@ -2,16 +2,11 @@
 
 namespace adm::planner {
 
-EntityId heldEntity(const Records& records) {
+EntityId heldEntityOf(const Records& records) {
   for (const auto& [id, r] : records) {
     if (r.status == Status::kGrasped) return id;
   }
   return 0;
-}
-
-Step boundToHeld(Step step, bool places, EntityId held) {
-  if (places && step.entity == 0) step.entity = held;
-  return step;
 }
 
 void MemoryMirror::beginSnapshot() { meanwhile_.emplace(); }

@@ -143,4 +143,10 @@ std::map<std::string, SkillProfile> loadSkillProfiles(const std::string& path) {
   return parseSkillProfiles(text.str());
 }
 
+Step boundToHeld(Step step, const SkillProfile& skills, EntityId held) {
+  const SkillSignature* skill = skills.find(step.skill);
+  if (skill != nullptr && skill->effect == Effect::kPlace && step.entity == 0) step.entity = held;
+  return step;
+}
+
 }  // namespace adm::planner

@@ -273,5 +273,17 @@ TEST_F(ControllerTest, AnExpectationStillInTransitSurvivesItsStep) {
   EXPECT_EQ(loop_.decide().action, Action::kDispatch);
 }
 
+TEST(BoundToHeld, APlaceStepWithoutAnEntityActsOnTheHeldOne) {
+  // config/skills.yaml: deliver's effect is place; navigate's none.
+  const SkillProfile skills = testing::profiles().at("default");
+  EXPECT_EQ(boundToHeld(step("deliver", 0, "bin_red"), skills, 7).entity, 7U);
+  EXPECT_EQ(boundToHeld(step("deliver", 0, "bin_red"), skills, 7).station, "bin_red");
+  // Nothing held: it stays 0, and the executor refuses or resolves it as before.
+  EXPECT_EQ(boundToHeld(step("deliver", 0, "bin_red"), skills, 0).entity, 0U);
+  EXPECT_EQ(boundToHeld(step("deliver", 3, "bin_red"), skills, 7).entity, 3U);  // as validated
+  EXPECT_EQ(boundToHeld(step("navigate", 0, "bin_red"), skills, 7).entity, 0U);
+  EXPECT_EQ(boundToHeld(step("no_such_skill", 0, "bin_red"), skills, 7).entity, 0U);
+}
+
 }  // namespace
 }  // namespace adm::planner

@@ -102,31 +102,14 @@ TEST(MemoryMirror, AResultThatDidNotReachMemoryMakesItStale) {
   EXPECT_TRUE(mirror.stale());
 }
 
-}  // namespace
-}  // namespace adm::planner
-
-namespace adm::planner {
-namespace {
-
 TEST(HeldEntity, IsTheGraspedRecordOrNone) {
   MemoryRecord observed, grasped, delivered;
   observed.status = Status::kObserved;
   grasped.status = Status::kGrasped;
   delivered.status = Status::kDelivered;
-  EXPECT_EQ(heldEntity({{2, observed}, {5, delivered}}), 0U);
-  EXPECT_EQ(heldEntity({{2, observed}, {4, grasped}, {5, delivered}}), 4U);
-  EXPECT_EQ(heldEntity({{3, grasped}, {4, grasped}}), 3U);  // never two; the lowest id if so
-}
-
-TEST(BoundToHeld, APlaceStepWithoutAnEntityActsOnTheHeldOne) {
-  const Step deliver{"deliver", 0, "bin_red", std::nullopt};
-  EXPECT_EQ(boundToHeld(deliver, true, 7).entity, 7U);
-  EXPECT_EQ(boundToHeld(deliver, true, 7).station, "bin_red");
-  EXPECT_EQ(boundToHeld(deliver, true, 0).entity, 0U);  // nothing held: the executor refuses it
-  const Step named{"deliver", 3, "bin_red", std::nullopt};
-  EXPECT_EQ(boundToHeld(named, true, 7).entity, 3U);  // the plan's own, as validated
-  const Step navigate{"navigate", 0, "bin_red", std::nullopt};
-  EXPECT_EQ(boundToHeld(navigate, false, 7).entity, 0U);
+  EXPECT_EQ(heldEntityOf({{2, observed}, {5, delivered}}), 0U);
+  EXPECT_EQ(heldEntityOf({{2, observed}, {4, grasped}, {5, delivered}}), 4U);
+  EXPECT_EQ(heldEntityOf({{3, grasped}, {4, grasped}}), 3U);  // never two; the lowest id if so
 }
 
 }  // namespace

@@ -18,7 +18,7 @@ std::optional<planner::MemoryRecord> recordFromMessage(const adm::EntityRecord& 
   return r;
 }
 
-memory::EntityId Records::held() const { return planner::heldEntity(by_id); }
+memory::EntityId Records::held() const { return planner::heldEntityOf(by_id); }
 
 Records recordsFromMessage(const std::vector<adm::EntityRecord>& msgs) {
   Records records;

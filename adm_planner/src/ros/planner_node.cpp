@@ -251,7 +251,7 @@ void PlannerNode::onChanges(const adm::MemoryChange::ConstPtr& msg) {
     view.status[id] = r.status;
     view.confidence[id] = decayedConfidence(r, now, retrieval_.decay_horizon);
   }
-  view.held = heldEntity(records_);
+  view.held = heldEntityOf(records_);
   loop_->onChanges(changes, view);
 }
 
@@ -319,8 +319,9 @@ bool PlannerNode::robotPose(Eigen::Vector3d& position, double& yaw) {
 ExecutionState PlannerNode::executionState() {
   ExecutionState state = last_outcome_;
   robotPose(state.robot_position, state.robot_yaw);
-  state.held = heldEntity(records_);
-  state.held_class = state.held != 0 ? records_.at(state.held).class_name : "";
+  state.held = heldEntityOf(records_);
+  const auto held = records_.find(state.held);
+  state.held_class = held != records_.end() ? held->second.class_name : "";
   return state;
 }
 
@@ -726,12 +727,10 @@ void PlannerNode::markAssigned(EntityId entity, std::unique_lock<std::mutex>& lo
 }
 
 adm::ExecuteSkillGoal PlannerNode::prepareDispatch(const Step& step) {
-  const EntityId held = heldEntity(records_);
+  const EntityId held = heldEntityOf(records_);
   loop_->expectOutcomesOf(step, held);
-  const SkillSignature* skill = skills_.find(step.skill);
   adm::ExecuteSkillGoal goal;
-  goal.step = messages::toMessage(
-      boundToHeld(step, skill != nullptr && skill->effect == Effect::kPlace, held));
+  goal.step = messages::toMessage(boundToHeld(step, skills_, held));
   current_skill_ = step.skill;
   ROS_INFO_STREAM_NAMED("planner", "dispatch " << step.skill << " entity " << step.entity
                                                << " station " << step.station);

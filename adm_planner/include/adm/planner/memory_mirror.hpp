@@ -15,11 +15,7 @@ using Records = std::map<EntityId, MemoryRecord>;
 /// The entity in the gripper: the grasped record (memory holds one at most; of several, the
 /// lowest id), or 0. The one lookup for the planner node's decisions, its dispatch, and the
 /// executor's snapshot.
-EntityId heldEntity(const Records& records);
-
-/// The step as it is dispatched: a place step that names no entity acts on the held one, so
-/// the goal says which can it delivers instead of leaving the executor to find it again.
-Step boundToHeld(Step step, bool places, EntityId held);
+EntityId heldEntityOf(const Records& records);
 
 /// The planner's copy of memory's records. A snapshot starts it; between snapshots, the
 /// records that each change set and each skill result carry keep it current, so a decision

@@ -51,6 +51,11 @@ class SkillProfile {
   std::vector<SkillSignature> skills_;
 };
 
+/// The step as it is dispatched: a step of a place skill that names no entity acts on the
+/// held one, so the goal says which can it delivers instead of leaving the executor to find
+/// it again.
+Step boundToHeld(Step step, const SkillProfile& skills, EntityId held);
+
 /// Parse every profile of a skills YAML text. Throws memory::MemoryError naming the key.
 std::map<std::string, SkillProfile> parseSkillProfiles(const std::string& yaml_text);
 /// Read a skills YAML file. Throws memory::MemoryError.
