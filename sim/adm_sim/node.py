@@ -110,7 +110,7 @@ class SyntheticSensors:
             bx, by = w.to_base(c.x + w.rng.gauss(0, 0.01), c.y + w.rng.gauss(0, 0.01))
             observations.append(self.observation(c.cls, bx, by, 0.9, "onboard", self.base_frame, now))
         # Verified absence (memory's rule), per candidate of every record, as onboard_detector
-        # judges: "seen whole" is in the camera's field of view and range, short of its edge.
+        # judges: "seen whole" is in the camera's field of view and 0.2 m inside its range.
         sightings = [(c.cls, c.x, c.y) for c in seen]
         for r in records:
             if r.num_candidates == 0:
