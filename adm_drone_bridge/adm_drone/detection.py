@@ -163,6 +163,19 @@ def ray_passes_near(origin: np.ndarray, direction: np.ndarray, point: np.ndarray
     return float(np.linalg.norm(point - origin - along * unit)) <= radius
 
 
+def ground_shift(u: float, v: float, K: np.ndarray, height: float,
+                 newer: Tuple[np.ndarray, np.ndarray], older: Tuple[np.ndarray, np.ndarray]) -> float:
+    """How far the ground point of pixel (u, v), on the plane at `height` (where to_ground puts
+    an object of that height: half way up), moves between two camera poses (R, t): the error
+    of a frame taken at one of them but placed at the other. Infinite when either ray misses
+    the plane."""
+    a = ground_point(u, v, K, newer[0], newer[1], ground_z=height / 2.0)
+    b = ground_point(u, v, K, older[0], older[1], ground_z=height / 2.0)
+    if a is None or b is None:
+        return float("inf")
+    return float(np.linalg.norm(a[:2] - b[:2]))
+
+
 def expected_silhouette_diameter(diameter: float, height: float, tilt: float) -> float:
     """The diameter of the disc with the area of an upright cylinder seen `tilt` radians from
     straight down: its top, an ellipse of area pi/4 d^2 cos(tilt), and its side, d h sin(tilt).

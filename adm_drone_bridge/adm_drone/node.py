@@ -7,14 +7,16 @@ handles the rest. Frames are processed at up to ~max_rate a second (FrameSchedul
 The common driver (anqixu/tello_driver) publishes `image_raw` as rgb8 through cv_bridge with a
 zero stamp, an empty frame_id and no camera_info. For it: `~camera_info_url` names a
 calibration file (camera_info_manager format), `~camera_frame` names the camera's TF frame,
-and frames without a stamp are stamped on receipt (logged once, counted). Lens distortion of
-the calibration is corrected before detection."""
+and frames without a stamp are stamped on receipt (logged once, counted); since such a frame
+was taken some time before, a detection is kept only when the drone's motion over
+~frame_age_bound moves its ground point by at most ~motion_tolerance. Lens distortion of the
+calibration is corrected before detection."""
 from __future__ import annotations
 
 import argparse
 import sys
 import threading
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import cv2
 import numpy as np
@@ -26,8 +28,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
-from adm_drone.detection import (detect_blobs, load_detection_config, pixel_ray, ray_passes_near,
-                                 to_ground)
+from adm_drone.detection import (detect_blobs, ground_shift, load_detection_config, pixel_ray,
+                                 ray_passes_near, to_ground)
 from adm_drone.schedule import FrameSchedule
 
 ENCODINGS = {"bgr8": False, "rgb8": True}
@@ -64,6 +66,15 @@ class TelloBridge:
         self.gripper_frame = rospy.get_param("~gripper_frame", "")
         self.gripper_radius = float(rospy.get_param("~gripper_radius", 0.2))
         self.gripper_timeout = float(rospy.get_param("~gripper_timeout", 0.5))
+        # A frame stamped on receipt was taken up to ~frame_age_bound before it: the video's
+        # latency, which load stretches (in busy twin runs a frame's ground points fit the
+        # drone's pose 0.1 to 0.5 s before receipt). While the drone flies and turns, where a
+        # blob lands on the floor depends on that moment, by up to 0.25 m. So a detection
+        # is kept only when its ground point moves at most ~motion_tolerance between the
+        # camera's poses at the two ends of that window: all of it while the drone hovers,
+        # about half of it in flight. 0: no check.
+        self.frame_age_bound = float(rospy.get_param("~frame_age_bound", 0.3))
+        self.motion_tolerance = float(rospy.get_param("~motion_tolerance", 0.1))
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
         self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
@@ -178,14 +189,16 @@ class TelloBridge:
         if (info.width, info.height) != (msg.width, msg.height):
             self.reject("size_mismatch")
             return
-        try:
-            transform = self.tf_buffer.lookup_transform(self.map_frame, frame, stamp,
-                                                        rospy.Duration(self.tf_timeout))
-        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
-                tf2_ros.ConnectivityException) as error:
-            self.reject("no_pose")
-            rospy.logwarn_throttle(5.0, f"tello_bridge: no camera pose: {error}")
+        pose = self.camera_pose(frame, stamp)
+        if pose is None:
             return
+        R, t = pose
+        # The camera where the frame may have been taken earliest, for the motion check.
+        earliest = None
+        if msg.header.stamp.is_zero() and self.frame_age_bound > 0.0:
+            earliest = self.camera_pose(frame, stamp - rospy.Duration(self.frame_age_bound))
+            if earliest is None:
+                return
         if self.stale(now) is not None:
             return
         image = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, : msg.width * 3]
@@ -195,9 +208,6 @@ class TelloBridge:
         K = np.array(info.K, dtype=float).reshape(3, 3)
         if any(info.D):  # detect on the ideal pinhole image that K describes
             image = cv2.undistort(np.ascontiguousarray(image), K, np.array(info.D, dtype=float))
-        q, p = transform.transform.rotation, transform.transform.translation
-        R = quaternion_matrix(q.x, q.y, q.z, q.w)
-        t = np.array([p.x, p.y, p.z])
         gripper = self.gripper_position(stamp) if self.gripper_frame else None
         if self.gripper_frame and gripper is None:
             self.reject("no_gripper_pose")  # a can the robot carries would pass as one on the floor
@@ -212,6 +222,10 @@ class TelloBridge:
                                                        gripper, self.gripper_radius):
                 self.reject("in_gripper", warn=False)  # expected while the robot carries a can
                 continue
+            if earliest is not None and ground_shift(blob.u, blob.v, K, blob.cls.height, (R, t),
+                                                     earliest) > self.motion_tolerance:
+                self.reject("camera_moving", warn=False)  # expected while the drone flies on
+                continue
             detection, reason = to_ground(blob, K, R, t, self.detector_config.size_tolerance)
             if detection is None:
                 self.reject(reason)
@@ -223,6 +237,20 @@ class TelloBridge:
             self.pub.publish(out)
             with self.lock:
                 self.counters["published"] += len(out.observations)
+
+    def camera_pose(self, frame: str, stamp: rospy.Time) -> Optional[Tuple[np.ndarray, np.ndarray]]:
+        """The camera's rotation and position in the map at `stamp`; None (the frame refused,
+        counted as no_pose) when TF has no transform there."""
+        try:
+            transform = self.tf_buffer.lookup_transform(self.map_frame, frame, stamp,
+                                                        rospy.Duration(self.tf_timeout)).transform
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as error:
+            self.reject("no_pose")
+            rospy.logwarn_throttle(5.0, f"tello_bridge: no camera pose: {error}")
+            return None
+        q, p = transform.rotation, transform.translation
+        return quaternion_matrix(q.x, q.y, q.z, q.w), np.array([p.x, p.y, p.z])
 
     def gripper_position(self, stamp: rospy.Time) -> Optional[np.ndarray]:
         """The robot's gripper (~gripper_frame) in the map at `stamp`, waiting up to

@@ -12,6 +12,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 from adm_drone.detection import (adaptive_value_floor, detect_blobs, ground_point,  # noqa: E402
+                                 ground_shift,
                                  touches_border,
                                  load_detection_config, pixel_ray, ray_passes_near, to_ground,
                                  white_patch_gains)
@@ -49,6 +50,20 @@ def test_a_line_of_sight_through_the_gripper_is_the_held_can():
     assert ray_passes_near(T, R @ pixel_ray(160 + du + 40, 120, K), gripper, 0.175)
     # A gripper behind the camera is never on its line of sight.
     assert not ray_passes_near(T, -(R @ pixel_ray(160 + du, 120, K)), gripper, 0.1)
+
+
+def test_the_ground_shift_of_a_frame_whose_moment_is_uncertain_by_hand():
+    # A can 0.12 m high is placed on the plane z = 0.06. The drone 0.1 m further along x a
+    # moment earlier: every ground point moves 0.1 m.
+    assert ground_shift(160, 120, K, 0.12, (R, T), (R, T + [0.1, 0, 0])) == pytest.approx(0.1)
+    # Turned 90 degrees about the vertical: the point straight below stays where it is ...
+    yaw = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    assert ground_shift(160, 120, K, 0.12, (R, T), (yaw @ R, T)) == pytest.approx(0.0)
+    # ... and u = 160 + 50, the map ray (0.2, 0, -1), meets z = 0.06 at 1.44 * 0.2 = 0.288 m
+    # along x; turned, along y: sqrt(2) * 0.288 = 0.407 m apart.
+    assert ground_shift(210, 120, K, 0.12, (R, T), (yaw @ R, T)) == pytest.approx(0.288 * 2 ** 0.5)
+    # A pose looking up has no ground point: the shift is unbounded.
+    assert ground_shift(160, 120, K, 0.12, (R, T), (np.eye(3), T)) == float("inf")
 
 
 def test_a_ray_above_the_horizon_has_no_ground_point():
