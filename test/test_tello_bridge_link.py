@@ -7,6 +7,7 @@ clock (use_sim_time) and stands in for both ends of the link:
   - the camera's pose, map -> tello_camera on /tf 10 times a second, as a motion-capture
     system publishes it.
 
+  before   frames before the first /clock: refused as no_clock, the link unharmed.
   0-4 s    frames and pose: the link is OK throughout, although the bridge processes only one
            frame a second (~max_rate 1): the pose's age is that of TF, not of the last frame
            processed.
@@ -89,6 +90,11 @@ class TelloBridgeLink(unittest.TestCase):
         self.assertTrue(wait_for(lambda: self.driver.get_num_connections() > 0
                                  and self.tf.get_num_connections() > 0
                                  and self.clock.get_num_connections() > 0, timeout=30))
+        # Frames before the first /clock: the bridge has no time to place them at, refuses
+        # them (no_clock), and takes the frames that come once the clock runs.
+        for _ in range(3):
+            self.driver.publish(self.frame)
+            time.sleep(0.2)
         self.run_link(4.0, frames=True, pose=True)
         self.run_link(6.0, frames=True, pose=False)
         self.run_link(9.0, frames=True, pose=True)
@@ -118,6 +124,8 @@ class TelloBridgeLink(unittest.TestCase):
         values = self.diagnostics[-1][3]
         print(f"tello_bridge link: {summary}; counters {values}", file=sys.stderr)
         self.assertGreater(int(values["rate_limited"]), 0)
+        self.assertGreater(int(values.get("rejected/no_clock", 0)), 0, values)
+        self.assertNotIn("rejected/internal_error", values)
 
 
 if __name__ == "__main__":

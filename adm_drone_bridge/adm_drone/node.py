@@ -137,6 +137,10 @@ class TelloBridge:
         now = rospy.Time.now()
         restamped = msg.header.stamp.is_zero()  # tello_driver: cv2_to_imgmsg leaves it empty
         stamp = now if restamped else msg.header.stamp
+        if stamp.is_zero():
+            # Simulated time before the first /clock: no moment to place the frame at.
+            self.reject("no_clock")
+            return
         with self.lock:
             self.counters["frames"] += 1
             self.counters["restamped"] += int(restamped)
@@ -176,7 +180,13 @@ class TelloBridge:
                     continue
                 msg, stamp, now, info, frame = self.pending
                 self.pending = None
-            self.process(msg, stamp, now, info, frame)
+            try:
+                self.process(msg, stamp, now, info, frame)
+            except Exception as error:  # pylint: disable=broad-except
+                # A frame this code cannot handle must not end the thread, and every later
+                # frame with it: it is refused, counted and said.
+                self.reject("internal_error", warn=False)
+                rospy.logerr_throttle(10.0, f"tello_bridge: a frame failed: {error!r}")
 
     def process(self, msg: Image, stamp: rospy.Time, now: rospy.Time,
                 info: Optional[CameraInfo], frame: str) -> None:
@@ -196,6 +206,9 @@ class TelloBridge:
         # The camera where the frame may have been taken earliest, for the motion check.
         earliest = None
         if msg.header.stamp.is_zero() and self.frame_age_bound > 0.0:
+            if stamp.to_sec() <= self.frame_age_bound:  # the clock has not run that long yet
+                self.reject("no_pose")
+                return
             earliest = self.camera_pose(frame, stamp - rospy.Duration(self.frame_age_bound))
             if earliest is None:
                 return
