@@ -58,6 +58,8 @@
     <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
     <param name="base_frame" value="base_footprint"/>
     <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml"/>
+    <rosparam command="load" ns="seen_space" file="$(find adm)/config/seen_space.yaml"/>
+    <param name="gripper_frame" value="$(arg gripper_frame)"/>
   </node>
   <!-- The Tello link, on the machine that runs the Tello driver: tello_driver publishes
        image_raw without a stamp, a frame or camera_info, so the intrinsics come from the

@@ -17,6 +17,7 @@ import rospy
 import rostest
 from adm.msg import AerialSweep, PlannerStatus
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -37,6 +38,20 @@ class PlannerMission(unittest.TestCase):
         rospy.Subscriber("planner/status", PlannerStatus, cls.on_status)
         rospy.Subscriber("/diagnostics", DiagnosticArray, cls.on_diagnostics)
         cls.sweeps = sweep_continuously()
+        # What onboard_detector's seen space would give: 5 cm cells below the LiDAR's plane
+        # occupied, about the pose the fake server's onto_obstacle plan drives to (1.0, 1.0).
+        grid = OccupancyGrid()
+        grid.header.frame_id = "map"
+        grid.info.resolution, grid.info.width, grid.info.height = 0.05, 40, 40
+        grid.info.origin.position.x = grid.info.origin.position.y = 0.0
+        grid.info.origin.orientation.w = 1.0
+        grid.data = [0] * 1600
+        for row in (19, 20, 21):  # y 0.95-1.10 by x 0.95-1.10: (1.0, 1.0) is inside whichever
+            for col in (19, 20, 21):  # way the float32 resolution rounds it
+                grid.data[row * 40 + col] = 100
+        cls.low_obstacles = rospy.Publisher("perception/low_obstacles", OccupancyGrid,
+                                            queue_size=1, latch=True)
+        cls.low_obstacles.publish(grid)
 
     @classmethod
     def on_status(cls, msg: PlannerStatus) -> None:
@@ -108,6 +123,7 @@ class PlannerMission(unittest.TestCase):
             feedback = " ".join(r["body"]["input"][-1]["content"] for r in self.server_requests())
             self.assertIn("999 is not one of", feedback)
             self.assertIn("grasp_while_holding", feedback)
+            self.assertIn("on an obstacle below the LiDAR", feedback)
         if SCENARIO == "deadline":
             self.assertGreaterEqual(s.fallbacks, 1, s)
             self.assertEqual(s.total_tokens, 0)

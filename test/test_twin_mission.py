@@ -41,6 +41,7 @@ from std_msgs.msg import String
 
 SCENARIO = "rendered"
 SILENCE = 5.0  # s the Tello link is silent in the rendered scenario
+CLASSES = {"c1": "red_can", "c2": "blue_can", "c3": "red_can", "c4": "blue_can", "c5": "red_can"}
 
 
 class TwinMission(unittest.TestCase):
@@ -54,6 +55,9 @@ class TwinMission(unittest.TestCase):
         self.bridge_levels: List[Tuple[float, int, int]] = []  # time, level, published
         self.arm_bridge: List[Tuple[int, str, Dict[str, str]]] = []  # level, message, values
         self.observations: List[Tuple[float, str, str, float, float]] = []
+        self.absences: List[Tuple[float, str, str, float, float]] = []  # the same, absent
+        self.detector_counters: Dict[str, str] = {}  # onboard_detector's newest diagnostics
+        self.bridge_counters: Dict[str, str] = {}  # tello_bridge's newest
         self.fault = rospy.Publisher("twin/fault", String, queue_size=10)
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
         rospy.Subscriber("twin/truth", String, self.on_truth)
@@ -91,6 +95,10 @@ class TwinMission(unittest.TestCase):
                 with self.lock:
                     self.bridge_levels.append((msg.header.stamp.to_sec(), status.level,
                                                int(values.get("published", 0))))
+                    self.bridge_counters = values
+            elif status.name == "onboard_detector":
+                with self.lock:
+                    self.detector_counters = {kv.key: kv.value for kv in status.values}
             elif status.name.startswith("hiwonder_arm_bridge:"):
                 with self.lock:
                     self.arm_bridge.append((status.level, status.message,
@@ -99,9 +107,10 @@ class TwinMission(unittest.TestCase):
     def on_observations(self, msg: ObservationArray) -> None:
         with self.lock:
             for o in msg.observations:
-                if not o.absent and o.pose.header.frame_id == "map":
-                    self.observations.append((o.pose.header.stamp.to_sec(), o.source, o.class_name,
-                                              o.pose.pose.position.x, o.pose.pose.position.y))
+                if o.pose.header.frame_id == "map":
+                    report = (o.pose.header.stamp.to_sec(), o.source, o.class_name,
+                              o.pose.pose.position.x, o.pose.pose.position.y)
+                    (self.absences if o.absent else self.observations).append(report)
 
     def wait(self, condition, timeout: float) -> bool:
         deadline = rospy.get_time() + timeout
@@ -121,8 +130,6 @@ class TwinMission(unittest.TestCase):
         with self.lock:
             truths = list(self.truths)
             observations = list(self.observations)
-        classes = {"c1": "red_can", "c2": "blue_can", "c3": "red_can", "c4": "blue_can",
-                   "c5": "red_can"}
         for stamp, source, cls, x, y in observations:
             before = [t for t in truths if t["time"] <= stamp]
             if not before:
@@ -134,7 +141,7 @@ class TwinMission(unittest.TestCase):
             # gripper, which it localizes where it is; the drone's view of it projects to the
             # floor, so an aerial report is judged against the cans not held.
             cans = [c for truth in bracket for name, c in truth["cans"].items()
-                    if classes.get(name) == cls and (source == "onboard" or name != truth["held"])]
+                    if CLASSES.get(name) == cls and (source == "onboard" or name != truth["held"])]
             if cans:
                 error = min(math.hypot(c[0] - x, c[1] - y) for c in cans)
                 errors[source].append(error)
@@ -143,6 +150,26 @@ class TwinMission(unittest.TestCase):
                     self.worst[source] = (f"{cls} at ({x:.2f}, {y:.2f}) stamped {stamp:.2f} s, "
                                           f"holding {bracket[0]['held']}")
         return errors
+
+    def absence_verdicts(self) -> Dict[str, list]:
+        """Each verified absence against the truths just before and just after its stamp:
+        false when a can of its class stood within the absence rule's match radius of the
+        spot in both (config/perception_classes.yaml: 0.15 m), true when in neither, and
+        moving when in one only (pushed or picked up in between). A can in the gripper is
+        not on the floor there."""
+        verdicts: Dict[str, list] = {"true": [], "false": [], "moving": []}
+        with self.lock:
+            truths = list(self.truths)
+            absences = list(self.absences)
+        for stamp, source, cls, x, y in absences:
+            before = [t for t in truths if t["time"] <= stamp][-1:]
+            bracket = before + [t for t in truths if t["time"] > stamp][:1]
+            there = [any(CLASSES.get(name) == cls and name != truth["held"]
+                         and math.hypot(c[0] - x, c[1] - y) <= 0.15
+                         for name, c in truth["cans"].items()) for truth in bracket]
+            verdict = "false" if all(there) else "true" if not any(there) else "moving"
+            verdicts[verdict].append(f"{source} {cls} at ({x:.2f}, {y:.2f}) stamped {stamp:.2f} s")
+        return verdicts
 
     def progress(self) -> str:
         """One line on where the mission stands, for a failure's message (CI prints the
@@ -203,7 +230,8 @@ class TwinMission(unittest.TestCase):
             after = [p for t, level, p in levels if t > max(silent) and level == DiagnosticStatus.OK]
             self.assertTrue(after and max(after) > before,
                             f"no aerial report after the link came back at {silenced_at + SILENCE:.1f} s "
-                            f"({before} observations published before it; stale link at {errors})")
+                            f"({before} observations published before it; stale link at {errors}; "
+                            f"tello_bridge's counters at the end: {self.bridge_counters})")
             print(f"tello_bridge: stale link at {[t for t, _ in errors]} s, the silence "
                   f"{silenced_at:.1f}-{silenced_at + SILENCE:.1f} s")
             localization = self.localization_errors()
@@ -219,6 +247,18 @@ class TwinMission(unittest.TestCase):
             # can up to half a metre from any (the bridge drops it: rejected/in_gripper).
             self.assertLess(max(localization["aerial"]), 0.25,
                             f"an aerial report of a can that is not there: {self.worst['aerial']}")
+        # A verified absence of a can that stands there would delete what the robot must fetch.
+        verdicts = self.absence_verdicts()
+        print(f"twin absences ({SCENARIO}): {len(verdicts['true'])} true, "
+              f"{len(verdicts['false'])} false, {len(verdicts['moving'])} of a can moving")
+        self.assertFalse(verdicts["false"], f"absences of cans that were there: {verdicts['false']}")
+        if SCENARIO != "faults":  # rendered sensors: onboard_detector and its SeenSpace
+            with self.lock:
+                counters = dict(self.detector_counters)
+            print(f"onboard_detector: {counters.get('frames')} frames, "
+                  f"{counters.get('seen_space_frames')} into the seen space "
+                  f"({counters.get('seen_space_superseded', 0)} superseded), octree "
+                  f"{int(counters.get('seen_space_bytes', 0)) / 2 ** 20:.1f} MiB")
         print(f"twin mission ({SCENARIO}): {self.status.delivered}/{self.status.total} delivered, "
               f"{self.truth['correct']} in the right bin by the physics' truth, "
               f"{self.status.skills_executed} skills, {rospy.get_time():.0f} s simulated")

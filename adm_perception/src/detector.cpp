@@ -73,34 +73,6 @@ bool inFrustum(const Eigen::Vector3d& p, const CameraModel& c, double min_depth,
   return u >= 0 && v >= 0 && u < c.width && v < c.height;
 }
 
-std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base,
-                                              const Eigen::Vector3d& eye, double radius,
-                                              double height) {
-  Eigen::Vector2d sight = (base - eye).head<2>();
-  sight = sight.norm() > 1e-9 ? sight.normalized() : Eigen::Vector2d(1.0, 0.0);
-  const Eigen::Vector3d across(-sight.y(), sight.x(), 0.0);
-  std::vector<Eigen::Vector3d> points;
-  for (const double share : {0.3, 0.6, 0.9}) {
-    for (const double side : {-0.8, 0.0, 0.8}) {
-      points.push_back(base + Eigen::Vector3d(0, 0, share * height) + side * radius * across);
-    }
-  }
-  return points;
-}
-
-bool clearlyEmpty(const std::vector<Eigen::Vector3d>& points, const cv::Mat& depth_m,
-                  const CameraModel& camera, double min_depth, double max_range, double margin) {
-  for (const auto& p : points) {
-    if (!inFrustum(p, camera, min_depth, max_range)) return false;
-    const int u = static_cast<int>(camera.fx * p.x() / p.z() + camera.cx);
-    const int v = static_cast<int>(camera.fy * p.y() / p.z() + camera.cy);
-    if (u >= depth_m.cols || v >= depth_m.rows) return false;
-    const float d = depth_m.at<float>(v, u);
-    if (!std::isfinite(d) || d <= 0.0F || d <= p.z() + margin) return false;
-  }
-  return !points.empty();
-}
-
 bool onFloor(const Eigen::Vector3d& in_base, double max_height) {
   return in_base.z() <= max_height;
 }

@@ -1,5 +1,6 @@
 #include "adm/perception/seen_space.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace adm::perception {
@@ -9,6 +10,19 @@ SeenSpace::SeenSpace(const SeenSpaceConfig& config) : config_(config), tree_(con
   tree_.setProbMiss(config.prob_miss);
   tree_.setClampingThresMin(config.clamp_min);
   tree_.setClampingThresMax(config.clamp_max);
+  // OctoMap updates only the voxels inside its bounding box when it is in use; x and y stay
+  // well within its key range (2^15 voxels each way: 655 m at 2 cm).
+  octomap::point3d low(-500.0F, -500.0F, -500.0F);
+  octomap::point3d high(500.0F, 500.0F, static_cast<float>(config.max_height));
+  tree_.setBBXMin(low);
+  tree_.setBBXMax(high);
+  tree_.useBBXLimit(true);
+}
+
+int pixelStride(int width, int height, int rays) {
+  if (rays <= 0 || width <= 0 || height <= 0) return 1;
+  const double pixels = static_cast<double>(width) * height;
+  return std::max(1, static_cast<int>(std::lround(std::sqrt(pixels / rays))));
 }
 
 void SeenSpace::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
@@ -36,14 +50,17 @@ void SeenSpace::insert(const std::vector<Eigen::Vector3d>& points, const Eigen::
 }
 
 void SeenSpace::insertDepth(const cv::Mat& depth_m, const CameraModel& camera,
-                            const Eigen::Isometry3d& map_from_camera, double stamp) {
+                            const Eigen::Isometry3d& map_from_camera, double stamp,
+                            const std::vector<Footprint>& robot) {
   std::vector<Eigen::Vector3d> points;
-  const int stride = std::max(1, config_.pixel_stride);
+  const int stride = pixelStride(depth_m.cols, depth_m.rows, config_.rays_per_frame);
   for (int v = stride / 2; v < depth_m.rows; v += stride) {
     for (int u = stride / 2; u < depth_m.cols; u += stride) {
       const float z = depth_m.at<float>(v, u);
       if (!std::isfinite(z) || z <= 0.0F) continue;  // no return: nothing is known on the ray
-      points.push_back(map_from_camera * backProject(u, v, z, camera));
+      const Eigen::Vector3d p = map_from_camera * backProject(u, v, z, camera);
+      const auto on_robot = [&p](const Footprint& part) { return part.covers(p); };
+      if (std::none_of(robot.begin(), robot.end(), on_robot)) points.push_back(p);
     }
   }
   insert(points, map_from_camera.translation(), stamp);
@@ -88,12 +105,48 @@ VolumeEvidence SeenSpace::cylinder(const Eigen::Vector3d& base, double radius, d
   return evidence;
 }
 
-std::vector<Eigen::Vector3d> SeenSpace::occupiedCentres() const {
+std::vector<Eigen::Vector3d> SeenSpace::occupiedCentres(double z_from, double z_to) const {
   std::vector<Eigen::Vector3d> centres;
   for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
-    if (tree_.isNodeOccupied(*it)) centres.emplace_back(it.getX(), it.getY(), it.getZ());
+    if (tree_.isNodeOccupied(*it) && it.getZ() >= z_from && it.getZ() <= z_to) {
+      centres.emplace_back(it.getX(), it.getY(), it.getZ());
+    }
   }
   return centres;
+}
+
+VolumeEvidence containerVolume(const SeenSpace& space, const Eigen::Vector3d& spot, double radius,
+                               double height, double since) {
+  const double above_floor = 1.5 * space.resolution();
+  const Eigen::Vector3d base(spot.x(), spot.y(), std::max(0.0, spot.z() - height / 2.0));
+  return space.cylinder(base + Eigen::Vector3d(0.0, 0.0, above_floor), radius, height - above_floor,
+                        since);
+}
+
+FloorGrid seenBox(const SeenSpace& space, double cell) {
+  FloorGrid grid;
+  grid.cell = cell;
+  if (space.tree().size() == 0) return grid;
+  double min_x, min_y, min_z, max_x, max_y, max_z;
+  space.tree().getMetricMin(min_x, min_y, min_z);
+  space.tree().getMetricMax(max_x, max_y, max_z);
+  grid.origin = Eigen::Vector2d(std::floor(min_x / cell) * cell, std::floor(min_y / cell) * cell);
+  grid.width = static_cast<int>(std::ceil((max_x - grid.origin.x()) / cell));
+  grid.height = static_cast<int>(std::ceil((max_y - grid.origin.y()) / cell));
+  return grid;
+}
+
+FloorGrid lowObstacles(const SeenSpace& space, FloorGrid grid, double z_from, double z_to) {
+  const double cell = grid.cell;
+  grid.data.assign(static_cast<std::size_t>(std::max(0, grid.width) * std::max(0, grid.height)), 0);
+  if (grid.data.empty() || !(cell > 0.0)) return grid;
+  for (const auto& c : space.occupiedCentres(z_from, z_to)) {
+    const int col = static_cast<int>(std::floor((c.x() - grid.origin.x()) / cell));
+    const int row = static_cast<int>(std::floor((c.y() - grid.origin.y()) / cell));
+    if (col < 0 || row < 0 || col >= grid.width || row >= grid.height) continue;
+    grid.data[static_cast<std::size_t>(row) * grid.width + col] = 100;
+  }
+  return grid;
 }
 
 }  // namespace adm::perception

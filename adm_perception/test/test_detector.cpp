@@ -118,40 +118,6 @@ TEST(Geometry, BackProjectionAndFrustumByHand) {
   EXPECT_FALSE(inFrustum(Eigen::Vector3d(0, 0, -1.0), kCamera, 0.15, 3.0));   // behind
 }
 
-TEST(Absence, SilhouettePointsByHand) {
-  // A camera on the x axis looking at a can whose axis meets the floor at (2, 0, 0): the
-  // line of sight is +x, so "across" is +y and the flanks are at y = -/+ 0.8 * 0.033.
-  const auto points = silhouettePoints({2.0, 0.0, 0.0}, {0.0, 0.0, 0.4}, 0.033, 0.12);
-  ASSERT_EQ(points.size(), 9U);
-  EXPECT_NEAR(points[0].y(), -0.0264, 1e-12);  // 0.3 of the height, left flank first
-  EXPECT_NEAR(points[0].z(), 0.036, 1e-12);
-  EXPECT_NEAR(points[4].y(), 0.0, 1e-12);
-  EXPECT_NEAR(points[4].z(), 0.072, 1e-12);
-  EXPECT_NEAR(points[8].z(), 0.108, 1e-12);
-}
-
-TEST(Absence, ClearlyEmptyOnlyWhenTheCameraSeesThroughEveryPoint) {
-  Scene s;  // background at 2.5 m
-  const std::vector<Eigen::Vector3d> can = {{0.0, 0.0, 2.0}, {0.05, 0.0, 2.0}, {-0.05, 0.0, 2.0}};
-  EXPECT_TRUE(clearlyEmpty(can, s.depth, kCamera, 0.15, 3.0, 0.02));  // sees 2.5 behind 2.0
-  // A can HSV missed: its surface reads 1.97 m, nearer than the points: not empty.
-  Scene missed;
-  missed.depth(cv::Rect(300, 220, 40, 40)).setTo(1.97F);
-  EXPECT_FALSE(clearlyEmpty(can, missed.depth, kCamera, 0.15, 3.0, 0.02));
-  // Depth just 1 cm behind the points is within the margin: not clearly seen through.
-  Scene close;
-  close.depth.setTo(2.01F);
-  EXPECT_FALSE(clearlyEmpty(can, close.depth, kCamera, 0.15, 3.0, 0.02));
-  // No depth at one point (0 is the D435i's "no return").
-  Scene hole;
-  hole.depth.at<float>(240, 332) = 0.0F;  // (0.05, 0, 2): u = 500 * 0.05 / 2 + 320 = 332.5
-  EXPECT_FALSE(clearlyEmpty(can, hole.depth, kCamera, 0.15, 3.0, 0.02));
-  // A silhouette point outside the image or beyond the range.
-  EXPECT_FALSE(clearlyEmpty({{0.0, 0.0, 2.0}, {2.0, 0.0, 1.0}}, s.depth, kCamera, 0.15, 3.0, 0.02));
-  EXPECT_FALSE(clearlyEmpty({{0.0, 0.0, 2.0}}, s.depth, kCamera, 0.15, 1.5, 0.02));
-  EXPECT_FALSE(clearlyEmpty({}, s.depth, kCamera, 0.15, 3.0, 0.02));
-}
-
 TEST(Absence, OnlyFloorHeightDetectionsCount) {
   EXPECT_TRUE(onFloor({0.4, 0.0, 0.06}, 0.15));   // a standing can's centroid
   EXPECT_TRUE(onFloor({0.4, 0.0, 0.033}, 0.15));  // lying

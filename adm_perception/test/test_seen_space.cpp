@@ -6,6 +6,7 @@
 // .. [0.10, 0.12] ([0.02, 0.04] starts below 0.03): 4 x 4 = 16 voxels.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "adm/perception/seen_space.hpp"
@@ -20,7 +21,7 @@ const Eigen::Vector3d kEye(0.0, 0.0, 0.5);
 
 SeenSpaceConfig config() {
   SeenSpaceConfig c;
-  c.pixel_stride = 1;
+  c.rays_per_frame = 0;  // every pixel
   return c;
 }
 
@@ -64,6 +65,19 @@ TEST(SeenSpace, TheCansVolumeIsSixteenVoxels) {
   EXPECT_EQ(nothing.voxels, 16u);
   EXPECT_EQ(nothing.unknown, 16u);  // never seen
   EXPECT_FALSE(nothing.seenEmpty());
+}
+
+TEST(SeenSpace, AContainersVolumeStartsAboveTheFloorsVoxel) {
+  // A can 0.12 m high whose centroid memory holds at (1.0, 0.0, 0.06), or an aerial report
+  // of it on the floor (z 0): both ask about the volume from 0 + 1.5 x 0.02 = 0.03 to 0.12.
+  SeenSpace space(config());
+  space.insert(floorBehindTheCan(-0.1, 0.1), kEye, 1.0);
+  for (const double z : {0.06, 0.0}) {
+    const VolumeEvidence e = containerVolume(space, {1.0, 0.0, z}, kRadius, 0.12, 0.5);
+    EXPECT_EQ(e.voxels, 16u);
+    EXPECT_TRUE(e.seenEmpty());
+  }
+  EXPECT_EQ(containerVolume(space, {1.0, 0.0, 0.06}, kRadius, 0.12, 1.5).stale, 16u);
 }
 
 TEST(SeenSpace, ACanSeenOnlyInHalvesOverTwoFramesIsJudged) {
@@ -133,8 +147,48 @@ TEST(SeenSpace, ACanThatDepthHitsIsNeverJudgedAbsentWhateverSegmentationSaw) {
   const VolumeEvidence seen = space.cylinder(kCanBase, kRadius, kHeight, 5.0);
   EXPECT_FALSE(seen.seenEmpty());
   EXPECT_EQ(seen.occupied, 0u);
-  EXPECT_EQ(seen.stale, 16u);                     // last seen free at 1 s, before the can came
-  EXPECT_FALSE(space.occupiedCentres().empty());  // its top, and the floor around it
+  EXPECT_EQ(seen.stale, 16u);  // last seen free at 1 s, before the can came
+  // Above the floor's voxel only the can's top is occupied: its hits at z 0.125 lie in the
+  // voxel [0.12, 0.14], centre 0.13.
+  const auto above_floor = space.occupiedCentres(0.03, 1.0);
+  ASSERT_FALSE(above_floor.empty());
+  for (const auto& c : above_floor) EXPECT_NEAR(c.z(), 0.13, 1e-6);
+  EXPECT_GT(space.occupiedCentres(0.0, 0.02).size(), above_floor.size());  // the floor
+}
+
+TEST(SeenSpace, ReturnsOnTheRobotsFootprintAreNotPutIn) {
+  // The floor 1 m below the camera, x 0.936..1.064: with the robot's footprint a disc of
+  // 0.05 m about (1.0, 0.0), the returns within it are the robot: the can's volume there is
+  // never seen; a footprint elsewhere leaves it seen empty.
+  const CameraModel camera{500.0, 500.0, 32.0, 32.0, 64, 64};
+  const cv::Mat floor(64, 64, CV_32FC1, cv::Scalar(1.0F));
+  SeenSpace space(config());
+  space.insertDepth(floor, camera, lookingDown(), 1.0, {Footprint{{1.0, 0.0}, 0.05}});
+  EXPECT_EQ(space.cylinder(kCanBase, kRadius, kHeight, 0.0).unknown, 16u);
+  space.insertDepth(floor, camera, lookingDown(), 2.0, {Footprint{{3.0, 0.0}, 0.25}});
+  EXPECT_TRUE(space.cylinder(kCanBase, kRadius, kHeight, 0.0).seenEmpty());
+}
+
+TEST(SeenSpace, ThePixelStrideGivesAboutTheRaysAsked) {
+  EXPECT_EQ(pixelStride(424, 240, 6400), 4);  // sqrt(101760 / 6400) = 3.99
+  EXPECT_EQ(pixelStride(640, 360, 6400), 6);  // sqrt(230400 / 6400) = 6
+  EXPECT_EQ(pixelStride(640, 480, 6400), 7);  // 6.93
+  EXPECT_EQ(pixelStride(64, 64, 0), 1);
+  EXPECT_EQ(pixelStride(64, 64, 100000), 1);  // never below every pixel
+}
+
+TEST(SeenSpace, NothingAboveMaxHeightIsKept) {
+  // The camera 1 m above the floor: its rays cross the air from 1.0 down, but only the
+  // voxels up to max_height (0.3 m here) go into the tree; the can's volume below is seen.
+  SeenSpaceConfig low = config();
+  low.max_height = 0.3;
+  const CameraModel camera{500.0, 500.0, 32.0, 32.0, 64, 64};
+  SeenSpace space(low);
+  space.insertDepth(cv::Mat(64, 64, CV_32FC1, cv::Scalar(1.0F)), camera, lookingDown(), 1.0);
+  EXPECT_EQ(space.tree().search(1.0, 0.0, 0.61), nullptr);
+  EXPECT_EQ(space.tree().search(1.0, 0.0, 0.33), nullptr);
+  EXPECT_NE(space.tree().search(1.0, 0.0, 0.25), nullptr);
+  EXPECT_TRUE(space.cylinder(kCanBase, kRadius, kHeight, 0.0).seenEmpty());
 }
 
 TEST(SeenSpace, NoReturnClearsNothingAndBeyondMaxRangeOnlyClears) {
@@ -147,8 +201,48 @@ TEST(SeenSpace, NoReturnClearsNothingAndBeyondMaxRangeOnlyClears) {
   // The floor 1 m away is past the range: the rays clear 0.8 m, down to z 0.2, and mark
   // nothing occupied; the can's volume (below 0.12) stays unknown.
   space.insertDepth(cv::Mat(64, 64, CV_32FC1, cv::Scalar(1.0F)), camera, lookingDown(), 2.0);
-  EXPECT_TRUE(space.occupiedCentres().empty());
+  EXPECT_TRUE(space.occupiedCentres(-1.0, 2.0).empty());
   EXPECT_EQ(space.cylinder(kCanBase, kRadius, kHeight, 0.0).unknown, 16u);
+}
+
+/// The grid's value at a map point, -1 outside it.
+int cellAt(const FloorGrid& grid, double x, double y) {
+  const int col = static_cast<int>(std::floor((x - grid.origin.x()) / grid.cell));
+  const int row = static_cast<int>(std::floor((y - grid.origin.y()) / grid.cell));
+  if (col < 0 || row < 0 || col >= grid.width || row >= grid.height) return -1;
+  return grid.data[static_cast<std::size_t>(row) * grid.width + col];
+}
+
+TEST(SeenSpace, WhatLiesBelowTheLidarsPlaneIsAnObstacleOnTheFloorGrid) {
+  SeenSpace space(config());
+  for (double t : {1.0, 2.0, 3.0}) space.insert(theCansVoxels(), kEye, t);
+  space.insert(floorBehindTheCan(-0.1, 0.1), kEye, 4.0);
+  // Between 0.03 m and the JetRover's LiDAR at 0.157 m, in 5 cm cells: the can's voxels at
+  // x 0.99, 1.01 and y -0.01, 0.01 fall in 2 x 2 cells; the floor's (centres at z 0.01) in
+  // none, and a cell of floor only is free, not unknown.
+  const FloorGrid grid = lowObstacles(space, seenBox(space, 0.05), 0.03, 0.157);
+  EXPECT_EQ(std::count(grid.data.begin(), grid.data.end(), 100), 4);
+  for (const double x : {0.97, 1.03}) {
+    for (const double y : {-0.03, 0.03}) EXPECT_EQ(cellAt(grid, x, y), 100) << x << ", " << y;
+  }
+  EXPECT_EQ(cellAt(grid, 1.3, 0.0), 0);
+  EXPECT_EQ(cellAt(grid, 1.07, 0.0), 0);
+  // Only above the can's top voxel (centre 0.11): nothing.
+  const FloorGrid above = lowObstacles(space, seenBox(space, 0.05), 0.13, 0.157);
+  EXPECT_EQ(std::count(above.data.begin(), above.data.end(), 100), 0);
+  EXPECT_TRUE(lowObstacles(SeenSpace(config()), seenBox(SeenSpace(config()), 0.05), 0.03, 0.157)
+                  .data.empty());
+  // On the cells of another grid (a LiDAR map's: 0.1 m from (0.5, -0.5), 10 x 10): the can's
+  // voxels all fall in the cell x 0.9-1.0 .. 1.0-1.1 by y -0.1-0 .. 0-0.1, four cells.
+  FloorGrid map;
+  map.origin = Eigen::Vector2d(0.5, -0.5);
+  map.cell = 0.1;
+  map.width = map.height = 10;
+  const FloorGrid on_map = lowObstacles(space, map, 0.03, 0.157);
+  EXPECT_EQ(on_map.data.size(), 100u);
+  EXPECT_EQ(std::count(on_map.data.begin(), on_map.data.end(), 100), 4);
+  EXPECT_EQ(cellAt(on_map, 0.95, -0.05), 100);
+  EXPECT_EQ(cellAt(on_map, 1.05, 0.05), 100);
 }
 
 }  // namespace

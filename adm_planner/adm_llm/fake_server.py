@@ -4,7 +4,8 @@ every failure the client must survive. It plans like the policy from the query i
 Behaviours (one per request, taken from a script, then `default`):
   valid, rate_limited (429 + Retry-After), server_error (500), stall (answers after the
   client's timeout), malformed (plan text is not JSON), schema_invalid, refusal,
-  incomplete, hallucinated (names an entity memory does not hold), grasp_while_holding.
+  incomplete, hallucinated (names an entity memory does not hold), grasp_while_holding,
+  onto_obstacle (first drives to --obstacle-pose, where the test put an obstacle).
 
 Profiles (what the server accepts, beside the behaviour):
   openai            both APIs, every structured-output dialect (OpenAI, vLLM).
@@ -27,7 +28,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 PROFILES = ("openai", "llama_cpp_python")
 BEHAVIOURS = ("valid", "rate_limited", "server_error", "stall", "malformed", "schema_invalid",
-              "refusal", "incomplete", "hallucinated", "grasp_while_holding")
+              "refusal", "incomplete", "hallucinated", "grasp_while_holding", "onto_obstacle")
 
 
 def step(skill: str, entity: Optional[int] = None, station: Optional[str] = None) -> Dict[str, Any]:
@@ -110,6 +111,7 @@ class FakeLlm:
         self.stall_seconds = 3.0
         self.profile = "openai"
         self.renamed: Dict[str, str] = {}  # skill names of its plans -> the names it answers
+        self.obstacle_pose = {"x": 1.0, "y": 1.0, "yaw": 0.0}  # where onto_obstacle drives
         self.requests: List[Dict[str, Any]] = []
 
     def next_behaviour(self) -> str:
@@ -128,6 +130,8 @@ class FakeLlm:
             e = (query.get("records") or [{"id": 1}])[0]["id"]
             plan["steps"] = [step("navigate", e), step("approach", e), step("grasp", e),
                              step("grasp", e)]
+        if behaviour == "onto_obstacle":
+            plan["steps"].insert(0, dict(step("navigate"), pose=dict(self.obstacle_pose)))
         for planned in plan["steps"]:
             planned["skill"] = self.renamed.get(planned["skill"], planned["skill"])
         return json.dumps(plan)
@@ -309,6 +313,8 @@ def main() -> None:
     parser.add_argument("--rename", default="",
                         help="comma-separated OLD=NEW: answer NEW where a plan names skill OLD "
                              "(for a skills file that adds its own)")
+    parser.add_argument("--obstacle-pose", type=float, nargs=2, default=(1.0, 1.0),
+                        metavar=("X", "Y"), help="where the onto_obstacle plan drives first")
     args, _ = parser.parse_known_args()
     server = FakeLlmServer(args.port)
     server.script([b for b in args.script.split(",") if b], args.default, profile=args.profile)
@@ -316,6 +322,8 @@ def main() -> None:
         server.state.renamed = dict(pair.split("=", 1) for pair in args.rename.split(",") if pair)
     except ValueError:
         parser.error(f"--rename {args.rename!r}: each entry is OLD=NEW")
+    server.state.obstacle_pose = {"x": args.obstacle_pose[0], "y": args.obstacle_pose[1],
+                                  "yaw": 0.0}
     print(f"fake LLM server on {server.base_url}", flush=True)
     try:
         server.httpd.serve_forever()

@@ -98,7 +98,8 @@ class PlanSimulation {
     } else if (!ctx_.statics->insideArena(memory::Position(pose.x, pose.y, 0.0))) {
       add(i, ViolationCode::kImplausiblePose, "the pose lies outside the arena");
     } else if (ctx_.traversable && !ctx_.traversable(pose.x, pose.y)) {
-      add(i, ViolationCode::kImplausiblePose, "the pose is on an occupied cell of the map");
+      add(i, ViolationCode::kImplausiblePose,
+          "the pose is on an occupied cell of the map, or on an obstacle below the LiDAR");
     }
   }
 

@@ -15,7 +15,8 @@ from nav_msgs.msg import OccupancyGrid, Path
 
 from adm.msg import EntityRecord, MemorySnapshot
 
-from adm_sim.navigation import Point, follow, inflate, mark_discs, plan_path, simplify
+from adm_sim.navigation import (Point, follow, inflate, mark_discs, occupied_centres, plan_path,
+                                simplify)
 
 CAN_RADIUS = 0.033
 ON_THE_FLOOR = (EntityRecord.OBSERVED, EntityRecord.ASSIGNED, EntityRecord.FAILED)
@@ -27,9 +28,11 @@ def yaw_of(q) -> float:
 
 
 class TwinMoveBase:
-    """move_base's action server for the twin: plan on `map` and on the containers memory
-    knows on the floor (both inflated by ~footprint_radius: what move_base's obstacle layer
-    gets from the depth camera, since the LiDAR's plane passes over a can), follow with cmd_vel, succeed within ~xy_goal_tolerance and ~yaw_goal_tolerance, abort
+    """move_base's action server for the twin: plan on `map`, on the containers memory
+    knows on the floor, and on what the depth camera saw below the LiDAR's plane
+    (`perception/low_obstacles`, onboard_detector's; jetrover.launch gives the same grid to
+    move_base's global costmap as a second static layer), all inflated by ~footprint_radius;
+    follow with cmd_vel, succeed within ~xy_goal_tolerance and ~yaw_goal_tolerance, abort
     when no path exists or ~timeout passes. The plan is published on ~plan for rviz."""
 
     def __init__(self) -> None:
@@ -46,7 +49,10 @@ class TwinMoveBase:
         self.cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.plan_pub = rospy.Publisher("~plan", Path, queue_size=1, latch=True)
         self.containers: List[Point] = []
+        self.low_obstacles: Tuple[List[Point], float] = ([], 0.0)  # cell centres, cell size
         rospy.Subscriber("map", OccupancyGrid, self.on_map, queue_size=1)
+        rospy.Subscriber("perception/low_obstacles", OccupancyGrid, self.on_low_obstacles,
+                         queue_size=1)
         rospy.Subscriber("memory/records", MemorySnapshot, self.on_records, queue_size=1)
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, self.execute, False)
         self.server.start()
@@ -56,6 +62,16 @@ class TwinMoveBase:
         cells = int(math.ceil(self.radius / msg.info.resolution))
         self.grid = (inflate(occupied, cells), msg.info.resolution, msg.info.origin.position.x,
                      msg.info.origin.position.y)
+
+    def on_low_obstacles(self, msg: OccupancyGrid) -> None:
+        info = msg.info
+        if len(msg.data) != info.width * info.height or not info.resolution > 0.0:
+            rospy.logwarn_throttle(10.0, "move_base (twin): a low-obstacle grid whose size does "
+                                         "not match its data: ignored")
+            return
+        origin = (info.origin.position.x, info.origin.position.y)
+        self.low_obstacles = (occupied_centres(msg.data, info.width, info.height,
+                                               info.resolution, origin), info.resolution)
 
     def on_records(self, msg: MemorySnapshot) -> None:
         self.containers = [(r.pose.position.x, r.pose.position.y) for r in msg.records
@@ -70,9 +86,12 @@ class TwinMoveBase:
             return None
         return t.transform.translation.x, t.transform.translation.y, yaw_of(t.transform.rotation)
 
-    def waypoints(self, start: Point, goal: Point, containers: List[Point]) -> Optional[List[Point]]:
+    def waypoints(self, start: Point, goal: Point, containers: List[Point],
+                  low_obstacles: Tuple[List[Point], float] = ([], 0.0)) -> Optional[List[Point]]:
         walls, resolution, ox, oy = self.grid
         blocked = mark_discs(walls, containers, CAN_RADIUS + self.radius, resolution, (ox, oy))
+        cells, size = low_obstacles
+        blocked = mark_discs(blocked, cells, self.radius + size / 2, resolution, (ox, oy))
 
         def cell(p: Point) -> Tuple[int, int]:
             return (min(max(int((p[1] - oy) / resolution), 0), blocked.shape[0] - 1),
@@ -96,10 +115,11 @@ class TwinMoveBase:
         if robot is None or self.grid is None:
             self.server.set_aborted(text="no map or no robot pose")
             return
-        route = self.waypoints(robot[:2], (gx, gy), list(self.containers))
-        if route is None and self.containers:
+        route = self.waypoints(robot[:2], (gx, gy), list(self.containers), self.low_obstacles)
+        if route is None and (self.containers or self.low_obstacles[0]):
             # move_base's recovery: clear the obstacle layer and plan on the map alone.
-            rospy.logwarn("move_base (twin): no path around the containers; planning on the map")
+            rospy.logwarn("move_base (twin): no path around the containers and the low "
+                          "obstacles; planning on the map")
             route = self.waypoints(robot[:2], (gx, gy), [])
         if route is None:
             self.server.set_aborted(text="no path to the goal")

@@ -43,6 +43,15 @@ def mark_discs(blocked: np.ndarray, centres: List[Point], radius: float, resolut
     return out
 
 
+def occupied_centres(data, width: int, height: int, resolution: float, origin: Point,
+                     threshold: int = 65) -> List[Point]:
+    """The centres of the cells of an OccupancyGrid's `data` (row-major) at or above
+    `threshold`: what the depth camera saw below the LiDAR's plane, as discs to block."""
+    rows, cols = np.nonzero(np.asarray(data, dtype=np.int16).reshape(height, width) >= threshold)
+    return [(origin[0] + (c + 0.5) * resolution, origin[1] + (r + 0.5) * resolution)
+            for r, c in zip(rows, cols)]
+
+
 def plan_path(blocked: np.ndarray, start: Tuple[int, int], goal: Tuple[int, int]
               ) -> Optional[List[Tuple[int, int]]]:
     """8-connected A* over free cells, (row, col) from start to goal; None without a path.

@@ -4,7 +4,6 @@ UTF-8, a matrix of the wrong size, a value that is not finite)."""
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 
 import pytest

@@ -61,7 +61,23 @@ def test_bad_numbers_and_options_are_refused(frame):
     out = run(CLASSES, "fx", *INTRINSICS[1:], *frame)
     assert out.returncode == 2 and b"FX is not a number" in out.stderr
     out = run(CLASSES, *INTRINSICS, *frame, "--candidate", "red_can", "1", "0")
-    assert out.returncode == 2 and b"--candidate needs --world-from-camera" in out.stderr
+    assert out.returncode == 2 and b"--candidate and --prior need --world-from-camera" in out.stderr
     out = run(CLASSES, *INTRINSICS, *frame, "--bogus")
     assert out.returncode == 2 and b"unknown or incomplete option --bogus" in out.stderr
     assert run(CLASSES).returncode == 2  # usage
+
+
+POSE = ["1", "0", "0", "0", "1", "0", "0", "0", "1", "0", "0", "0"]  # R row by row, T
+
+
+def test_a_prior_frame_that_is_no_depth_or_of_another_size_is_refused(frame, tmp_path: Path):
+    out = run(CLASSES, *INTRINSICS, *frame, "--world-from-camera", *POSE, "--prior", frame[0], *POSE)
+    assert out.returncode == 2 and b"not a 16-bit depth image" in out.stderr, out.stderr
+    small = tmp_path / "small.png"
+    cv2.imwrite(str(small), np.full((120, 212), 1500, np.uint16))
+    out = run(CLASSES, *INTRINSICS, *frame, "--world-from-camera", *POSE, "--prior", str(small), *POSE)
+    assert out.returncode == 2 and b"a prior depth image differs in size" in out.stderr, out.stderr
+    out = run(CLASSES, *INTRINSICS, *frame, "--prior", frame[1], *POSE)
+    assert out.returncode == 2 and b"--candidate and --prior need --world-from-camera" in out.stderr
+    out = run(CLASSES, *INTRINSICS, *frame, "--world-from-camera", *POSE, "--prior", frame[1], "1")
+    assert out.returncode == 2 and b"unknown or incomplete option --prior" in out.stderr

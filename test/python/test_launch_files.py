@@ -47,7 +47,8 @@ def allowed_differences(twin_arm: bool = True) -> Dict[str, str]:
     allowed["/memory_server/mission_id"] = "named after the journal"
     allowed["/tello_bridge/camera_info_url"] = "each camera's own calibration"
     if twin_arm:
-        allowed["/tello_bridge/gripper_frame"] = "each URDF's name for the gripper's frame"
+        for node in ("tello_bridge", "onboard_detector"):
+            allowed[f"/{node}/gripper_frame"] = "each URDF's name for the gripper's frame"
     return allowed
 
 

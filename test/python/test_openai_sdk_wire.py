@@ -27,7 +27,7 @@ QUERY = json.dumps({"robot": {"holding": None},
                     "static": {"stations": [{"id": "bin_red", "accepts": ["red_can"]}]},
                     "records": [{"id": 4, "class": "red_can"}]}, separators=(",", ":"))
 SUCCESS_BEHAVIOURS = ["valid", "malformed", "schema_invalid", "refusal", "incomplete",
-                      "hallucinated", "grasp_while_holding"]
+                      "hallucinated", "grasp_while_holding", "onto_obstacle"]
 
 
 def sdk(base_url: str, calls: List[Dict[str, Any]]) -> List[Dict[str, Any]]:

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "sim"))
-from adm_sim.navigation import follow, inflate, mark_discs, plan_path, simplify  # noqa: E402
+from adm_sim.navigation import (follow, inflate, mark_discs, occupied_centres,  # noqa: E402
+                                plan_path, simplify)
 
 
 def test_inflation_marks_the_disc_around_each_occupied_cell():
@@ -28,6 +29,14 @@ def test_containers_block_a_disc_of_cells():
     assert marked[1, 2] and marked[0, 2] and marked[2, 2] and marked[1, 1] and marked[1, 3]
     assert marked.sum() == 5  # the diagonals are 0.141 m away
     assert not mark_discs(np.zeros((2, 2), bool), [], 0.1, 0.1, (0.0, 0.0)).any()
+
+
+def test_the_low_obstacle_grid_gives_the_centres_of_its_occupied_cells():
+    # 3 x 2 cells of 0.05 m from (1.0, -0.5), row-major: cell (row 1, col 2) is index 5, its
+    # centre (1.0 + 2.5 * 0.05, -0.5 + 1.5 * 0.05) = (1.125, -0.425); 64 is below the threshold.
+    centres = occupied_centres([0, 0, 64, 0, 0, 100], 3, 2, 0.05, (1.0, -0.5))
+    assert centres == [pytest.approx((1.125, -0.425))]
+    assert occupied_centres([0] * 6, 3, 2, 0.05, (1.0, -0.5)) == []
 
 
 def test_a_star_goes_around_a_wall_and_refuses_a_blocked_goal():

@@ -5,6 +5,7 @@ the detections put back into the world frame to compare with the physics' truth.
 from __future__ import annotations
 
 import json
+import math
 import os
 import subprocess
 import tempfile
@@ -42,7 +43,7 @@ class Seen:
 class Frame:
     detections: List[Seen]
     rejections: List[str]
-    clearly_empty: List[bool]  # per candidate asked about, as onboard_detector judges absence
+    seen_empty: List[bool]  # per candidate asked about, as onboard_detector judges absence
     rgb: np.ndarray
 
 
@@ -64,29 +65,55 @@ def add_box(twin: Twin, half: Sequence[float], position: Sequence[float],
     twin._box(list(half), list(position), list(rgba))  # pylint: disable=protected-access
 
 
-def look(twin: Twin, tool: str, candidates: Sequence[Tuple[str, float, float]] = (),
-         camera: Camera = D435) -> Frame:
-    """What the detector makes of the robot's view; each candidate (class, x, y) is judged
-    for a verified absence."""
+@dataclass
+class View:
+    rgb: np.ndarray
+    depth: np.ndarray      # metres
+    rotation: np.ndarray   # world from optical
+    position: np.ndarray
+
+
+def view(twin: Twin, camera: Camera = D435, turn: float = 0.0) -> View:
+    """The robot's camera view, turned `turn` radians about the vertical through the camera
+    (as when the robot turns in place)."""
     position, forward, up = twin.optical_pose("camera_color_optical_frame")
+    c, s = math.cos(turn), math.sin(turn)
+    yaw = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    forward, up = yaw @ forward, yaw @ up
     rgb, depth = twin.render(camera, position, forward, up, depth=True)
+    right, down = np.cross(forward, up), -up
+    return View(rgb, depth, np.stack([right, down, forward], axis=1), position)
+
+
+def pose_arguments(v: View) -> List[str]:
+    return [f"{x:.9f}" for x in list(v.rotation.flatten()) + list(v.position)]
+
+
+def look(twin: Twin, tool: str, candidates: Sequence[Tuple[str, float, float]] = (),
+         camera: Camera = D435, turn: float = 0.0, priors: Sequence[View] = ()) -> Frame:
+    """What the detector makes of the robot's view; each candidate (class, x, y) is judged
+    for a verified absence, on the depth of the `priors` (views taken before) and this one."""
+    now = view(twin, camera, turn)
     f = camera.fy
     cx, cy = camera.principal_point
-    right, down = np.cross(forward, up), -up
-    rotation = np.stack([right, down, forward], axis=1)  # world from optical
-    pose = [f"{v:.9f}" for v in list(rotation.flatten()) + list(position)]
     asked = [item for cls, x, y in candidates for item in ("--candidate", cls, str(x), str(y))]
     with tempfile.TemporaryDirectory() as folder:
         colour_path, depth_path = f"{folder}/colour.png", f"{folder}/depth.png"
-        cv2.imwrite(colour_path, cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-        cv2.imwrite(depth_path, np.round(depth * 1000.0).astype(np.uint16))
+        cv2.imwrite(colour_path, cv2.cvtColor(now.rgb, cv2.COLOR_RGB2BGR))
+        cv2.imwrite(depth_path, np.round(now.depth * 1000.0).astype(np.uint16))
+        before = []
+        for i, prior in enumerate(priors):
+            path = f"{folder}/prior{i}.png"
+            cv2.imwrite(path, np.round(prior.depth * 1000.0).astype(np.uint16))
+            before += ["--prior", path, *pose_arguments(prior)]
         result = subprocess.run([tool, CLASSES, str(f), str(f), str(cx), str(cy), colour_path,
-                                 depth_path, "--world-from-camera", *pose, *asked],
+                                 depth_path, "--world-from-camera", *pose_arguments(now), *asked,
+                                 *before],
                                 check=True, capture_output=True, text=True)
     out = json.loads(result.stdout)
-    seen = [Seen(d["class"], position + rotation @ np.asarray(d["position"]), d["diameter"],
-                 d["lying_yaw"]) for d in out["detections"]]
-    return Frame(seen, out["rejections"], [a["clearly_empty"] for a in out["absence"]], rgb)
+    seen = [Seen(d["class"], now.position + now.rotation @ np.asarray(d["position"]),
+                 d["diameter"], d["lying_yaw"]) for d in out["detections"]]
+    return Frame(seen, out["rejections"], [a["seen_empty"] for a in out["absence"]], now.rgb)
 
 
 def axis_point(twin: Twin, name: str) -> np.ndarray:

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from adm_sim.twin import CanSpec
-from scenes import Frame, add_box, axis_point, detect_frame_tool, light, look, make_twin
+from scenes import Frame, add_box, axis_point, detect_frame_tool, light, look, make_twin, view
 
 TOOL = detect_frame_tool()
 pytestmark = pytest.mark.skipif(TOOL is None, reason="build the workspace first (detect_frame)")
@@ -107,20 +107,61 @@ def test_dim_light_down_to_a_tenth(level):
                          **light(level))
     found = errors_by_can(frame, truth)
     assert all(len(e) == 1 and e[0] < 0.01 for e in found.values()), (level, found)
-    assert frame.clearly_empty == [False, False]
+    assert frame.seen_empty == [False, False]
 
 
 @pytest.mark.parametrize("level", [0.05, 0.02])
 def test_darker_still_the_can_is_missed_but_never_judged_absent(level):
     frame, _ = scene(UPRIGHT, candidates=[("red_can", 0.55, 0.05), ("blue_can", 0.6, -0.12)],
                      **light(level))
-    assert frame.clearly_empty == [False, False], frame.detections
+    assert frame.seen_empty == [False, False], frame.detections
 
 
-def test_an_empty_spot_in_view_is_clearly_empty():
+def test_an_empty_spot_in_view_is_seen_empty():
     # The absence check can say "not there": a candidate on bare floor 0.15 m from the cans.
     frame, _ = scene(UPRIGHT, candidates=[("red_can", 0.55, 0.2)])
-    assert frame.clearly_empty == [True]
+    assert frame.seen_empty == [True]
+
+
+# A spot on a corner of the 2 cm voxel grid, so that the can's volume is 2 x 2 columns of
+# voxels (16, from 3 to 12 cm), and the robot's views turned so that it lies at their edges,
+# found by rendering: turned TURN_LEFT radians the camera's rays cross 13 of the 16,
+# TURN_RIGHT 12, and the two together all of them.
+SPOT = ("red_can", 0.56, 0.06)
+TURN_LEFT, TURN_RIGHT = 0.76, -0.48
+
+
+def test_a_can_pushed_out_of_view_is_judged_absent_from_several_frames():
+    twin = make_twin([CanSpec("c1", *SPOT)])
+    try:
+        there = view(twin)
+        assert twin.push_can("c1", 0.55, 0.9)  # out of every view below
+        for _ in range(30):
+            twin.step()
+        spot = [SPOT]
+        left = view(twin, turn=TURN_LEFT)
+        # Neither turned view alone sees the whole volume the can stood in, nor do both
+        # together with the view that saw the can: the can's inside is what it hid.
+        assert look(twin, TOOL, spot, turn=TURN_RIGHT).seen_empty == [False]
+        assert look(twin, TOOL, spot, turn=TURN_LEFT).seen_empty == [False]
+        assert look(twin, TOOL, spot, turn=TURN_RIGHT, priors=[there]).seen_empty == [False]
+        assert look(twin, TOOL, spot, priors=[there]).seen_empty == [True]  # straight on
+        # The two halves together, after the view that saw it there: absent.
+        assert look(twin, TOOL, spot, turn=TURN_RIGHT, priors=[there, left]).seen_empty == [True]
+    finally:
+        twin.close()
+
+
+@pytest.mark.parametrize("level", [0.05, 0.02])
+def test_a_can_missed_in_dim_light_is_never_absent_over_several_views(level):
+    twin = make_twin(UPRIGHT, **light(level))
+    try:
+        views = [view(twin, turn=t) for t in (TURN_LEFT, 0.0, TURN_RIGHT)]
+        frame = look(twin, TOOL, [("red_can", 0.55, 0.05), ("blue_can", 0.6, -0.12)],
+                     priors=views)
+        assert frame.seen_empty == [False, False], frame.detections
+    finally:
+        twin.close()
 
 
 @pytest.mark.parametrize("colour", [(1.0, 0.75, 0.45), (1.0, 0.6, 0.3), (1.0, 0.5, 0.2)],

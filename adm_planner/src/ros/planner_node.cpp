@@ -67,7 +67,11 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   pnh_.param("tick_stall_timeout", tick_stall_timeout_, tick_stall_timeout_);
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
-  map_sub_ = nh_.subscribe("map", 1, &PlannerNode::onMap, this);
+  map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+      "map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &map_); });
+  low_obstacles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+      "perception/low_obstacles", 1,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &low_obstacles_); });
   changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
   sweep_sub_ = nh_.subscribe("aerial/sweeps", 10, &PlannerNode::onSweep, this);
   status_pub_ = nh_.advertise<adm::PlannerStatus>("planner/status", 10, true);
@@ -184,14 +188,15 @@ void PlannerNode::onReconfigure(adm::PlannerConfig& config, std::uint32_t) {
                                                             << ", sigma_min " << config.sigma_min);
 }
 
-void PlannerNode::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+void PlannerNode::onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg,
+                         nav_msgs::OccupancyGrid::ConstPtr* into) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height ||
       !(msg->info.resolution > 0.0)) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "ignoring a map whose size does not match its data");
     return;
   }
-  map_ = msg;
+  *into = msg;
 }
 
 std::map<EntityId, MemoryRecord> PlannerNode::recordsOf(
@@ -334,18 +339,25 @@ ValidationContext PlannerNode::validationContext(const ExecutionState& state) {
   context.now = ros::Time::now().toSec();
   context.sigma_min = retrieval_.sigma_min;
   context.decay_horizon = retrieval_.decay_horizon;
-  if (map_) {
-    // A pose on an occupied cell (>= 65, as the executor's standoff check) is not a place to
-    // drive to; unknown cells pass, since SLAM maps are mostly unknown at first.
-    context.traversable = [map = map_](double x, double y) {
-      const auto& info = map->info;
-      const int col = static_cast<int>(std::floor((x - info.origin.position.x) / info.resolution));
-      const int row = static_cast<int>(std::floor((y - info.origin.position.y) / info.resolution));
-      if (col < 0 || row < 0 || col >= static_cast<int>(info.width) ||
-          row >= static_cast<int>(info.height)) {
-        return false;
-      }
-      return map->data[static_cast<std::size_t>(row) * info.width + col] < 65;
+  if (map_ || low_obstacles_) {
+    // A pose on an occupied cell (>= 65, as the executor's standoff check) of the LiDAR's map
+    // or of what the depth camera saw below its plane is not a place to drive to; unknown
+    // cells pass, since SLAM maps are mostly unknown at first. Off the LiDAR's map is no
+    // place either; off the camera's grid is only not seen yet.
+    context.traversable = [map = map_, low = low_obstacles_](double x, double y) {
+      const auto free_in = [x, y](const nav_msgs::OccupancyGrid& grid, bool outside) {
+        const auto& info = grid.info;
+        const int col =
+            static_cast<int>(std::floor((x - info.origin.position.x) / info.resolution));
+        const int row =
+            static_cast<int>(std::floor((y - info.origin.position.y) / info.resolution));
+        if (col < 0 || row < 0 || col >= static_cast<int>(info.width) ||
+            row >= static_cast<int>(info.height)) {
+          return outside;
+        }
+        return grid.data[static_cast<std::size_t>(row) * info.width + col] < 65;
+      };
+      return (!map || free_in(*map, false)) && (!low || free_in(*low, true));
     };
   }
   return context;

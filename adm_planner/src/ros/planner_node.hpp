@@ -67,7 +67,10 @@ class PlannerNode {
   };
 
   bool readParameters();
-  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  /// The LiDAR's map (`map`) or what the depth camera saw below the LiDAR's plane
+  /// (`perception/low_obstacles`), each kept for the validator's pose check.
+  void onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg,
+              nav_msgs::OccupancyGrid::ConstPtr* into);
   void onChanges(const adm::MemoryChange::ConstPtr& msg);
   void onSweep(const adm::AerialSweep::ConstPtr& msg);
   void onReconfigure(adm::PlannerConfig& config, std::uint32_t level);
@@ -181,8 +184,9 @@ class PlannerNode {
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<ActionClient> executor_;
   std::unique_ptr<dynamic_reconfigure::Server<adm::PlannerConfig>> reconfigure_;
-  ros::Subscriber map_sub_;
+  ros::Subscriber map_sub_, low_obstacles_sub_;
   nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
+  nav_msgs::OccupancyGrid::ConstPtr low_obstacles_;  ///< the same; may be null
   ros::Subscriber changes_sub_;
   ros::Subscriber sweep_sub_;
   ros::Publisher status_pub_;

@@ -34,11 +34,8 @@ struct DetectorConfig {
   /// filter: a can filling a close-up frame has 20,000, and the filter's k-d tree search on
   /// them cost 0.1 s a frame, while its centroid and covariance need far fewer.
   std::size_t max_blob_points = 1500;
-  memory::AbsenceRule absence;  ///< the file's absence_match_radius, absence_confidence
-  double absence_range = 2.0;   ///< candidates farther away are not judged absent
-  /// How much farther than a silhouette point the depth must read for the camera to see
-  /// through it; well below a can's radius, so a can that HSV missed is never "seen through".
-  double see_through_margin = 0.02;
+  memory::AbsenceRule absence;     ///< the file's absence_match_radius, absence_confidence
+  double absence_range = 2.0;      ///< candidates farther away are not judged absent
   double max_floor_height = 0.15;  ///< metres: a can's axis point higher is not on the floor
   /// Dim light: the HSV ranges' V floor drops to this share of the scene's bright level (its
   /// 90th-percentile V), never below min_value, so a can in a dim room still segments.
@@ -93,21 +90,6 @@ Eigen::Vector3d backProject(double u, double v, double z, const CameraModel& cam
 /// Whether a point in the optical frame projects into the image, within range.
 bool inFrustum(const Eigen::Vector3d& p, const CameraModel& camera, double min_depth,
                double max_depth);
-
-/// Points of the silhouette a standing can would show the camera at `eye` if its axis met
-/// the floor at `base` (both in one frame, z up): on its axis and on both flanks (0.8 of the
-/// radius, across the line of sight) at 0.3, 0.6 and 0.9 of its height.
-std::vector<Eigen::Vector3d> silhouettePoints(const Eigen::Vector3d& base,
-                                              const Eigen::Vector3d& eye, double radius,
-                                              double height);
-
-/// Whether a can at these silhouette points (optical frame) would be clearly visible and the
-/// camera sees that it is not there: every point projects into the image within
-/// [min_depth, max_range], and the depth there reads farther than the point by more than
-/// `margin` (the camera sees through it to what lies behind). A can that segmentation
-/// missed, anything in front, or a pixel without depth makes it false.
-bool clearlyEmpty(const std::vector<Eigen::Vector3d>& points, const cv::Mat& depth_m,
-                  const CameraModel& camera, double min_depth, double max_range, double margin);
 
 /// Whether a detection's axis point (base frame, z up from the floor) is low enough to be a
 /// container standing or lying on the floor, not one held in the gripper.

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <unordered_map>
 #include <vector>
 
@@ -25,7 +26,19 @@ struct SeenSpaceConfig {
   double prob_miss = 0.4;
   double clamp_min = 0.12;
   double clamp_max = 0.97;
-  int pixel_stride = 4;  ///< a depth frame is ray cast at every stride-th pixel in u and v
+  /// About this many rays a frame, whatever the camera's size (pixelStride); 0: every pixel.
+  int rays_per_frame = 6400;
+  /// m: no voxel above it is kept. What the tree is for (a can's volume, what lies below the
+  /// LiDAR's plane) is lower, and the free air above would be most of the tree.
+  double max_height = 0.3;
+};
+
+/// Where the robot is in the map at a frame's stamp, as a disc in x and y: its base, or its
+/// gripper and what it holds.
+struct Footprint {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  bool covers(const Eigen::Vector3d& p) const { return (p.head<2>() - centre).norm() < radius; }
 };
 
 /// What a volume's voxels show: how many there are, and how many have never been seen,
@@ -39,15 +52,19 @@ struct VolumeEvidence {
   bool seenEmpty() const { return voxels > 0 && unknown == 0 && occupied == 0 && stale == 0; }
 };
 
-/// A stamped occupancy octree of what the depth camera saw: OctoMap's OcTree for the
-/// occupancy (log-odds over every frame, so one bad frame does not undo several good ones),
-/// and beside it, per voxel, the stamp of the last frame that observed it. OctoMap's
-/// OcTreeStamped stamps nodes with the wall clock's seconds; here the frame's stamp counts.
+/// The stride in u and v at which a `width` x `height` frame gives about `rays` rays (1, every
+/// pixel, for rays 0): 424 x 240 for 6400 rays, every 4th pixel; 640 x 360, every 6th.
+int pixelStride(int width, int height, int rays);
+
 /// Whether the voxel of edge `step` centred at `centre` lies whole inside the upright cylinder
 /// of `radius` and `height` standing on `base`.
 bool wholeVoxelInside(const Eigen::Vector3d& centre, double step, const Eigen::Vector3d& base,
                       double radius, double height);
 
+/// A stamped occupancy octree of what the depth camera saw: OctoMap's OcTree for the
+/// occupancy (log-odds over every frame, so one bad frame does not undo several good ones),
+/// and beside it, per voxel, the stamp of the last frame that observed it. OctoMap's
+/// OcTreeStamped stamps nodes with the wall clock's seconds; here the frame's stamp counts.
 class SeenSpace {
  public:
   explicit SeenSpace(const SeenSpaceConfig& config);
@@ -57,9 +74,11 @@ class SeenSpace {
   void insert(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
               double stamp);
   /// A depth frame (metres, 0 or non-finite: no return) from a camera at `map_from_camera`
-  /// (optical frame) at `stamp`, at every pixel_stride-th pixel.
+  /// (optical frame) at `stamp`, at every pixelStride-th pixel. Returns within a disc of
+  /// `robot` are the robot itself, not put in.
   void insertDepth(const cv::Mat& depth_m, const CameraModel& camera,
-                   const Eigen::Isometry3d& map_from_camera, double stamp);
+                   const Eigen::Isometry3d& map_from_camera, double stamp,
+                   const std::vector<Footprint>& robot = {});
 
   /// The evidence over the voxels that lie whole inside an upright cylinder (map frame) of
   /// `radius` and `height` standing on `base`, against `since`. Start it above the floor's
@@ -67,8 +86,14 @@ class SeenSpace {
   VolumeEvidence cylinder(const Eigen::Vector3d& base, double radius, double height,
                           double since) const;
 
-  /// The centres of the occupied leaves (for rviz).
-  std::vector<Eigen::Vector3d> occupiedCentres() const;
+  /// Forgets everything seen.
+  void clear() {
+    tree_.clear();
+    last_seen_.clear();
+  }
+
+  /// The centres of the occupied leaves with z in [z_from, z_to] (for rviz: above the floor).
+  std::vector<Eigen::Vector3d> occupiedCentres(double z_from, double z_to) const;
   const octomap::OcTree& tree() const { return tree_; }
   double resolution() const { return tree_.getResolution(); }
 
@@ -77,5 +102,31 @@ class SeenSpace {
   octomap::OcTree tree_;
   std::unordered_map<octomap::OcTreeKey, double, octomap::OcTreeKey::KeyHash> last_seen_;
 };
+
+/// A floor grid in the map frame, as nav_msgs/OccupancyGrid lays it out: row-major from
+/// `origin` (the corner of cell 0), `cell` metres a cell.
+struct FloorGrid {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  double cell = 0.05;
+  int width = 0;
+  int height = 0;
+  std::vector<std::int8_t> data;  ///< 100 occupied, 0 free (nothing unknown: see lowObstacles)
+};
+
+/// The grid of `cell` metres over the box of everything `space` has seen (no data).
+FloorGrid seenBox(const SeenSpace& space, double cell);
+
+/// What lies on the floor below the LiDAR's plane, on the cells of `grid` (its data is
+/// replaced): 100 where an occupied voxel lies with its centre between `z_from` and `z_to`,
+/// else 0, not unknown, so that a costmap's static layer can take the maximum of this grid
+/// and the LiDAR's map of the same geometry.
+FloorGrid lowObstacles(const SeenSpace& space, FloorGrid grid, double z_from, double z_to);
+
+/// The evidence on the volume of a container of `radius` and `height` standing at `spot`
+/// (map; z the height of its centroid, as memory's candidates carry it, or 0 for a report
+/// on the floor), against `since`: from one and a half voxels above its base, since the
+/// floor's own hits leave the voxel it lies in occupied, to its top.
+VolumeEvidence containerVolume(const SeenSpace& space, const Eigen::Vector3d& spot, double radius,
+                               double height, double since);
 
 }  // namespace adm::perception
