@@ -55,6 +55,16 @@ def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float
     return predicate()
 
 
+def wait_for_sim(predicate: Callable[[], bool], timeout: float) -> bool:
+    """wait_for in simulated time (the twin's /clock), which runs at its own pace."""
+    deadline = rospy.get_time() + timeout
+    while not rospy.is_shutdown() and rospy.get_time() < deadline:
+        if predicate():
+            return True
+        rospy.sleep(0.5)
+    return predicate()
+
+
 class MemoryClient:
     """Publishes observations and watches change sets and memory diagnostics."""
 

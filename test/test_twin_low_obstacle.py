@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 import threading
 import unittest
@@ -19,6 +20,9 @@ import yaml
 from adm.msg import PlannerStatus
 from nav_msgs.msg import OccupancyGrid
 from std_msgs.msg import String
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from memory_helpers import wait_for_sim  # noqa: E402
 
 CUP = (0.75, 0.0)     # test/fixtures/twin_lying_cup.yaml, lying across the way to c1
 CLEARANCE = 0.25      # m: the twin base's half diagonal (0.186) and half the cup's length (0.06)
@@ -49,12 +53,7 @@ class TwinLowObstacle(unittest.TestCase):
         self.grid = msg
 
     def wait(self, condition, timeout: float) -> bool:
-        deadline = rospy.get_time() + timeout
-        while not rospy.is_shutdown() and rospy.get_time() < deadline:
-            if condition():
-                return True
-            rospy.sleep(0.5)
-        return condition()
+        return wait_for_sim(condition, timeout)
 
     def cup_in_grid(self) -> bool:
         """An occupied cell of the newest low-obstacle grid within 0.1 m of the cup."""

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
 import sys
 import threading
@@ -38,6 +39,9 @@ import yaml
 from adm.msg import ObservationArray, PlannerStatus, SkillOutcome
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from std_msgs.msg import String
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from memory_helpers import wait_for_sim  # noqa: E402
 
 SCENARIO = "rendered"
 SILENCE = 5.0  # s the Tello link is silent in the rendered scenario
@@ -113,12 +117,7 @@ class TwinMission(unittest.TestCase):
                     (self.absences if o.absent else self.observations).append(report)
 
     def wait(self, condition, timeout: float) -> bool:
-        deadline = rospy.get_time() + timeout
-        while not rospy.is_shutdown() and rospy.get_time() < deadline:
-            if condition():
-                return True
-            rospy.sleep(0.5)
-        return condition()
+        return wait_for_sim(condition, timeout)
 
     def localization_errors(self) -> Dict[str, List[float]]:
         """Each positive observation against the truth published just before it (1 Hz): the
