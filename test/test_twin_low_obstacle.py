@@ -87,13 +87,21 @@ class TwinLowObstacle(unittest.TestCase):
     def test_the_cup_is_avoided_and_a_plan_onto_it_refused(self) -> None:
         self.assertTrue(self.wait(lambda: rospy.get_time() > 0, 60), "no /clock")
         start = rospy.get_time()
+        # Once the camera has put the cup on the grid, the next plan drives onto it: asked
+        # earlier, the validator could not know the cup, and the robot would push it.
+        self.assertTrue(self.wait(self.cup_in_grid, 120),
+                        "the cup never reached perception/low_obstacles")
+        control = urllib.request.Request(
+            FAKE_SERVER + "/control", method="POST",
+            data=json.dumps({"script": ["onto_obstacle"], "default": "valid"}).encode())
+        with urllib.request.urlopen(control, timeout=5) as response:
+            self.assertTrue(json.load(response)["ok"])
         done = self.wait(lambda: self.status is not None and self.status.state == "done", 700)
         with self.lock:
             truth = self.truths[-1] if self.truths else {}
             first = self.truths[0] if self.truths else {}
         self.assertTrue(done, f"no mission end: {self.status}; truth {truth}")
         self.assertEqual(truth.get("correct"), 2, truth)
-        self.assertTrue(self.cup_in_grid(), "the cup is not on perception/low_obstacles")
         # Avoided: the physics never moved it, and the base kept clear of it all the way.
         moved = math.dist(first["cans"]["cup"][:2], truth["cans"]["cup"][:2])
         self.assertLess(moved, 0.01, f"the robot pushed the cup {moved:.3f} m")

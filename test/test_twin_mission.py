@@ -250,7 +250,8 @@ class TwinMission(unittest.TestCase):
         verdicts = self.absence_verdicts()
         print(f"twin absences ({SCENARIO}): {len(verdicts['true'])} true, "
               f"{len(verdicts['false'])} false, {len(verdicts['moving'])} of a can moving")
-        self.assertFalse(verdicts["false"], f"absences of cans that were there: {verdicts['false']}")
+        self.assertFalse(verdicts["false"],
+                         f"absences of cans that were there: {verdicts['false']}")
         if SCENARIO != "faults":  # rendered sensors: onboard_detector and its SeenSpace
             with self.lock:
                 counters = dict(self.detector_counters)

@@ -163,8 +163,11 @@ def ray_passes_near(origin: np.ndarray, direction: np.ndarray, point: np.ndarray
     return float(np.linalg.norm(point - origin - along * unit)) <= radius
 
 
-def ground_shift(u: float, v: float, K: np.ndarray, height: float,
-                 newer: Tuple[np.ndarray, np.ndarray], older: Tuple[np.ndarray, np.ndarray]) -> float:
+Pose = Tuple[np.ndarray, np.ndarray]  # a camera's rotation and position in the map
+
+
+def ground_shift(u: float, v: float, K: np.ndarray, height: float, newer: Pose,
+                 older: Pose) -> float:
     """How far the ground point of pixel (u, v), on the plane at `height` (where to_ground puts
     an object of that height: half way up), moves between two camera poses (R, t): the error
     of a frame taken at one of them but placed at the other. Infinite when either ray misses
