@@ -116,10 +116,14 @@ class TwinMoveBase:
             self.server.set_aborted(text="no map or no robot pose")
             return
         route = self.waypoints(robot[:2], (gx, gy), list(self.containers), self.low_obstacles)
-        if route is None and (self.containers or self.low_obstacles[0]):
-            # move_base's recovery: clear the obstacle layer and plan on the map alone.
-            rospy.logwarn("move_base (twin): no path around the containers and the low "
-                          "obstacles; planning on the map")
+        # move_base's recovery: clear a layer and plan again; the camera's low obstacles first
+        # (their 5 cm cells, inflated, can close a bin's standoff), then memory's containers.
+        if route is None and self.low_obstacles[0]:
+            rospy.logwarn("move_base (twin): no path around the low obstacles; planning "
+                          "without them")
+            route = self.waypoints(robot[:2], (gx, gy), list(self.containers))
+        if route is None and self.containers:
+            rospy.logwarn("move_base (twin): no path around the containers; planning on the map")
             route = self.waypoints(robot[:2], (gx, gy), [])
         if route is None:
             self.server.set_aborted(text="no path to the goal")
