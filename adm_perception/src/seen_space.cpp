@@ -149,4 +149,32 @@ FloorGrid lowObstacles(const SeenSpace& space, FloorGrid grid, double z_from, do
   return grid;
 }
 
+FloorGrid floorSeen(const SeenSpace& space, FloorGrid grid, double floor_band) {
+  const double cell = grid.cell;
+  grid.data.assign(static_cast<std::size_t>(std::max(0, grid.width) * std::max(0, grid.height)),
+                   -1);
+  if (grid.data.empty() || !(cell > 0.0)) return grid;
+  const octomap::OcTree& tree = space.tree();
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    // A leaf may be a pruned block, deeper and wider than a cell: it counts when it reaches
+    // down into the band, on every cell its footprint covers.
+    const double half = it.getSize() / 2.0;
+    if (it.getZ() - half > floor_band && !tree.isNodeOccupied(*it)) continue;
+    const int col0 =
+        static_cast<int>(std::floor((it.getX() - half - grid.origin.x()) / cell + 1e-9));
+    const int row0 =
+        static_cast<int>(std::floor((it.getY() - half - grid.origin.y()) / cell + 1e-9));
+    const int col1 =
+        static_cast<int>(std::ceil((it.getX() + half - grid.origin.x()) / cell - 1e-9));
+    const int row1 =
+        static_cast<int>(std::ceil((it.getY() + half - grid.origin.y()) / cell - 1e-9));
+    for (int row = std::max(0, row0); row < std::min(grid.height, row1); ++row) {
+      for (int col = std::max(0, col0); col < std::min(grid.width, col1); ++col) {
+        grid.data[static_cast<std::size_t>(row) * grid.width + col] = 0;
+      }
+    }
+  }
+  return grid;
+}
+
 }  // namespace adm::perception

@@ -245,5 +245,35 @@ TEST(SeenSpace, WhatLiesBelowTheLidarsPlaneIsAnObstacleOnTheFloorGrid) {
   EXPECT_EQ(cellAt(on_map, 1.05, 0.05), 100);
 }
 
+TEST(SeenSpace, TheFloorIsSeenWhereARayReachedItOrSomethingOnItWasHit) {
+  SeenSpace space(config());
+  // On the cells of a grid 0.1 m from (0.5, -0.5), 10 x 10, with the band 0.05 m:
+  // - straight down onto the floor at (1.005, 0.005): the column's free voxels and the floor's
+  //   hit (voxel centre (1.01, 0.01, 0.01)) all fall in the cell x 1.0-1.1, y 0-0.1;
+  // - across the arena at z 0.205, from x 0.505 to a hit at x 0.905 (y 0.355): free voxels
+  //   above the band prove nothing below; the hit (centre (0.91, 0.35, 0.21)) is a thing
+  //   that was seen, in the cell x 0.9-1.0, y 0.3-0.4;
+  // - across at z 0.035, from x 0.505 to a hit at x 0.805 (y -0.245): free voxels 0.51 .. 0.79
+  //   and the hit at 0.81, all in the band, in the cells x 0.5-0.6 .. 0.8-0.9 of row y -0.3--0.2.
+  space.insert({Eigen::Vector3d(1.005, 0.005, 0.0)}, Eigen::Vector3d(1.005, 0.005, 0.25), 1.0);
+  space.insert({Eigen::Vector3d(0.905, 0.355, 0.205)}, Eigen::Vector3d(0.505, 0.355, 0.205), 1.0);
+  space.insert({Eigen::Vector3d(0.805, -0.245, 0.035)}, Eigen::Vector3d(0.505, -0.245, 0.035), 1.0);
+  FloorGrid map;
+  map.origin = Eigen::Vector2d(0.5, -0.5);
+  map.cell = 0.1;
+  map.width = map.height = 10;
+  const FloorGrid seen = floorSeen(space, map, 0.05);
+  ASSERT_EQ(seen.data.size(), 100u);
+  EXPECT_EQ(std::count(seen.data.begin(), seen.data.end(), 0), 6);
+  EXPECT_EQ(std::count(seen.data.begin(), seen.data.end(), -1), 94);
+  EXPECT_EQ(cellAt(seen, 1.05, 0.05), 0);
+  EXPECT_EQ(cellAt(seen, 0.95, 0.35), 0);
+  EXPECT_EQ(cellAt(seen, 0.65, 0.35), -1);  // under the ray at 0.2 m
+  for (const double x : {0.55, 0.65, 0.75, 0.85}) EXPECT_EQ(cellAt(seen, x, -0.25), 0) << x;
+  // Nothing seen: the whole grid is unknown.
+  const FloorGrid none = floorSeen(SeenSpace(config()), map, 0.05);
+  EXPECT_EQ(std::count(none.data.begin(), none.data.end(), -1), 100);
+}
+
 }  // namespace
 }  // namespace adm::perception

@@ -44,6 +44,7 @@ CompletionVerdict missionCompletion(const CompletionInputs& in,
                                     const memory::StaticMemory& statics) {
   const std::string work = workLeft(in, statics);
   if (!work.empty()) return {false, work};
+  if (!in.unexplored.empty()) return {false, in.unexplored};
   int sweeps = 0;
   for (const Time started : in.sweep_starts) sweeps += started >= in.settled_since ? 1 : 0;
   if (sweeps < in.sweeps_required) {

@@ -104,10 +104,23 @@ void RecedingHorizon::retireExpectations(const std::map<EntityId, Status>& memor
   }
 }
 
+bool RecedingHorizon::explore(const Step& lookout) {
+  if (!waitingForEvidence() || complete_ || planning_) return false;
+  plan_ = {lookout};
+  exploring_ = true;
+  restart_idle_clock_ = true;
+  return true;
+}
+
 void RecedingHorizon::dispatchAborted(const std::string& why) {
   restart_idle_clock_ = true;
   in_flight_ = false;
   preempt_ = false;
+  if (exploring_) {  // a lookout the recheck refused: still waiting, nothing to replan
+    exploring_ = false;
+    plan_.clear();
+    return;
+  }
   if (!pending_replan_) requestReplan(ReplanReason::kMemoryChange, why);
 }
 
@@ -162,6 +175,11 @@ void RecedingHorizon::onChanges(const std::vector<FieldChange>& changes, const M
   if (waiting_for_evidence_) {
     waiting_for_evidence_ = false;
     requestReplan(ReplanReason::kMemoryChange, "new evidence after: " + rejected_why_);
+    if (in_flight_) {
+      preempt_ = true;  // the lookout's drive: the evidence it was looking for has come
+    } else {
+      exploring_ = false;
+    }
     return;
   }
   if (plan_.empty()) return;
@@ -177,6 +195,11 @@ void RecedingHorizon::onOutcome(bool success, const std::string& why) {
   restart_idle_clock_ = true;
   in_flight_ = false;
   preempt_ = false;
+  if (exploring_) {  // whatever the lookout showed comes as evidence, not as an outcome
+    exploring_ = false;
+    plan_.clear();
+    return;
+  }
   if (pending_replan_) return;  // the plan was already dropped for a memory change
   if (!success) {
     requestReplan(ReplanReason::kExecutionFailed, why);
@@ -227,6 +250,11 @@ Decision RecedingHorizon::decideNow() {
   if (in_flight_) return {Decision::Action::kWait, pending_reason_, "a skill is in flight"};
   if (complete_) return {Decision::Action::kDone, pending_reason_, "the goal is complete"};
   if (waiting_for_evidence_) {
+    if (exploring_ && !plan_.empty()) {
+      in_flight_ = true;
+      return {Decision::Action::kDispatch, ReplanReason::kPlanRejected,
+              "exploring while: " + rejected_why_};
+    }
     return {Decision::Action::kWait, ReplanReason::kPlanRejected, rejected_why_};
   }
   if (pending_replan_) {

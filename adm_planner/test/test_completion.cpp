@@ -34,6 +34,14 @@ TEST(Completion, ACanStillOnTheFloorKeepsTheMissionOpen) {
   EXPECT_EQ(v.why, "entity 6 (red_can) still needs delivering");
 }
 
+TEST(Completion, FloorNobodyHasSeenInReachKeepsTheMissionOpen) {
+  auto in = swept({record(1, "red_can", 3, 1, 0.9, Status::kDelivered, 50.0)});
+  in.unexplored = "floor nobody has seen: 40 cells in view of a lookout at (2.60, -1.20)";
+  const CompletionVerdict v = missionCompletion(in, testing::statics());
+  EXPECT_FALSE(v.complete);
+  EXPECT_EQ(v.why, in.unexplored);
+}
+
 TEST(Completion, AFailedCanStillNeedsDelivering) {
   const auto in = swept({record(4, "blue_can", 1, 1, 0.9, Status::kFailed, 95.0)});
   EXPECT_FALSE(missionCompletion(in, testing::statics()).complete);

@@ -142,6 +142,58 @@ TEST_F(ControllerTest, AnEmptyOrRejectedPlanWaitsForNewEvidence) {
   EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
 }
 
+Step lookout() { return Step{"navigate", 0, "", Pose2D{1.0, 2.0, 0.5}}; }
+
+TEST_F(ControllerTest, WhileWaitingForEvidenceALookoutIsExploredAndTheWaitResumes) {
+  EXPECT_FALSE(loop_.explore(lookout()));  // planning comes first: nothing to wait for yet
+  loop_.decide();
+  loop_.planRejected("no retrieved entity");
+  EXPECT_TRUE(loop_.waitingForEvidence());
+  ASSERT_TRUE(loop_.explore(lookout()));
+  EXPECT_FALSE(loop_.explore(lookout()));  // one lookout at a time
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kDispatch);
+  EXPECT_EQ(loop_.next().pose->x, 1.0);
+  EXPECT_TRUE(loop_.exploring());
+  EXPECT_EQ(loop_.decide().action, Action::kWait);  // in flight
+  // Arrived and nothing new: still waiting, ready for the next lookout; failing is the same.
+  loop_.onOutcome(true, "");
+  EXPECT_FALSE(loop_.exploring());
+  EXPECT_TRUE(loop_.waitingForEvidence());
+  EXPECT_EQ(loop_.decide().action, Action::kWait);
+  ASSERT_TRUE(loop_.explore(lookout()));
+  loop_.decide();
+  loop_.onOutcome(false, "navigate failed: no path");
+  EXPECT_TRUE(loop_.waitingForEvidence());
+  EXPECT_EQ(loop_.decide().action, Action::kWait);
+  // A lookout the dispatch recheck refuses goes back to waiting, not to planning.
+  ASSERT_TRUE(loop_.explore(lookout()));
+  loop_.decide();
+  loop_.dispatchAborted("recheck: pose on an obstacle");
+  EXPECT_TRUE(loop_.waitingForEvidence());
+  EXPECT_EQ(loop_.decide().action, Action::kWait);
+}
+
+TEST_F(ControllerTest, EvidenceDuringTheLookoutsDrivePreemptsItAndPlans) {
+  loop_.decide();
+  loop_.planRejected("no retrieved entity");
+  ASSERT_TRUE(loop_.explore(lookout()));
+  ASSERT_EQ(loop_.decide().action, Action::kDispatch);
+  loop_.onChanges({{9, Field::kClass}}, view({}));  // the camera saw a can on the way
+  EXPECT_EQ(loop_.decide().action, Action::kPreempt);
+  EXPECT_EQ(loop_.decide().action, Action::kWait);  // until the cancel's outcome
+  loop_.onOutcome(false, "preempted");
+  const Decision d = loop_.decide();
+  EXPECT_EQ(d.action, Action::kReplan);
+  EXPECT_EQ(d.reason, ReplanReason::kMemoryChange);
+  // Evidence before the lookout went out: no drive, a plan.
+  loop_.planRejected("no retrieved entity");
+  ASSERT_TRUE(loop_.explore(lookout()));
+  loop_.onChanges({{9, Field::kClass}}, view({}));
+  EXPECT_FALSE(loop_.exploring());
+  EXPECT_EQ(loop_.decide().action, Action::kReplan);
+}
+
 TEST_F(ControllerTest, EvidenceThatArrivesWhilePlanningIsNotLost) {
   ASSERT_EQ(loop_.decide().action, Action::kReplan);
   loop_.onChanges({{3, Field::kClass}}, view({}));  // a new entity while the backend thinks

@@ -103,6 +103,7 @@ class OnboardDetector {
     pnh.param("gripper_radius", gripper_radius_, gripper_radius_);
     pnh.param("low_obstacles/cell", low_obstacle_cell_, low_obstacle_cell_);
     pnh.param("low_obstacles/max_height", low_obstacle_height_, low_obstacle_height_);
+    pnh.param("floor_seen/band", floor_band_, floor_band_);
     color_sub_.subscribe(nh_, pnh.param<std::string>("color_topic", "camera/color/image_raw"), 5);
     depth_sub_.subscribe(
         nh_, pnh.param<std::string>("depth_topic", "camera/aligned_depth_to_color/image_raw"), 5);
@@ -120,6 +121,8 @@ class OnboardDetector {
     markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("perception/seen_space", 1);
     low_obstacles_pub_ =
         nh_.advertise<nav_msgs::OccupancyGrid>("perception/low_obstacles", 1, /*latch=*/true);
+    floor_seen_pub_ =
+        nh_.advertise<nav_msgs::OccupancyGrid>("perception/floor_seen", 1, /*latch=*/true);
     timer_ = nh_.createTimer(ros::Duration(1.0), &OnboardDetector::publishDiagnostics, this);
     space_thread_ = std::thread(&OnboardDetector::seenSpaceLoop, this);
   }
@@ -355,7 +358,7 @@ class OnboardDetector {
       const auto now = std::chrono::steady_clock::now();
       if (now - last_space_output_ >= std::chrono::seconds(1)) {
         last_space_output_ = now;
-        publishLowObstacles();
+        publishFloorGrids();
         publishSeenSpace();
       }
     }
@@ -454,17 +457,23 @@ class OnboardDetector {
   }
 
   /// (Seen-space thread.) What lies on the floor below the LiDAR's plane, for navigation and
-  /// the validator.
-  void publishLowObstacles() {
+  /// the validator, and where the camera has seen the floor, for exploration: on /map's
+  /// cells once it came, else on the box of what the camera has seen.
+  void publishFloorGrids() {
     std::optional<FloorGrid> map_geometry;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       map_geometry = map_geometry_;
     }
-    FloorGrid grid = lowObstacles(
-        seen_space_, map_geometry ? *map_geometry : seenBox(seen_space_, low_obstacle_cell_),
-        1.5 * seen_space_.resolution(), low_obstacle_height_);
-    if (grid.data.empty()) return;
+    const FloorGrid geometry =
+        map_geometry ? *map_geometry : seenBox(seen_space_, low_obstacle_cell_);
+    if (geometry.width <= 0 || geometry.height <= 0) return;
+    low_obstacles_pub_.publish(gridMessage(
+        lowObstacles(seen_space_, geometry, 1.5 * seen_space_.resolution(), low_obstacle_height_)));
+    floor_seen_pub_.publish(gridMessage(floorSeen(seen_space_, geometry, floor_band_)));
+  }
+
+  nav_msgs::OccupancyGrid gridMessage(FloorGrid grid) const {
     nav_msgs::OccupancyGrid msg;
     msg.header.frame_id = map_frame_;
     msg.header.stamp = ros::Time::now();
@@ -476,7 +485,7 @@ class OnboardDetector {
     msg.info.origin.position.y = grid.origin.y();
     msg.info.origin.orientation.w = 1.0;
     msg.data = std::move(grid.data);
-    low_obstacles_pub_.publish(msg);
+    return msg;
   }
 
   ros::NodeHandle nh_;
@@ -497,6 +506,9 @@ class OnboardDetector {
   /// m: what lies lower the LiDAR cannot see. The stock JetRover's LiDAR: base_footprint ->
   /// base_link 0.11609 + base_link -> lidar_link 0.04052 (../shared/JETROVER.md).
   double low_obstacle_height_ = 0.157;
+  /// m: a voxel this low that was observed shows the floor under it (floorSeen); a lying
+  /// can is 0.066 m high.
+  double floor_band_ = 0.05;
   std::mutex space_mutex_;  ///< guards space_frame_ and stopping_
   std::condition_variable space_ready_;
   std::optional<SpaceFrame> space_frame_;  ///< the newest frame not yet in seen_space_
@@ -511,7 +523,8 @@ class OnboardDetector {
   message_filters::Subscriber<sensor_msgs::Image> color_sub_, depth_sub_;
   std::unique_ptr<message_filters::Synchronizer<Policy>> sync_;
   ros::Subscriber info_sub_, records_sub_, map_sub_;
-  ros::Publisher observations_pub_, target_pub_, diagnostics_pub_, markers_pub_, low_obstacles_pub_;
+  ros::Publisher observations_pub_, target_pub_, diagnostics_pub_, markers_pub_, low_obstacles_pub_,
+      floor_seen_pub_;
   std::uint32_t published_seq_ = 0;
   ros::Timer timer_;
   std::mutex mutex_;

@@ -72,6 +72,13 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   low_obstacles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
       "perception/low_obstacles", 1,
       [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &low_obstacles_); });
+  floor_seen_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+      "perception/floor_seen", 1,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &floor_seen_); });
+  drone_seen_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
+      "aerial/floor_seen", 1,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &drone_seen_); });
+  unknown_floor_pub_ = nh_.advertise<nav_msgs::OccupancyGrid>("planner/unknown_floor", 1, true);
   changes_sub_ = nh_.subscribe("memory/changes", 100, &PlannerNode::onChanges, this);
   sweep_sub_ = nh_.subscribe("aerial/sweeps", 10, &PlannerNode::onSweep, this);
   status_pub_ = nh_.advertise<adm::PlannerStatus>("planner/status", 10, true);
@@ -148,6 +155,17 @@ bool PlannerNode::readParameters() {
   pnh_.param("min_sweep_coverage", min_sweep_coverage_, min_sweep_coverage_);
   pnh_.param("sweeps_required", sweeps_required_, sweeps_required_);
   pnh_.param("dry_run", dry_run_, dry_run_);
+  pnh_.param("explore", explore_, explore_);
+  pnh_.param("explore/period", lookout_period_, lookout_period_);
+  pnh_.param("explore/footprint_radius", lookout_config_.footprint_radius,
+             lookout_config_.footprint_radius);
+  pnh_.param("explore/view_near", lookout_config_.view_near, lookout_config_.view_near);
+  pnh_.param("explore/view_far", lookout_config_.view_far, lookout_config_.view_far);
+  pnh_.param("explore/half_fov", lookout_config_.half_fov, lookout_config_.half_fov);
+  pnh_.param("explore/candidate_step", lookout_config_.candidate_step,
+             lookout_config_.candidate_step);
+  pnh_.param("explore/min_unknown_cells", lookout_config_.min_unknown_cells,
+             lookout_config_.min_unknown_cells);
   pnh_.param("query_schema", query_schema_, query_schema_);
   // Beta is the memory's own: the planner decays memory_server's records with the horizon
   // memory_server decays them with (config/memory.yaml), read from its namespace.
@@ -293,6 +311,13 @@ CompletionVerdict PlannerNode::judgeCompletion() {
   in.sweep_starts = sweep_starts_;
   in.sweeps_required = sweeps_required_;
   in.expected_entities = expected_entities_;
+  if (open_lookout_) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "floor nobody has seen: %d cells in view of a lookout at (%.2f, %.2f)",
+                  open_lookout_->unknown_cells, open_lookout_->pose.x, open_lookout_->pose.y);
+    in.unexplored = text;
+  }
   const std::string warning = unexpectedCountWarning(in, statics_);
   if (!warning.empty() && !count_warned_) {
     count_warned_ = true;
@@ -400,8 +425,13 @@ void PlannerNode::tick(const ros::TimerEvent&) {
     refreshing_ = false;
     if (!fresh) return;  // no decision on records that may miss a change
   }
+  // The search goes over the map's cells: only while exploring is what the robot would do.
+  if (explore_ && now >= next_lookout_search_ && loop_->waitingForEvidence()) {
+    searchLookout(position, now);
+  }
   completion_ = judgeCompletion();
   loop_->setComplete(completion_.complete);
+  exploreIfWaiting();
   const Decision decision = loop_->decide(now);
   if (decision.action == Decision::Action::kReplan && decision.reason == ReplanReason::kWatchdog) {
     ROS_WARN_STREAM_NAMED("planner", "watchdog: " << decision.why);
@@ -620,6 +650,77 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
 }
 
+namespace {
+
+FloorMap floorMapOf(const nav_msgs::OccupancyGrid::ConstPtr& grid) {
+  FloorMap map;
+  if (!grid) return map;
+  map.resolution = grid->info.resolution;
+  map.origin = Eigen::Vector2d(grid->info.origin.position.x, grid->info.origin.position.y);
+  map.width = static_cast<int>(grid->info.width);
+  map.height = static_cast<int>(grid->info.height);
+  map.data = grid->data;
+  return map;
+}
+
+}  // namespace
+
+void PlannerNode::searchLookout(const Eigen::Vector3d& robot, double now) {
+  next_lookout_search_ = now + lookout_period_;
+  open_lookout_.reset();
+  unknown_cells_ = 0;
+  // Only where the camera maps the floor: without its grid, nothing is known to be unseen.
+  if (!map_ || !floor_seen_) return;
+  const FloorMap map = floorMapOf(map_);
+  const FloorMap unknown =
+      lookedAt(unknownFloor(map, floorMapOf(floor_seen_), floorMapOf(drone_seen_)),
+               visited_lookouts_, lookout_config_);
+  unknown_cells_ =
+      static_cast<std::size_t>(std::count(unknown.data.begin(), unknown.data.end(), -1));
+  // Where the low obstacles are, the robot cannot stand either.
+  FloorMap standable = map;
+  if (low_obstacles_) {
+    const FloorMap low = floorMapOf(low_obstacles_);
+    for (int row = 0; row < map.height; ++row) {
+      for (int col = 0; col < map.width; ++col) {
+        const Eigen::Vector2d c = map.centre(col, row);
+        if (low.at(c.x(), c.y(), 0) >= 65)
+          standable.data[static_cast<std::size_t>(row) * map.width + col] = 100;
+      }
+    }
+  }
+  open_lookout_ = chooseLookout(standable, unknown, robot.head<2>(), lookout_config_);
+  if (unknown_floor_pub_.getNumSubscribers() > 0) {
+    nav_msgs::OccupancyGrid msg;
+    msg.header.frame_id = map_->header.frame_id;
+    msg.header.stamp = ros::Time::now();
+    msg.info = map_->info;
+    msg.data = unknown.data;
+    unknown_floor_pub_.publish(msg);
+  }
+}
+
+void PlannerNode::exploreIfWaiting() {
+  if (!explore_ || !open_lookout_ || !loop_->waitingForEvidence() || completion_.complete) return;
+  if (executionState().held != 0) return;  // what is held goes to its bin, not exploring
+  const Step lookout{"navigate", 0, "", open_lookout_->pose};
+  const auto violations = validatePlan({lookout}, validationContext(executionState()));
+  if (!violations.empty()) {
+    ROS_WARN_STREAM_NAMED("planner",
+                          "lookout refused: " << joinReasons(describe(violations, {lookout})));
+    visited_lookouts_.push_back(open_lookout_->pose);
+    open_lookout_.reset();
+    next_lookout_search_ = 0.0;
+    return;
+  }
+  if (!loop_->explore(lookout)) return;
+  ROS_INFO_NAMED("planner",
+                 "exploring: the lookout (%.2f, %.2f, %.2f rad) shows %d cells of floor nobody "
+                 "has seen, %.2f m away",
+                 open_lookout_->pose.x, open_lookout_->pose.y, open_lookout_->pose.yaw,
+                 open_lookout_->unknown_cells, open_lookout_->distance);
+}
+
 void PlannerNode::recordLlmCall(bool fell_back, const std::string& why) {
   if (fell_back) last_fallback_reason_ = why;
   if (llm_health_.record(ros::WallTime::now().toSec(), fell_back)) {
@@ -637,6 +738,8 @@ void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatus
       (completion_.complete ? "complete: " : "open: ") + completion_.why);
   status.add("sweeps since memory showed no work left", sweep_starts_.size());
   status.add("sweeps required", sweeps_required_);
+  status.add("lookouts visited", visited_lookouts_.size());
+  status.add("unknown floor cells", unknown_cells_);
   status.add("memory records refused (unknown status)", refused_records_);
   status.add("memory snapshots", snapshot_calls_);
   for (const auto& [reason, count] : rejected_sweeps_) {
@@ -813,6 +916,14 @@ void PlannerNode::applyOutcome(const FinishedSkill& finished) {
   current_skill_.clear();
   ROS_INFO_STREAM_NAMED(
       "planner", step.skill << (success ? " succeeded" : " failed: ") << (success ? "" : reason));
+  if (loop_->exploring()) {
+    // Looked from there, or found no way there: either way not a lookout again. A lookout
+    // preempted by evidence on the way stays one.
+    if (state != actionlib::SimpleClientGoalState::PREEMPTED && step.pose) {
+      visited_lookouts_.push_back(*step.pose);
+    }
+    next_lookout_search_ = 0.0;
+  }
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
   const std::size_t delivered = deliveredCount();

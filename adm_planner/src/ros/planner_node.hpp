@@ -26,6 +26,7 @@
 #include "adm/memory/static_memory.hpp"
 #include "adm/planner/completion.hpp"
 #include "adm/planner/controller.hpp"
+#include "adm/planner/exploration.hpp"
 #include "adm/planner/llm_health.hpp"
 #include "adm/planner/memory_mirror.hpp"
 #include "adm/planner/plan_io.hpp"
@@ -124,6 +125,11 @@ class PlannerNode {
   void fillLlmDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// What holds the mission open, the sweeps counted, and the sweeps refused by reason.
   void fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
+  /// (mutex_ held.) The lookout that shows the most floor nobody has seen, from the map and
+  /// the camera's and the drone's floor grids; publishes planner/unknown_floor.
+  void searchLookout(const Eigen::Vector3d& robot, double now);
+  /// (mutex_ held.) While the loop waits for evidence: send the robot to the open lookout.
+  void exploreIfWaiting();
 
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
@@ -184,6 +190,18 @@ class PlannerNode {
   tf2_ros::TransformListener tf_listener_;
   std::unique_ptr<ActionClient> executor_;
   std::unique_ptr<dynamic_reconfigure::Server<adm::PlannerConfig>> reconfigure_;
+  // Exploration toward the floor nobody has seen (adm/planner/exploration.hpp).
+  bool explore_ = true;
+  LookoutConfig lookout_config_;
+  double lookout_period_ = 2.0;  ///< s between lookout searches
+  double next_lookout_search_ = 0.0;
+  std::optional<Lookout> open_lookout_;  ///< the last search's, if one is worth the drive
+  std::size_t unknown_cells_ = 0;        ///< of the last search
+  std::vector<Pose2D> visited_lookouts_;
+  nav_msgs::OccupancyGrid::ConstPtr floor_seen_;  ///< perception/floor_seen; may be null
+  nav_msgs::OccupancyGrid::ConstPtr drone_seen_;  ///< aerial/floor_seen; may be null
+  ros::Subscriber floor_seen_sub_, drone_seen_sub_;
+  ros::Publisher unknown_floor_pub_;
   ros::Subscriber map_sub_, low_obstacles_sub_;
   nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
   nav_msgs::OccupancyGrid::ConstPtr low_obstacles_;  ///< the same; may be null

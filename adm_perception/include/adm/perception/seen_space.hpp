@@ -110,7 +110,7 @@ struct FloorGrid {
   double cell = 0.05;
   int width = 0;
   int height = 0;
-  std::vector<std::int8_t> data;  ///< 100 occupied, 0 free (nothing unknown: see lowObstacles)
+  std::vector<std::int8_t> data;  ///< 100 occupied, 0 free, -1 unknown (as each function says)
 };
 
 /// The grid of `cell` metres over the box of everything `space` has seen (no data).
@@ -121,6 +121,13 @@ FloorGrid seenBox(const SeenSpace& space, double cell);
 /// else 0, not unknown, so that a costmap's static layer can take the maximum of this grid
 /// and the LiDAR's map of the same geometry.
 FloorGrid lowObstacles(const SeenSpace& space, FloorGrid grid, double z_from, double z_to);
+
+/// Where the camera has seen the floor, on the cells of `grid` (its data is replaced): 0 where
+/// a voxel with its centre at most `floor_band` above the floor has been observed, free or
+/// occupied (a ray that low would have hit anything standing or lying there), or where an
+/// occupied voxel stands at any height (what stands there was seen); -1 where not. A ray
+/// over a cell at a can's height proves nothing about what lies below it.
+FloorGrid floorSeen(const SeenSpace& space, FloorGrid grid, double floor_band);
 
 /// The evidence on the volume of a container of `radius` and `height` standing at `spot`
 /// (map; z the height of its centroid, as memory's candidates carry it, or 0 for a report

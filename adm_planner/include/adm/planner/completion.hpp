@@ -24,6 +24,9 @@ struct CompletionInputs {
   /// Sweeps that must have begun since settled_since: a sweep misses a can with the
   /// detector's miss rate, all of them with that rate to this power.
   int sweeps_required = 3;
+  /// Floor nobody has seen that a lookout the robot can reach would show ("" when there is
+  /// none, or nothing maps the floor): what lies there may be a container.
+  std::string unexplored;
   /// A known count of containers (0: unknown). Checked, never trusted.
   int expected_entities = 0;
 };
@@ -43,7 +46,8 @@ bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& stati
 std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& statics);
 
 /// The paper's rule, "all containers placed at their assigned stations and no held object",
-/// where nobody knows the containers in advance: no work is left in memory (workLeft), and
+/// where nobody knows the containers in advance: no work is left in memory (workLeft), no
+/// floor nobody has seen is in reach (unexplored), and
 /// sweeps_required whole aerial sweeps have begun since memory last showed work left (so the
 /// drone has looked everywhere since the robot or the world last changed what is known).
 CompletionVerdict missionCompletion(const CompletionInputs& in,

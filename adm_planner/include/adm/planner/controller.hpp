@@ -75,6 +75,16 @@ class RecedingHorizon {
   /// The step that decide() handed out was not sent: the recheck against the latest memory
   /// failed, or the plan was dropped meanwhile. Nothing is in flight; the loop plans again.
   void dispatchAborted(const std::string& why);
+  /// Whether the loop waits for evidence, with nothing in flight: the last plan asked for
+  /// was refused or empty, and no change has come since.
+  bool waitingForEvidence() const { return waiting_for_evidence_ && !in_flight_ && !exploring_; }
+  /// While waiting for evidence: drive to a lookout (`lookout`, a navigate step to a pose)
+  /// to look at floor nobody has seen. False, and nothing changes, when not waiting. The
+  /// next decide() dispatches it; its outcome, success or not, leaves the loop waiting
+  /// again, and new evidence preempts it.
+  bool explore(const Step& lookout);
+  /// Whether the step in flight or about to be dispatched is an exploration.
+  bool exploring() const { return exploring_; }
   /// The mission's completion condition holds.
   void setComplete(bool complete) { complete_ = complete; }
 
@@ -104,7 +114,8 @@ class RecedingHorizon {
   bool preempt_ = false;
   bool complete_ = false;
   bool waiting_for_evidence_ = false;
-  bool planning_ = false;  ///< between a kReplan decision and setPlan / planRejected
+  bool exploring_ = false;  ///< plan_ is one lookout, not a plan of the backend's
+  bool planning_ = false;   ///< between a kReplan decision and setPlan / planRejected
   std::vector<FieldChange> changed_while_planning_;
   MemoryView view_while_planning_;
   std::string rejected_why_;
