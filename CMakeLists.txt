@@ -165,7 +165,7 @@ if(CATKIN_ENABLE_TESTING)
       llm_client_key planner_deadline sim_mission_local_llm sim_mission_pilot
       tello_driver_compat tello_bridge_gripper tello_bridge_link twin_mission_rendered twin_mission_faults
       planner_preempt_race hiwonder_arm_bridge sim_mission_smollm2 twin_mission_stock
-      sim_mission_added_skill twin_low_obstacle)
+      sim_mission_added_skill twin_low_obstacle twin_hidden_can)
     add_rostest(test/${rostest_name}.test)
     expect_test_result(rostest-test_${rostest_name}.xml)
   endforeach()

@@ -72,6 +72,7 @@
     <param name="camera_frame" value="tello_camera"/>
     <param name="max_rate" value="$(arg tello_max_rate)"/>
     <param name="gripper_frame" value="$(arg gripper_frame)"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
   </node>
   <node pkg="adm" type="skill_executor" name="skill_executor" output="$(arg output)">
     <rosparam command="load" file="$(find adm)/config/jetrover/executor.yaml"/>

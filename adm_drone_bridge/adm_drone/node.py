@@ -10,7 +10,11 @@ calibration file (camera_info_manager format), `~camera_frame` names the camera'
 and frames without a stamp are stamped on receipt (logged once, counted); since such a frame
 was taken some time before, a detection is kept only when the drone's motion over
 ~frame_age_bound moves its ground point by at most ~motion_tolerance. Lens distortion of the
-calibration is corrected before detection."""
+calibration is corrected before detection.
+
+Each frame's footprint on the floor (within ~footprint_range of the camera) is put on a grid
+of ~floor_cell over the box of the arena region of ~static_memory, published latched on
+`aerial/floor_seen` (-1 never seen, 0 seen): the planner's exploration counts it as seen."""
 from __future__ import annotations
 
 import argparse
@@ -22,17 +26,32 @@ import cv2
 import numpy as np
 import rospy
 import tf2_ros
+import yaml
 from adm.msg import ObservationArray
 import adm_messages
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
+from adm_drone.coverage import Box, FloorCoverage
 from adm_drone.detection import (detect_blobs, ground_shift, load_detection_config, pixel_ray,
                                  ray_passes_near, to_ground)
 from adm_drone.schedule import FrameSchedule
 
 ENCODINGS = {"bgr8": False, "rgb8": True}
+
+
+def arena_box(static_memory_path: str) -> Optional[Box]:
+    """The bounding box of the region named "arena" in a static memory file, or None."""
+    with open(static_memory_path, encoding="utf-8") as f:
+        document = yaml.safe_load(f) or {}
+    for region in document.get("regions") or []:
+        if region.get("name") == "arena":
+            xs = [float(p[0]) for p in region["polygon"]]
+            ys = [float(p[1]) for p in region["polygon"]]
+            return min(xs), min(ys), max(xs), max(ys)
+    return None
 
 
 def quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
@@ -75,6 +94,19 @@ class TelloBridge:
         # about half of it in flight. 0: no check.
         self.frame_age_bound = float(rospy.get_param("~frame_age_bound", 0.3))
         self.motion_tolerance = float(rospy.get_param("~motion_tolerance", 0.1))
+        # The floor the camera has seen, for exploration: where a can would still be found.
+        # 3.5 m: a 0.066 m can is about 15 px across there at the Tello's 920 px focal length
+        # (chosen, not measured on a real Tello).
+        self.footprint_range = float(rospy.get_param("~footprint_range", 3.5))
+        self.floor: Optional[FloorCoverage] = None
+        static_memory = rospy.get_param("~static_memory", "")
+        box = arena_box(static_memory) if static_memory else None
+        if box is not None:
+            self.floor = FloorCoverage(box, float(rospy.get_param("~floor_cell", 0.05)))
+        else:
+            rospy.logwarn("tello_bridge: no arena region in ~static_memory: no aerial/floor_seen")
+        self.floor_pub = rospy.Publisher("aerial/floor_seen", OccupancyGrid, queue_size=1,
+                                         latch=True)
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
         self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
@@ -102,6 +134,8 @@ class TelloBridge:
         rospy.Subscriber(rospy.get_param("~image_topic", "tello/image_raw"), Image, self.on_image,
                          queue_size=1, buff_size=2 ** 24)
         rospy.Timer(rospy.Duration(0.5), self.watchdog)
+        if self.floor is not None:
+            rospy.Timer(rospy.Duration(1.0), self.publish_floor)
         threading.Thread(target=self.process_frames, name="tello_detection", daemon=True).start()
 
     def reject(self, reason: str, warn: bool = True) -> None:
@@ -214,11 +248,14 @@ class TelloBridge:
                 return
         if self.stale(now) is not None:
             return
+        K = np.array(info.K, dtype=float).reshape(3, 3)
+        if self.floor is not None:
+            with self.lock:
+                self.floor.add_view(K, msg.width, msg.height, R, t, self.footprint_range)
         image = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, : msg.width * 3]
         image = image.reshape(msg.height, msg.width, 3)
         if ENCODINGS[msg.encoding]:
             image = image[:, :, ::-1]
-        K = np.array(info.K, dtype=float).reshape(3, 3)
         if any(info.D):  # detect on the ideal pinhole image that K describes
             image = cv2.undistort(np.ascontiguousarray(image), K, np.array(info.D, dtype=float))
         gripper = self.gripper_position(stamp) if self.gripper_frame else None
@@ -280,11 +317,27 @@ class TelloBridge:
             return None
         return np.array([p.x, p.y, p.z])
 
+    def publish_floor(self, _event: rospy.timer.TimerEvent) -> None:
+        assert self.floor is not None
+        msg = OccupancyGrid()
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = self.map_frame
+        msg.info.map_load_time = msg.header.stamp
+        msg.info.resolution = self.floor.cell
+        msg.info.width, msg.info.height = self.floor.width, self.floor.height
+        msg.info.origin.position.x, msg.info.origin.position.y = self.floor.origin
+        msg.info.origin.orientation.w = 1.0
+        with self.lock:
+            msg.data = self.floor.grid().tolist()
+        self.floor_pub.publish(msg)
+
     def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()
         problem = self.stale(now)
         with self.lock:
             values = [KeyValue(k, str(v)) for k, v in sorted(self.counters.items())]
+            if self.floor is not None:
+                values.append(KeyValue("floor_seen_share", f"{self.floor.share():.3f}"))
         status = DiagnosticStatus(name="tello_bridge: link", hardware_id=self.sensor_id,
                                   level=DiagnosticStatus.ERROR if problem else DiagnosticStatus.OK,
                                   message=problem or "frames and pose are fresh", values=values)
@@ -299,7 +352,8 @@ def main(argv: List[str] = sys.argv) -> int:
     rospy.init_node("tello_bridge")
     try:
         TelloBridge()
-    except (CalibrationError, ValueError) as error:  # a bad calibration file or parameter
+    except (CalibrationError, ValueError, OSError, KeyError,
+            yaml.YAMLError) as error:  # a bad calibration or static memory file, or parameter
         print(f"tello_bridge: refusing to start: {error}", file=sys.stderr)
         rospy.logfatal("tello_bridge: refusing to start: %s", error)
         return 1
