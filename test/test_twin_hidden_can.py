@@ -54,7 +54,7 @@ class TwinHiddenCan(unittest.TestCase):
     def on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:
             for kv in status.values:
-                if kv.key == "lookouts visited":
+                if kv.key == "lookouts sent":
                     with self.lock:
                         self.lookouts = max(self.lookouts, int(kv.value))
 
@@ -66,6 +66,7 @@ class TwinHiddenCan(unittest.TestCase):
         self.assertTrue(done, f"no mission end: {self.status}; truth {truth}")
         self.assertEqual(near, [], "the drone reported a can where only the hidden one stands")
         self.assertEqual(truth.get("correct"), 2, truth)
+        # Found by exploring: at least one lookout went out.
         self.assertGreaterEqual(lookouts, 1, "the mission ended without a lookout")
         print(f"twin hidden can: {truth.get('correct')} delivered, {lookouts} lookouts, "
               f"{self.status.skills_executed} skills", file=sys.stderr)

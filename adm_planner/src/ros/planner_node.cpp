@@ -714,6 +714,7 @@ void PlannerNode::exploreIfWaiting() {
     return;
   }
   if (!loop_->explore(lookout)) return;
+  ++lookouts_sent_;
   ROS_INFO_NAMED("planner",
                  "exploring: the lookout (%.2f, %.2f, %.2f rad) shows %d cells of floor nobody "
                  "has seen, %.2f m away",
@@ -738,6 +739,7 @@ void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatus
       (completion_.complete ? "complete: " : "open: ") + completion_.why);
   status.add("sweeps since memory showed no work left", sweep_starts_.size());
   status.add("sweeps required", sweeps_required_);
+  status.add("lookouts sent", lookouts_sent_);
   status.add("lookouts visited", visited_lookouts_.size());
   status.add("unknown floor cells", unknown_cells_);
   status.add("memory records refused (unknown status)", refused_records_);

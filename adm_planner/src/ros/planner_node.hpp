@@ -198,6 +198,7 @@ class PlannerNode {
   std::optional<Lookout> open_lookout_;  ///< the last search's, if one is worth the drive
   std::size_t unknown_cells_ = 0;        ///< of the last search
   std::vector<Pose2D> visited_lookouts_;
+  std::size_t lookouts_sent_ = 0;
   nav_msgs::OccupancyGrid::ConstPtr floor_seen_;  ///< perception/floor_seen; may be null
   nav_msgs::OccupancyGrid::ConstPtr drone_seen_;  ///< aerial/floor_seen; may be null
   ros::Subscriber floor_seen_sub_, drone_seen_sub_;
