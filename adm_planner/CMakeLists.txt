@@ -5,8 +5,8 @@ set(PLANNER_CORE ${PROJECT_NAME}_planner_core)
 add_library(${PLANNER_CORE}
   src/affects.cpp
   src/completion.cpp
-  src/exploration.cpp
   src/controller.cpp
+  src/exploration.cpp
   src/llm_health.cpp
   src/llm_transport.cpp
   src/memory_mirror.cpp
@@ -36,8 +36,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_planner_core
     test/test_affects.cpp
     test/test_completion.cpp
-    test/test_exploration.cpp
     test/test_controller.cpp
+    test/test_exploration.cpp
     test/test_llm_health.cpp
     test/test_llm_transport.cpp
     test/test_main.cpp
