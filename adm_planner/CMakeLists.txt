@@ -7,6 +7,7 @@ add_library(${PLANNER_CORE}
   src/completion.cpp
   src/controller.cpp
   src/exploration.cpp
+  src/give_up.cpp
   src/llm_health.cpp
   src/llm_transport.cpp
   src/memory_mirror.cpp
@@ -38,6 +39,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_completion.cpp
     test/test_controller.cpp
     test/test_exploration.cpp
+    test/test_give_up.cpp
     test/test_llm_health.cpp
     test/test_llm_transport.cpp
     test/test_main.cpp

@@ -174,6 +174,9 @@ def main(argv: List[str]) -> int:
         status = report.status
         if status is not None and status.state == "done":
             break
+        if status is not None and status.state == "ended":  # not complete, and it says why
+            report.ended_by = "the planner ended the mission"
+            break
         # Progress: a skill finished, or the completion rule moved (a sweep counted).
         if status is not None and (status.skills_executed, status.completion) != last_skills:
             last_skills, last_progress = (status.skills_executed, status.completion), rospy.get_time()

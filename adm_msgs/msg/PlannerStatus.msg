@@ -1,6 +1,7 @@
 # Mission progress and planner counters, published by the planner.
 Header header
-string state                 # planning, executing, waiting, done
+string state                 # planning, executing, waiting, done (complete), ended (not
+                             # complete: the robot gave up what `completion` names)
 string completion            # what holds the mission open, or why it is complete
 uint32 delivered
 uint32 total                 # containers memory knows: delivered, held or still to deliver

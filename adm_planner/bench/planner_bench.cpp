@@ -1,5 +1,6 @@
 // Retrieval + query construction at 10 .. 10,000 active records (K = 8), validation time per
-// plan, and the query size over a long synthetic mission driven through the real memory.
+// plan, the lookout search over a map, and the query size over a long synthetic mission
+// driven through the real memory.
 // Run: rosrun adm adm_planner_bench   (or .ws/devel/lib/adm/adm_planner_bench)
 #include <benchmark/benchmark.h>
 
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "adm/memory/dynamic_memory.hpp"
+#include "adm/planner/exploration.hpp"
 #include "adm/planner/query.hpp"
 #include "adm/planner/retrieval.hpp"
 #include "adm/planner/validator.hpp"
@@ -92,6 +94,42 @@ void BM_ValidatePlan(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ValidatePlan)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+/// One lookout search (unknownFloor, lookedAt and chooseLookout, as the planner runs them)
+/// on a square free map of `range(0)` m at 5 cm, walls around it, with the planner's
+/// defaults. range(1): the share of the floor unknown, in percent (100: the mission's start,
+/// before any camera saw anything), in a band along one wall.
+void BM_LookoutSearch(benchmark::State& state) {
+  const double side = static_cast<double>(state.range(0));
+  FloorMap map;
+  map.resolution = 0.05;
+  map.width = map.height = static_cast<int>(side / map.resolution);
+  map.data.assign(static_cast<std::size_t>(map.width * map.height), 0);
+  for (int i = 0; i < map.width; ++i) {
+    map.data[static_cast<std::size_t>(i)] = 100;
+    map.data[static_cast<std::size_t>((map.height - 1) * map.width + i)] = 100;
+    map.data[static_cast<std::size_t>(i * map.width)] = 100;
+    map.data[static_cast<std::size_t>(i * map.width + map.width - 1)] = 100;
+  }
+  FloorMap robot_seen = map;
+  const int unknown_rows = static_cast<int>(map.height * state.range(1) / 100);
+  for (std::size_t i = 0; i < robot_seen.data.size(); ++i) {
+    robot_seen.data[i] = static_cast<int>(i / map.width) < unknown_rows ? -1 : 0;
+  }
+  const LookoutConfig config;
+  const std::vector<Pose2D> visited = {{side / 2.0, side / 2.0, 0.0}};
+  for (auto _ : state) {
+    const FloorMap unknown = lookedAt(unknownFloor(map, robot_seen, FloorMap{}), visited, config);
+    benchmark::DoNotOptimize(chooseLookout(map, unknown, {side / 2.0, side / 2.0}, config));
+  }
+}
+BENCHMARK(BM_LookoutSearch)
+    ->Args({4, 100})
+    ->Args({4, 10})
+    ->Args({10, 100})
+    ->Args({10, 10})
+    ->Args({20, 10})
+    ->Unit(benchmark::kMillisecond);
 
 /// A long mission: containers keep appearing and being reported (with noise and false
 /// reports), one is delivered every 25 steps. The query size must stay bounded by K.

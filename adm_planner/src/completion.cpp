@@ -28,7 +28,8 @@ std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& sta
     }
   }
   for (const auto& r : in.records) {
-    if (needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)) {
+    if (in.given_up.count(r.id) == 0 &&
+        needsDelivery(r, statics, in.now, in.sigma_min, in.decay_horizon)) {
       return "entity " + std::to_string(r.id) + " (" + r.class_name + ") still needs delivering";
     }
   }
@@ -50,6 +51,14 @@ CompletionVerdict missionCompletion(const CompletionInputs& in,
   if (sweeps < in.sweeps_required) {
     return {false, "aerial sweeps since memory showed no work left: " + std::to_string(sweeps) +
                        " of " + std::to_string(in.sweeps_required)};
+  }
+  if (!in.given_up.empty()) {
+    std::string why = "ended without delivering what the robot gave up:";
+    for (const auto& [id, reason] : in.given_up) {
+      why += " entity " + std::to_string(id) + " (" + reason + ");";
+    }
+    why.pop_back();
+    return {false, why, /*ended=*/true};
   }
   return {true, "nothing held, nothing left to deliver, and " + std::to_string(in.sweeps_required) +
                     " sweeps of the arena since (" + std::to_string(countDelivered(in.records)) +

@@ -42,6 +42,23 @@ TEST(Completion, FloorNobodyHasSeenInReachKeepsTheMissionOpen) {
   EXPECT_EQ(v.why, in.unexplored);
 }
 
+TEST(Completion, WhatTheRobotGaveUpEndsTheMissionNotCompleteOnceTheRestIsDone) {
+  auto in = swept({record(1, "red_can", 3, 1, 0.9, Status::kDelivered, 50.0),
+                   record(6, "red_can", 1, 1, 0.9, Status::kFailed, 90.0)});
+  in.given_up = {{6, "3 failures, the last: approach failed: no red_can in view"}};
+  const CompletionVerdict v = missionCompletion(in, testing::statics());
+  EXPECT_FALSE(v.complete);
+  EXPECT_TRUE(v.ended);
+  EXPECT_EQ(v.why,
+            "ended without delivering what the robot gave up: entity 6 (3 failures, the last: "
+            "approach failed: no red_can in view)");
+  // Until the sweeps vouch that nothing else is left, the mission stays open.
+  in.sweep_starts = {40.0, 70.0};
+  const CompletionVerdict open = missionCompletion(in, testing::statics());
+  EXPECT_FALSE(open.complete);
+  EXPECT_FALSE(open.ended);
+}
+
 TEST(Completion, AFailedCanStillNeedsDelivering) {
   const auto in = swept({record(4, "blue_can", 1, 1, 0.9, Status::kFailed, 95.0)});
   EXPECT_FALSE(missionCompletion(in, testing::statics()).complete);

@@ -155,6 +155,9 @@ bool PlannerNode::readParameters() {
   pnh_.param("min_sweep_coverage", min_sweep_coverage_, min_sweep_coverage_);
   pnh_.param("sweeps_required", sweeps_required_, sweeps_required_);
   pnh_.param("dry_run", dry_run_, dry_run_);
+  int max_failures = 3;
+  pnh_.param("max_failures", max_failures, max_failures);
+  failures_ = FailureTally(max_failures);
   pnh_.param("explore", explore_, explore_);
   pnh_.param("explore/period", lookout_period_, lookout_period_);
   pnh_.param("explore/footprint_radius", lookout_config_.footprint_radius,
@@ -311,6 +314,12 @@ CompletionVerdict PlannerNode::judgeCompletion() {
   in.sweep_starts = sweep_starts_;
   in.sweeps_required = sweeps_required_;
   in.expected_entities = expected_entities_;
+  for (const auto& [id, why] : failures_.givenUp()) {
+    const auto record = records_.find(id);
+    if (record != records_.end() && record->second.status != Status::kDelivered) {
+      in.given_up[id] = why;
+    }
+  }
   if (open_lookout_) {
     char text[160];
     std::snprintf(text, sizeof text,
@@ -430,7 +439,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
     searchLookout(position, now);
   }
   completion_ = judgeCompletion();
-  loop_->setComplete(completion_.complete);
+  loop_->setComplete(completion_.complete || completion_.ended);
   exploreIfWaiting();
   const Decision decision = loop_->decide(now);
   if (decision.action == Decision::Action::kReplan && decision.reason == ReplanReason::kWatchdog) {
@@ -444,7 +453,11 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       return;
     case Decision::Action::kDone:
       current_skill_.clear();
-      ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: " << completion_.why);
+      if (completion_.complete) {
+        ROS_INFO_STREAM_ONCE_NAMED("planner", "mission complete: " << completion_.why);
+      } else {
+        ROS_WARN_STREAM_ONCE_NAMED("planner", "mission ended: " << completion_.why);
+      }
       return;
     case Decision::Action::kPreempt:
       ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
@@ -545,7 +558,7 @@ PlannerNode::PlanningResult PlannerNode::plan(const ExecutionState& state) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, r] : records_) {
-      all.push_back(r);
+      if (!failures_.givenUp(id)) all.push_back(r);  // never planned again
       if (r.status == Status::kDelivered) terminal.push_back(r);
     }
     context = validationContext(state);
@@ -739,6 +752,7 @@ void PlannerNode::fillCompletionDiagnostics(diagnostic_updater::DiagnosticStatus
       (completion_.complete ? "complete: " : "open: ") + completion_.why);
   status.add("sweeps since memory showed no work left", sweep_starts_.size());
   status.add("sweeps required", sweeps_required_);
+  status.add("entities given up", failures_.givenUp().size());
   status.add("lookouts sent", lookouts_sent_);
   status.add("lookouts visited", visited_lookouts_.size());
   status.add("unknown floor cells", unknown_cells_);
@@ -926,8 +940,17 @@ void PlannerNode::applyOutcome(const FinishedSkill& finished) {
     }
     next_lookout_search_ = 0.0;
   }
+  const bool exploring = loop_->exploring();
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
+  if (!exploring && state != actionlib::SimpleClientGoalState::PREEMPTED) {
+    const SkillSignature* skill = skills_.find(step.skill);
+    const bool picked = success && skill != nullptr && skill->effect == Effect::kPick;
+    if (failures_.record(step.entity, success, picked, step.skill + " failed: " + reason)) {
+      ROS_WARN_STREAM_NAMED("planner", "giving up entity " << step.entity << ": "
+                                                           << failures_.givenUp().at(step.entity));
+    }
+  }
   const std::size_t delivered = deliveredCount();
   if (delivered != announced_delivered_) {
     announced_delivered_ = delivered;
@@ -942,6 +965,7 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.state = planning_                 ? "planning"
               : !current_skill_.empty() ? "executing"
               : completion_.complete    ? "done"
+              : completion_.ended       ? "ended"
                                         : "waiting";
   msg.completion = completion_.why;
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());

@@ -27,6 +27,7 @@
 #include "adm/planner/completion.hpp"
 #include "adm/planner/controller.hpp"
 #include "adm/planner/exploration.hpp"
+#include "adm/planner/give_up.hpp"
 #include "adm/planner/llm_health.hpp"
 #include "adm/planner/memory_mirror.hpp"
 #include "adm/planner/plan_io.hpp"
@@ -172,6 +173,7 @@ class PlannerNode {
   int sweeps_required_ = 3;
   std::map<std::string, std::uint32_t> rejected_sweeps_;  ///< by reason
   CompletionVerdict completion_{false, "not judged yet"};
+  FailureTally failures_{3};  ///< ~max_failures failed skills on one entity give it up
   bool count_warned_ = false;
   // Counters for the status topic.
   std::uint32_t skills_executed_ = 0, planner_calls_ = 0, backend_calls_ = 0, fallbacks_ = 0,

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,13 +28,19 @@ struct CompletionInputs {
   /// Floor nobody has seen that a lookout the robot can reach would show ("" when there is
   /// none, or nothing maps the floor): what lies there may be a container.
   std::string unexplored;
+  /// The entities the robot stopped trying (FailureTally), with why: no work left for the
+  /// robot, but not delivered either.
+  std::map<EntityId, std::string> given_up;
   /// A known count of containers (0: unknown). Checked, never trusted.
   int expected_entities = 0;
 };
 
 struct CompletionVerdict {
   bool complete = false;
-  std::string why;  ///< what holds the mission open, or what made it complete
+  std::string why;  ///< what holds the mission open, what made it complete, or what ended it
+  /// Not complete, but nothing is left that the robot will try: the mission ends, and `why`
+  /// names what it gave up.
+  bool ended = false;
 };
 
 /// Whether `record` still needs delivering: the planner could retrieve it (Eq. 7: not
@@ -42,7 +49,7 @@ bool needsDelivery(const MemoryRecord& record, const memory::StaticMemory& stati
                    double sigma_min, double decay_horizon);
 
 /// What in memory holds the mission open ("" when nothing does): a held entity, a record
-/// still to deliver, or fewer deliveries than expected_entities.
+/// still to deliver that was not given up, or fewer deliveries than expected_entities.
 std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& statics);
 
 /// The paper's rule, "all containers placed at their assigned stations and no held object",
@@ -50,6 +57,8 @@ std::string workLeft(const CompletionInputs& in, const memory::StaticMemory& sta
 /// floor nobody has seen is in reach (unexplored), and
 /// sweeps_required whole aerial sweeps have begun since memory last showed work left (so the
 /// drone has looked everywhere since the robot or the world last changed what is known).
+/// With entities given up, the same conditions end the mission instead: not complete, and
+/// the verdict names them.
 CompletionVerdict missionCompletion(const CompletionInputs& in,
                                     const memory::StaticMemory& statics);
 
