@@ -42,11 +42,22 @@ FloorMap unknownFloor(const FloorMap& map, const FloorMap& robot_seen, const Flo
   return unknown;
 }
 
+bool inRange(double squared_distance, const LookoutConfig& config) {
+  return squared_distance >= config.view_near * config.view_near &&
+         squared_distance <= config.view_far * config.view_far;
+}
+
+bool withinFov(double bearing, double heading, const LookoutConfig& config) {
+  double off = bearing - heading;  // both in [-pi, pi]: one turn at most either way
+  if (off > M_PI) off -= 2.0 * M_PI;
+  if (off < -M_PI) off += 2.0 * M_PI;
+  return std::abs(off) <= config.half_fov;
+}
+
 bool inView(const Pose2D& pose, const Eigen::Vector2d& cell, const LookoutConfig& config) {
   const Eigen::Vector2d d = cell - Eigen::Vector2d(pose.x, pose.y);
-  const double distance = d.norm();
-  if (distance < config.view_near || distance > config.view_far) return false;
-  return std::abs(wrapAngle(std::atan2(d.y(), d.x()) - pose.yaw)) <= config.half_fov;
+  return inRange(d.squaredNorm(), config) &&
+         withinFov(std::atan2(d.y(), d.x()), wrapAngle(pose.yaw), config);
 }
 
 FloorMap lookedAt(FloorMap unknown, const std::vector<Pose2D>& visited,
@@ -110,6 +121,26 @@ std::optional<Lookout> chooseLookout(const FloorMap& map, const FloorMap& unknow
   const int reach = static_cast<int>(std::ceil(config.footprint_radius / res));
   const int view = static_cast<int>(std::ceil(config.view_far / unknown.resolution)) + 1;
   const int step = std::max(1, static_cast<int>(std::lround(config.candidate_step / res)));
+  std::vector<double> headings;
+  for (int h = 0; h < config.headings; ++h) {
+    headings.push_back(wrapAngle(2.0 * M_PI * h / config.headings));
+  }
+  // Unknown cells per box in O(1) (a summed-area table): once the floor is mostly seen, most
+  // lookouts have too few in reach to be counted cell by cell.
+  const int uw = unknown.width;
+  std::vector<int> sums(static_cast<std::size_t>((uw + 1) * (unknown.height + 1)), 0);
+  const auto sum = [&sums, uw](int c, int r) -> int& {
+    return sums[static_cast<std::size_t>(r * (uw + 1) + c)];
+  };
+  for (int r = 0; r < unknown.height; ++r) {
+    for (int c = 0; c < uw; ++c) {
+      const int here = unknown.data[static_cast<std::size_t>(r) * uw + c] == -1 ? 1 : 0;
+      sum(c + 1, r + 1) = here + sum(c + 1, r) + sum(c, r + 1) - sum(c, r);
+    }
+  }
+  const auto unknownIn = [&sum](int c0, int r0, int c1, int r1) {
+    return sum(c1 + 1, r1 + 1) - sum(c0, r1 + 1) - sum(c1 + 1, r0) + sum(c0, r0);
+  };
   std::vector<Lookout> candidates;
   int best = 0;
   for (int row = 0; row < map.height; row += step) {
@@ -125,27 +156,29 @@ std::optional<Lookout> chooseLookout(const FloorMap& map, const FloorMap& unknow
       }
       if (!disc_free) continue;
       const Eigen::Vector2d at = map.centre(col, row);
-      std::vector<int> counts(static_cast<std::size_t>(config.headings), 0);
       const int ucol =
           static_cast<int>(std::floor((at.x() - unknown.origin.x()) / unknown.resolution));
       const int urow =
           static_cast<int>(std::floor((at.y() - unknown.origin.y()) / unknown.resolution));
-      for (int r = std::max(0, urow - view); r <= std::min(unknown.height - 1, urow + view); ++r) {
-        for (int c = std::max(0, ucol - view); c <= std::min(unknown.width - 1, ucol + view); ++c) {
+      const int c0 = std::max(0, ucol - view), c1 = std::min(unknown.width - 1, ucol + view);
+      const int r0 = std::max(0, urow - view), r1 = std::min(unknown.height - 1, urow + view);
+      if (c0 > c1 || r0 > r1 || unknownIn(c0, r0, c1, r1) < config.min_unknown_cells) continue;
+      std::vector<int> counts(headings.size(), 0);
+      for (int r = r0; r <= r1; ++r) {
+        for (int c = c0; c <= c1; ++c) {
           if (unknown.data[static_cast<std::size_t>(r) * unknown.width + c] != -1) continue;
-          for (int h = 0; h < config.headings; ++h) {
-            const Pose2D pose{at.x(), at.y(), wrapAngle(2.0 * M_PI * h / config.headings)};
-            if (inView(pose, unknown.centre(c, r), config)) ++counts[static_cast<std::size_t>(h)];
+          const Eigen::Vector2d d = unknown.centre(c, r) - at;
+          if (!inRange(d.squaredNorm(), config)) continue;
+          const double bearing = std::atan2(d.y(), d.x());
+          for (std::size_t h = 0; h < headings.size(); ++h) {
+            if (withinFov(bearing, headings[h], config)) ++counts[h];
           }
         }
       }
-      for (int h = 0; h < config.headings; ++h) {
-        const int n = counts[static_cast<std::size_t>(h)];
-        if (n < config.min_unknown_cells) continue;
-        best = std::max(best, n);
-        candidates.push_back({{at.x(), at.y(), wrapAngle(2.0 * M_PI * h / config.headings)},
-                              n,
-                              path[index(col, row)]});
+      for (std::size_t h = 0; h < headings.size(); ++h) {
+        if (counts[h] < config.min_unknown_cells) continue;
+        best = std::max(best, counts[h]);
+        candidates.push_back({{at.x(), at.y(), headings[h]}, counts[h], path[index(col, row)]});
       }
     }
   }

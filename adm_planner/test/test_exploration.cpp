@@ -66,6 +66,11 @@ TEST(Exploration, InViewIsBetweenNearAndFarWithinTheHalfFieldOfView) {
   EXPECT_TRUE(inView(east, {0.6, 0.25}, c));              // atan(0.25 / 0.6) = 0.395 rad
   EXPECT_FALSE(inView(east, {0.6, 0.26}, c));             // 0.409 rad
   EXPECT_TRUE(inView({0.0, 0.0, M_PI}, {-0.6, 0.0}, c));  // bearing pi against yaw pi
+  // Across the cut at pi: bearing 3.0 and heading -3.0 are 2 pi - 6.0 = 0.283 rad apart.
+  EXPECT_TRUE(withinFov(3.0, -3.0, c));
+  EXPECT_FALSE(withinFov(2.7, -3.0, c));  // 0.583 rad
+  EXPECT_TRUE(inRange(0.09, c));          // 0.3 m exactly
+  EXPECT_FALSE(inRange(1.0001, c));
 }
 
 TEST(Exploration, TheNearestLookoutThatSeesTheMostUnknownFloor) {

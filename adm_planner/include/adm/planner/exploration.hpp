@@ -54,8 +54,12 @@ struct Lookout {
 FloorMap unknownFloor(const FloorMap& map, const FloorMap& robot_seen, const FloorMap& drone_seen);
 
 /// Whether the cell centre `cell` lies in the view of a camera at `pose`: `view_near` to
-/// `view_far` away and within `half_fov` of its heading.
+/// `view_far` away (inRange) and within `half_fov` of its heading (withinFov).
 bool inView(const Pose2D& pose, const Eigen::Vector2d& cell, const LookoutConfig& config);
+/// The view's range, on the squared distance (no square root per cell).
+bool inRange(double squared_distance, const LookoutConfig& config);
+/// The view's field, for a bearing and a heading both in [-pi, pi].
+bool withinFov(double bearing, double heading, const LookoutConfig& config);
 
 /// `unknown` with every cell in view of the `visited` lookouts marked 0: the robot looked
 /// there, and what is still unknown in those views is hidden from where it can stand.
