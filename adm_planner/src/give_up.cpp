@@ -2,6 +2,10 @@
 
 namespace adm::planner {
 
+bool FailureTally::countsAgainstTheEntity(const std::string& primitive) {
+  return primitive == "approach" || primitive == "grasp";
+}
+
 bool FailureTally::record(EntityId entity, bool success, bool picked, const std::string& why) {
   if (entity == 0 || given_up_.count(entity)) return false;
   if (success) {

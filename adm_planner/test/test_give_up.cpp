@@ -31,6 +31,14 @@ TEST(FailureTally, APickUpClearsTheCountAndOthersCountApart) {
   EXPECT_TRUE(tally.givenUp().empty());
 }
 
+TEST(FailureTally, OnlyTheSkillsThatActOnTheCanCountAgainstIt) {
+  EXPECT_TRUE(FailureTally::countsAgainstTheEntity("approach"));
+  EXPECT_TRUE(FailureTally::countsAgainstTheEntity("grasp"));
+  EXPECT_FALSE(FailureTally::countsAgainstTheEntity("navigate"));
+  EXPECT_FALSE(FailureTally::countsAgainstTheEntity("extend_arm"));
+  EXPECT_FALSE(FailureTally::countsAgainstTheEntity("verify"));
+}
+
 TEST(FailureTally, NoLimitNeverGivesUp) {
   FailureTally tally(0);
   for (int i = 0; i < 10; ++i) EXPECT_FALSE(tally.record(7, false, false, "failed"));

@@ -943,9 +943,10 @@ void PlannerNode::applyOutcome(const FinishedSkill& finished) {
   const bool exploring = loop_->exploring();
   loop_->onOutcome(success, step.skill + " failed: " + reason);
   loop_->retireExpectations(memoryStatuses());
-  if (!exploring && state != actionlib::SimpleClientGoalState::PREEMPTED) {
-    const SkillSignature* skill = skills_.find(step.skill);
-    const bool picked = success && skill != nullptr && skill->effect == Effect::kPick;
+  const SkillSignature* skill = skills_.find(step.skill);
+  if (!exploring && state != actionlib::SimpleClientGoalState::PREEMPTED && skill != nullptr &&
+      FailureTally::countsAgainstTheEntity(skill->runs)) {
+    const bool picked = success && skill->effect == Effect::kPick;
     if (failures_.record(step.entity, success, picked, step.skill + " failed: " + reason)) {
       ROS_WARN_STREAM_NAMED("planner", "giving up entity " << step.entity << ": "
                                                            << failures_.givenUp().at(step.entity));

@@ -13,6 +13,12 @@ namespace adm::planner {
 /// keeps reporting it. Failures count per entity until it is picked up.
 class FailureTally {
  public:
+  /// Whether a failure of the executor's `primitive` counts against its entity: an approach
+  /// that finds no can or a grasp that closes on nothing says something about the can; a
+  /// navigation or an arm move that fails says more about the robot or the way (a blocked
+  /// joint in the twin's faults scenario failed three navigations to one can in a row).
+  static bool countsAgainstTheEntity(const std::string& primitive);
+
   explicit FailureTally(int max_failures) : max_failures_(max_failures) {}
 
   /// A skill on `entity` (0: none) ended; a preempted skill is not an outcome. Returns true
