@@ -18,6 +18,7 @@ add_library(${PLANNER_CORE}
   src/query_schema.cpp
   src/retrieval.cpp
   src/skills.cpp
+  src/stale_visits.cpp
   src/validator.cpp
 )
 target_link_libraries(${PLANNER_CORE} ${PROJECT_NAME}_memory_core ${YAML_CPP_LIBRARIES}
@@ -50,6 +51,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_query.cpp
     test/test_query_schema.cpp
     test/test_retrieval.cpp
+    test/test_stale_visits.cpp
     test/test_validator.cpp
   )
   target_link_libraries(test_planner_core ${PLANNER_CORE})

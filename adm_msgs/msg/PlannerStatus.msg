@@ -6,6 +6,8 @@ string completion            # what holds the mission open, or why it is complet
 uint32 delivered
 uint32 total                 # containers memory knows: delivered, held or still to deliver
 uint32 skills_executed       # skills dispatched to the executor and finished
+uint32 disproved_on_the_way  # navigations toward a target preempted because memory no longer
+                             # offers it (stale-target visits of the second kind)
 uint32 planner_calls         # planning events (Algorithm 1, line 5)
 uint32 backend_calls         # asks to the configured backend, re-asks included
 uint32 reasks                # re-asks with the reasons the previous answer was rejected

@@ -9,10 +9,6 @@
 namespace adm::planner {
 namespace {
 
-/// A map cell the robot may cross: known, and below the occupied threshold (65, as the
-/// executor's and the validator's checks).
-bool freeValue(int value) { return value >= 0 && value < 65; }
-
 double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 }  // namespace
@@ -28,6 +24,26 @@ Eigen::Vector2d FloorMap::centre(int col, int row) const {
   return origin + resolution * Eigen::Vector2d(col + 0.5, row + 0.5);
 }
 
+bool isFree(int value) { return value >= 0 && value < kOccupiedThreshold; }
+
+bool standableAt(const FloorMap& map, const FloorMap& low, double x, double y) {
+  return (map.empty() || map.at(x, y, 100) < kOccupiedThreshold) &&
+         (low.empty() || low.at(x, y, -1) < kOccupiedThreshold);
+}
+
+FloorMap withLowObstacles(FloorMap map, const FloorMap& low) {
+  if (low.empty()) return map;
+  for (int row = 0; row < map.height; ++row) {
+    for (int col = 0; col < map.width; ++col) {
+      const Eigen::Vector2d c = map.centre(col, row);
+      if (low.at(c.x(), c.y(), -1) >= kOccupiedThreshold) {
+        map.data[static_cast<std::size_t>(row) * map.width + col] = 100;
+      }
+    }
+  }
+  return map;
+}
+
 FloorMap unknownFloor(const FloorMap& map, const FloorMap& robot_seen, const FloorMap& drone_seen) {
   FloorMap unknown = map;
   for (int row = 0; row < map.height; ++row) {
@@ -36,7 +52,7 @@ FloorMap unknownFloor(const FloorMap& map, const FloorMap& robot_seen, const Flo
       const Eigen::Vector2d c = map.centre(col, row);
       const bool seen = robot_seen.at(c.x(), c.y(), -1) == 0 ||
                         (!drone_seen.empty() && drone_seen.at(c.x(), c.y(), -1) == 0);
-      unknown.data[i] = freeValue(map.data[i]) && !seen ? -1 : 0;
+      unknown.data[i] = isFree(map.data[i]) && !seen ? -1 : 0;
     }
   }
   return unknown;
@@ -86,7 +102,7 @@ std::optional<Lookout> chooseLookout(const FloorMap& map, const FloorMap& unknow
   };
   const auto free_at = [&](int col, int row) {
     return col >= 0 && row >= 0 && col < map.width && row < map.height &&
-           freeValue(map.data[index(col, row)]);
+           isFree(map.data[index(col, row)]);
   };
   // Path lengths over free cells from the robot's cell (Dijkstra, 8 neighbours).
   const int start_col = static_cast<int>(std::floor((robot.x() - map.origin.x()) / res));

@@ -57,6 +57,32 @@ TEST(Exploration, UnknownFloorIsFreeOnTheMapAndSeenByNobody) {
   EXPECT_EQ(unknownFloor(map, small, FloorMap{}).data, (std::vector<std::int8_t>{0, 0, -1, 0}));
 }
 
+TEST(Exploration, TheRobotStandsWhereNeitherGridHasAnObstacle) {
+  // /map: 2 x 1 cells of 1 m from (0, 0): (0.5, 0.5) holds 64, (1.5, 0.5) holds 65. The low
+  // grid: one cell of 1 m from (0, 1), holding 100, over (0.5, 1.5) only.
+  FloorMap map = freeMap(2, 1, 1.0);
+  map.data = {64, 65};
+  EXPECT_TRUE(isFree(64));
+  EXPECT_FALSE(isFree(65));
+  EXPECT_FALSE(isFree(-1));  // unknown is not seen open
+  const FloorMap none;
+  EXPECT_TRUE(standableAt(map, none, 0.5, 0.5));
+  EXPECT_FALSE(standableAt(map, none, 1.5, 0.5));
+  EXPECT_FALSE(standableAt(map, none, 2.5, 0.5));  // off the LiDAR's map: no place
+  map.data = {-1, 0};
+  EXPECT_TRUE(standableAt(map, none, 0.5, 0.5));  // unknown passes: SLAM maps start so
+  FloorMap low = freeMap(1, 1, 1.0);
+  low.origin = Eigen::Vector2d(0.0, 1.0);
+  low.data = {100};
+  FloorMap tall = freeMap(1, 2, 1.0);  // x 0-1, y 0-2: (0.5, 1.5) is on it
+  EXPECT_FALSE(standableAt(tall, low, 0.5, 1.5));
+  EXPECT_TRUE(standableAt(tall, low, 0.5, 0.5));   // off the low grid: not seen yet
+  EXPECT_TRUE(standableAt(none, none, 7.0, 7.0));  // no grid at all
+  // Merged for a lookout's footprint: the low obstacle's cell becomes 100 on the map.
+  EXPECT_EQ(withLowObstacles(tall, low).data, (std::vector<std::int8_t>{0, 100}));
+  EXPECT_EQ(withLowObstacles(tall, none).data, tall.data);
+}
+
 TEST(Exploration, InViewIsBetweenNearAndFarWithinTheHalfFieldOfView) {
   const LookoutConfig c = sceneConfig();
   const Pose2D east{0.0, 0.0, 0.0};

@@ -19,6 +19,7 @@
 #include "adm/planner/planning_session.hpp"
 #include "adm/planner/policy.hpp"
 #include "adm/planner/ros/messages.hpp"
+#include "adm/planner/stale_visits.hpp"
 
 namespace adm::planner {
 namespace {
@@ -29,6 +30,12 @@ std::optional<Field> fieldFromName(const std::string& name) {
     if (name == memory::toString(f)) return f;
   }
   return std::nullopt;
+}
+
+/// A grid, or no grid (empty) before one has come.
+const FloorMap& gridOrNone(const std::shared_ptr<const FloorMap>& grid) {
+  static const FloorMap none;
+  return grid ? *grid : none;
 }
 
 std::int64_t steadyNanoseconds() {
@@ -68,7 +75,8 @@ PlannerNode::PlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   executor_ = std::make_unique<ActionClient>(nh_, "execute_skill", true);
   map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
-      "map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &map_); });
+      "map", 1,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &map_, &map_meta_); });
   low_obstacles_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
       "perception/low_obstacles", 1,
       [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) { onGrid(msg, &low_obstacles_); });
@@ -209,15 +217,25 @@ void PlannerNode::onReconfigure(adm::PlannerConfig& config, std::uint32_t) {
                                                             << ", sigma_min " << config.sigma_min);
 }
 
-void PlannerNode::onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg,
-                         nav_msgs::OccupancyGrid::ConstPtr* into) {
-  std::lock_guard<std::mutex> lock(mutex_);
+void PlannerNode::onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg, Grid* into,
+                         nav_msgs::OccupancyGrid* meta) {
   if (msg->data.size() != static_cast<std::size_t>(msg->info.width) * msg->info.height ||
       !(msg->info.resolution > 0.0)) {
     ROS_WARN_THROTTLE_NAMED(5.0, "planner", "ignoring a map whose size does not match its data");
     return;
   }
-  *into = msg;
+  auto grid = std::make_shared<FloorMap>();
+  grid->resolution = msg->info.resolution;
+  grid->origin = Eigen::Vector2d(msg->info.origin.position.x, msg->info.origin.position.y);
+  grid->width = static_cast<int>(msg->info.width);
+  grid->height = static_cast<int>(msg->info.height);
+  grid->data = msg->data;
+  std::lock_guard<std::mutex> lock(mutex_);
+  *into = std::move(grid);
+  if (meta != nullptr) {
+    meta->header = msg->header;
+    meta->info = msg->info;
+  }
 }
 
 std::map<EntityId, MemoryRecord> PlannerNode::recordsOf(
@@ -374,24 +392,9 @@ ValidationContext PlannerNode::validationContext(const ExecutionState& state) {
   context.sigma_min = retrieval_.sigma_min;
   context.decay_horizon = retrieval_.decay_horizon;
   if (map_ || low_obstacles_) {
-    // A pose on an occupied cell (>= 65, as the executor's standoff check) of the LiDAR's map
-    // or of what the depth camera saw below its plane is not a place to drive to; unknown
-    // cells pass, since SLAM maps are mostly unknown at first. Off the LiDAR's map is no
-    // place either; off the camera's grid is only not seen yet.
+    // A pose the robot cannot stand on (standableAt) is not a place to drive to.
     context.traversable = [map = map_, low = low_obstacles_](double x, double y) {
-      const auto free_in = [x, y](const nav_msgs::OccupancyGrid& grid, bool outside) {
-        const auto& info = grid.info;
-        const int col =
-            static_cast<int>(std::floor((x - info.origin.position.x) / info.resolution));
-        const int row =
-            static_cast<int>(std::floor((y - info.origin.position.y) / info.resolution));
-        if (col < 0 || row < 0 || col >= static_cast<int>(info.width) ||
-            row >= static_cast<int>(info.height)) {
-          return outside;
-        }
-        return grid.data[static_cast<std::size_t>(row) * info.width + col] < 65;
-      };
-      return (!map || free_in(*map, false)) && (!low || free_in(*low, true));
+      return standableAt(gridOrNone(map), gridOrNone(low), x, y);
     };
   }
   return context;
@@ -459,8 +462,13 @@ void PlannerNode::tick(const ros::TimerEvent&) {
         ROS_WARN_STREAM_ONCE_NAMED("planner", "mission ended: " << completion_.why);
       }
       return;
-    case Decision::Action::kPreempt:
+    case Decision::Action::kPreempt: {
       ROS_INFO_STREAM_NAMED("planner", "preempting " << current_skill_ << ": " << decision.why);
+      const SkillSignature* skill = skills_.find(loop_->next().skill);
+      if (skill != nullptr && disprovedOnTheWay(skill->runs, loop_->next().entity, records_,
+                                                ros::Time::now().toSec(), retrieval_)) {
+        ++disproved_on_the_way_;
+      }
       if (dry_run_) {
         loop_->onOutcome(false, "preempted (dry run)");
         return;
@@ -471,6 +479,7 @@ void PlannerNode::tick(const ros::TimerEvent&) {
       setTickPhase("cancelling the goal in flight");
       executor_->cancelGoal();
       return;
+    }
     case Decision::Action::kAbandon: {
       ROS_WARN_STREAM_NAMED("planner", "watchdog: " << decision.why << " (in_flight_timeout): "
                                                     << current_skill_ << " given up");
@@ -663,51 +672,22 @@ PlannerNode::PlanningResult PlannerNode::planWithLlm(const Query& query,
   return {fallback.plan, "fallback after: " + why, "policy (fallback)"};
 }
 
-namespace {
-
-FloorMap floorMapOf(const nav_msgs::OccupancyGrid::ConstPtr& grid) {
-  FloorMap map;
-  if (!grid) return map;
-  map.resolution = grid->info.resolution;
-  map.origin = Eigen::Vector2d(grid->info.origin.position.x, grid->info.origin.position.y);
-  map.width = static_cast<int>(grid->info.width);
-  map.height = static_cast<int>(grid->info.height);
-  map.data = grid->data;
-  return map;
-}
-
-}  // namespace
-
 void PlannerNode::searchLookout(const Eigen::Vector3d& robot, double now) {
   next_lookout_search_ = now + lookout_period_;
   open_lookout_.reset();
   unknown_cells_ = 0;
   // Only where the camera maps the floor: without its grid, nothing is known to be unseen.
   if (!map_ || !floor_seen_) return;
-  const FloorMap map = floorMapOf(map_);
-  const FloorMap unknown =
-      lookedAt(unknownFloor(map, floorMapOf(floor_seen_), floorMapOf(drone_seen_)),
-               visited_lookouts_, lookout_config_);
+  const FloorMap unknown = lookedAt(unknownFloor(*map_, *floor_seen_, gridOrNone(drone_seen_)),
+                                    visited_lookouts_, lookout_config_);
   unknown_cells_ =
       static_cast<std::size_t>(std::count(unknown.data.begin(), unknown.data.end(), -1));
   // Where the low obstacles are, the robot cannot stand either.
-  FloorMap standable = map;
-  if (low_obstacles_) {
-    const FloorMap low = floorMapOf(low_obstacles_);
-    for (int row = 0; row < map.height; ++row) {
-      for (int col = 0; col < map.width; ++col) {
-        const Eigen::Vector2d c = map.centre(col, row);
-        if (low.at(c.x(), c.y(), 0) >= 65)
-          standable.data[static_cast<std::size_t>(row) * map.width + col] = 100;
-      }
-    }
-  }
-  open_lookout_ = chooseLookout(standable, unknown, robot.head<2>(), lookout_config_);
+  open_lookout_ = chooseLookout(withLowObstacles(*map_, gridOrNone(low_obstacles_)), unknown,
+                                robot.head<2>(), lookout_config_);
   if (unknown_floor_pub_.getNumSubscribers() > 0) {
-    nav_msgs::OccupancyGrid msg;
-    msg.header.frame_id = map_->header.frame_id;
+    nav_msgs::OccupancyGrid msg = map_meta_;  // unknownFloor is on the map's own cells
     msg.header.stamp = ros::Time::now();
-    msg.info = map_->info;
     msg.data = unknown.data;
     unknown_floor_pub_.publish(msg);
   }
@@ -972,6 +952,7 @@ void PlannerNode::publishStatus(const ros::TimerEvent&) {
   msg.delivered = static_cast<std::uint32_t>(deliveredCount());
   msg.total = static_cast<std::uint32_t>(containersKnown(completionInputs(), statics_));
   msg.skills_executed = skills_executed_;
+  msg.disproved_on_the_way = disproved_on_the_way_;
   msg.planner_calls = planner_calls_;
   msg.snapshot_calls = snapshot_calls_;
   msg.backend_calls = backend_calls_;

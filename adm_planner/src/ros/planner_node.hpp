@@ -71,8 +71,10 @@ class PlannerNode {
   bool readParameters();
   /// The LiDAR's map (`map`) or what the depth camera saw below the LiDAR's plane
   /// (`perception/low_obstacles`), each kept for the validator's pose check.
-  void onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg,
-              nav_msgs::OccupancyGrid::ConstPtr* into);
+  /// Takes a grid in, and its header and info into `meta` if given; one whose data does not
+  /// fit its size is refused, and said.
+  void onGrid(const nav_msgs::OccupancyGrid::ConstPtr& msg, std::shared_ptr<const FloorMap>* into,
+              nav_msgs::OccupancyGrid* meta = nullptr);
   void onChanges(const adm::MemoryChange::ConstPtr& msg);
   void onSweep(const adm::AerialSweep::ConstPtr& msg);
   void onReconfigure(adm::PlannerConfig& config, std::uint32_t level);
@@ -201,13 +203,18 @@ class PlannerNode {
   std::size_t unknown_cells_ = 0;        ///< of the last search
   std::vector<Pose2D> visited_lookouts_;
   std::size_t lookouts_sent_ = 0;
-  nav_msgs::OccupancyGrid::ConstPtr floor_seen_;  ///< perception/floor_seen; may be null
-  nav_msgs::OccupancyGrid::ConstPtr drone_seen_;  ///< aerial/floor_seen; may be null
+  std::uint32_t disproved_on_the_way_ = 0;  ///< navigations preempted: target disproved
+  // The grids, each taken in once per message (onGrid); null until one has come. The
+  // validator's pose check holds the map and the low grid of the moment it was made.
+  using Grid = std::shared_ptr<const FloorMap>;
+  Grid floor_seen_;  ///< perception/floor_seen
+  Grid drone_seen_;  ///< aerial/floor_seen
   ros::Subscriber floor_seen_sub_, drone_seen_sub_;
   ros::Publisher unknown_floor_pub_;
   ros::Subscriber map_sub_, low_obstacles_sub_;
-  nav_msgs::OccupancyGrid::ConstPtr map_;  ///< for the validator's pose check; may be null
-  nav_msgs::OccupancyGrid::ConstPtr low_obstacles_;  ///< the same; may be null
+  Grid map_;                          ///< /map, the LiDAR's
+  nav_msgs::OccupancyGrid map_meta_;  ///< its header and info, no data: planner/unknown_floor's
+  Grid low_obstacles_;                ///< what the depth camera saw below the LiDAR's plane
   ros::Subscriber changes_sub_;
   ros::Subscriber sweep_sub_;
   ros::Publisher status_pub_;

@@ -26,6 +26,22 @@ struct FloorMap {
   Eigen::Vector2d centre(int col, int row) const;
 };
 
+/// Cell values from here up are obstacles: map_server's occupied_thresh (0.65) on 0..100.
+inline constexpr int kOccupiedThreshold = 65;
+
+/// Open floor: known, and below the occupied threshold.
+bool isFree(int value);
+
+/// Whether the robot may stand at (x, y): below the occupied threshold on the LiDAR's `map`
+/// (off it: no; unknown passes, since a SLAM map is mostly unknown at first) and on `low`, the
+/// depth camera's grid of what lies below the LiDAR's plane (off it: not seen yet, so yes).
+/// An empty grid is no grid, and passes.
+bool standableAt(const FloorMap& map, const FloorMap& low, double x, double y);
+
+/// `map` with 100 on each cell whose centre `low` marks an obstacle: where a lookout's
+/// footprint must not lie.
+FloorMap withLowObstacles(FloorMap map, const FloorMap& low);
+
 /// Where the robot can look for what the drone never saw, and how.
 struct LookoutConfig {
   double footprint_radius = 0.22;  ///< m: a lookout's disc must be free on the map
