@@ -125,6 +125,7 @@ catkin_install_python(PROGRAMS
   scripts/mission_report.py
   scripts/scripted_observations.py
   scripts/twin_study.py
+  scripts/twin_sweeps.py
   scripts/twin_worlds.py
   sim/scripts/bullet_world
   sim/scripts/sim_world

@@ -1,8 +1,9 @@
 """The floor the drone's camera has seen, ROS-free: each frame's footprint on the floor,
-accumulated on a grid over the arena."""
+accumulated on a grid over the arena, and the sweeps of the arena cut from those frames."""
 from __future__ import annotations
 
-from typing import Tuple
+from collections import deque
+from typing import Deque, NamedTuple, Optional, Tuple
 
 import numpy as np
 
@@ -51,3 +52,79 @@ class FloorCoverage:
     def grid(self) -> np.ndarray:
         """The OccupancyGrid data: -1 not seen, 0 seen."""
         return np.where(self.seen, 0, -1).astype(np.int8)
+
+
+def cells_seen_in(data: np.ndarray, width: int, height: int, resolution: float,
+                  origin: Tuple[float, float], points: np.ndarray) -> np.ndarray:
+    """For each point (x, y, ...), whether the OccupancyGrid cell it falls in holds 0 (seen);
+    a point outside the grid is not seen."""
+    cols = np.floor((points[:, 0] - origin[0]) / resolution).astype(int)
+    rows = np.floor((points[:, 1] - origin[1]) / resolution).astype(int)
+    inside = (cols >= 0) & (cols < width) & (rows >= 0) & (rows < height)
+    seen = np.zeros(len(points), dtype=bool)
+    seen[inside] = data[rows[inside] * width + cols[inside]] == 0
+    return seen
+
+
+class Sweep(NamedTuple):
+    started: float  # s, the first frame's time
+    ended: float  # s, the frame that ended it
+    coverage: float  # share of the box covered, 0..1
+
+
+class SweepTracker:
+    """The drone's sweeps of the arena, cut from its frames. Nothing tells the bridge how the
+    drone is flown (an operator, a script, a lap or none), so a sweep ends when it stops
+    growing: when the floor it covers grew by less than `min_gain` of the box over the last
+    `window` seconds. What it covers is its own frames' footprints since it began, and the
+    drone's blind spots: floor no frame of the drone has ever covered but the robot's camera
+    has seen (`robot_seen`), where the robot's exploration looked because the drone could not.
+    Floor the drone has covered before counts only when this sweep covers it again: what the
+    robot once saw there says nothing of now. The next sweep begins with the next frame."""
+
+    def __init__(self, box: Box, cell: float, window: float, min_gain: float) -> None:
+        if not (window > 0.0 and 0.0 < min_gain <= 1.0):
+            raise ValueError(f"a sweep window > 0 s and a minimum gain in (0, 1], not {window}, "
+                             f"{min_gain}")
+        self.box, self.cell, self.window, self.min_gain = box, cell, window, min_gain
+        self.footprint = FloorCoverage(box, cell)
+        self.ever = np.zeros(self.footprint.seen.size, dtype=bool)  # by any of the drone's frames
+        self.robot_seen = np.zeros(self.footprint.seen.size, dtype=bool)
+        self.started: Optional[float] = None
+        self.history: Deque[Tuple[float, float]] = deque()  # (time, share) of this sweep
+
+    def set_robot_seen(self, seen: np.ndarray) -> None:
+        """The box's cells (FloorCoverage's order) that the robot's camera has seen."""
+        self.robot_seen = seen.astype(bool)
+
+    def share(self) -> float:
+        covered = self.footprint.seen | (self.robot_seen & ~self.ever)
+        return float(np.count_nonzero(covered)) / max(1, covered.size)
+
+    def add_view(self, time: float, K: np.ndarray, width: int, height: int, R: np.ndarray,
+                 t: np.ndarray, max_range: float) -> Optional[Sweep]:
+        """Adds one frame's view at `time`; returns the sweep it ended, or None."""
+        if self.history and time < self.history[-1][0]:
+            # The clock went back: a bag or a simulation started over, with nothing seen.
+            self.ever[:] = False
+            self.restart()
+        if self.started is None:
+            self.started = time
+        self.footprint.add_view(K, width, height, R, t, max_range)
+        self.ever |= self.footprint.seen
+        share = self.share()
+        self.history.append((time, share))
+        # Keep the newest entry at least a window old: the share the gain is measured from.
+        while len(self.history) > 1 and self.history[1][0] <= time - self.window:
+            self.history.popleft()
+        then, share_then = self.history[0]
+        if time - then < self.window or share - share_then >= self.min_gain:
+            return None
+        sweep = Sweep(self.started, time, share)
+        self.restart()
+        return sweep
+
+    def restart(self) -> None:
+        self.footprint = FloorCoverage(self.box, self.cell)
+        self.started = None
+        self.history.clear()

@@ -14,7 +14,14 @@ calibration is corrected before detection.
 
 Each frame's footprint on the floor (within ~footprint_range of the camera) is put on a grid
 of ~floor_cell over the box of the arena region of ~static_memory, published latched on
-`aerial/floor_seen` (-1 never seen, 0 seen): the planner's exploration counts it as seen."""
+`aerial/floor_seen` (-1 never seen, 0 seen): the planner's exploration counts it as seen.
+
+The same frames cut the drone's sweeps of that box (SweepTracker): a sweep ends when the floor
+it covers grew by less than ~sweep/min_gain of the box over the last ~sweep/window seconds.
+It covers its own footprints, and the drone's blind spots the robot's camera has seen
+(`perception/floor_seen`). Each is published on
+`aerial/sweeps` (adm/AerialSweep) with the share it covered; the planner's completion rule
+counts those that cover enough."""
 from __future__ import annotations
 
 import argparse
@@ -27,14 +34,14 @@ import numpy as np
 import rospy
 import tf2_ros
 import yaml
-from adm.msg import ObservationArray
+from adm.msg import AerialSweep, ObservationArray
 import adm_messages
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import CameraInfo, Image
 
 from adm_drone.calibration import CalibrationError, load_calibration
-from adm_drone.coverage import Box, FloorCoverage
+from adm_drone.coverage import Box, FloorCoverage, SweepTracker, cells_seen_in
 from adm_drone.detection import (detect_blobs, ground_shift, load_detection_config, pixel_ray,
                                  ray_passes_near, to_ground)
 from adm_drone.schedule import FrameSchedule
@@ -99,14 +106,24 @@ class TelloBridge:
         # (chosen, not measured on a real Tello).
         self.footprint_range = float(rospy.get_param("~footprint_range", 3.5))
         self.floor: Optional[FloorCoverage] = None
+        self.sweeps: Optional[SweepTracker] = None
         static_memory = rospy.get_param("~static_memory", "")
         box = arena_box(static_memory) if static_memory else None
         if box is not None:
-            self.floor = FloorCoverage(box, float(rospy.get_param("~floor_cell", 0.05)))
+            cell = float(rospy.get_param("~floor_cell", 0.05))
+            self.floor = FloorCoverage(box, cell)
+            # 10 s: longer than the twin's 3 s hovers, shorter than a lap of a small arena;
+            # 0.01: 1 % of the box (both chosen; on the twin's flight a sweep takes about 25 s
+            # and covers 93 %).
+            self.sweeps = SweepTracker(box, cell, float(rospy.get_param("~sweep/window", 10.0)),
+                                       float(rospy.get_param("~sweep/min_gain", 0.01)))
         else:
-            rospy.logwarn("tello_bridge: no arena region in ~static_memory: no aerial/floor_seen")
+            rospy.logwarn("tello_bridge: no arena region in ~static_memory: no aerial/floor_seen "
+                          "and no aerial/sweeps")
         self.floor_pub = rospy.Publisher("aerial/floor_seen", OccupancyGrid, queue_size=1,
                                          latch=True)
+        self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
+        self.last_sweep: Optional[AerialSweep] = None
         self.lock = threading.Lock()
         self.info: Optional[CameraInfo] = None
         self.calibrated = False  # intrinsics from ~camera_info_url, not from the topic
@@ -136,13 +153,15 @@ class TelloBridge:
         rospy.Timer(rospy.Duration(0.5), self.watchdog)
         if self.floor is not None:
             rospy.Timer(rospy.Duration(1.0), self.publish_floor)
+            rospy.Subscriber("perception/floor_seen", OccupancyGrid, self.on_robot_floor,
+                             queue_size=1)
         threading.Thread(target=self.process_frames, name="tello_detection", daemon=True).start()
 
-    def reject(self, reason: str, warn: bool = True) -> None:
+    def reject(self, reason: str, warn: bool = True, what: str = "a frame") -> None:
         with self.lock:
             self.counters["rejected/" + reason] = self.counters.get("rejected/" + reason, 0) + 1
         if warn:
-            rospy.logwarn_throttle(5.0, f"tello_bridge: skipped a frame ({reason})")
+            rospy.logwarn_throttle(5.0, f"tello_bridge: skipped {what} ({reason})")
 
     def on_info(self, msg: CameraInfo) -> None:
         with self.lock:
@@ -249,9 +268,13 @@ class TelloBridge:
         if self.stale(now) is not None:
             return
         K = np.array(info.K, dtype=float).reshape(3, 3)
-        if self.floor is not None:
+        if self.floor is not None and self.sweeps is not None:
             with self.lock:
                 self.floor.add_view(K, msg.width, msg.height, R, t, self.footprint_range)
+                sweep = self.sweeps.add_view(stamp.to_sec(), K, msg.width, msg.height, R, t,
+                                             self.footprint_range)
+            if sweep is not None:
+                self.publish_sweep(sweep.started, sweep.ended, sweep.coverage)
         image = np.frombuffer(msg.data, np.uint8).reshape(msg.height, msg.step)[:, : msg.width * 3]
         image = image.reshape(msg.height, msg.width, 3)
         if ENCODINGS[msg.encoding]:
@@ -331,13 +354,41 @@ class TelloBridge:
             msg.data = self.floor.grid().tolist()
         self.floor_pub.publish(msg)
 
+    def on_robot_floor(self, msg: OccupancyGrid) -> None:
+        """The floor the robot's camera has seen (onboard_detector's perception/floor_seen)."""
+        info = msg.info
+        if msg.header.frame_id not in ("", self.map_frame) or not info.resolution > 0.0 or \
+                len(msg.data) != info.width * info.height:
+            self.reject("bad_robot_floor", what="the robot's floor_seen grid")
+            return
+        assert self.floor is not None and self.sweeps is not None
+        seen = cells_seen_in(np.asarray(msg.data, dtype=np.int8), info.width, info.height,
+                             info.resolution, (info.origin.position.x, info.origin.position.y),
+                             self.floor.centres)
+        with self.lock:
+            self.sweeps.set_robot_seen(seen)
+
+    def publish_sweep(self, started: float, ended: float, coverage: float) -> None:
+        msg = AerialSweep(started=rospy.Time.from_sec(started), coverage=coverage)
+        msg.header.stamp = rospy.Time.from_sec(ended)
+        msg.header.frame_id = self.map_frame
+        self.sweep_pub.publish(msg)
+        with self.lock:
+            self.counters["sweeps"] = self.counters.get("sweeps", 0) + 1
+            self.last_sweep = msg
+        rospy.loginfo("tello_bridge: sweep of %.1f s ended, coverage %.3f", ended - started,
+                      coverage)
+
     def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
         now = rospy.Time.now()
         problem = self.stale(now)
         with self.lock:
             values = [KeyValue(k, str(v)) for k, v in sorted(self.counters.items())]
-            if self.floor is not None:
+            if self.floor is not None and self.sweeps is not None:
                 values.append(KeyValue("floor_seen_share", f"{self.floor.share():.3f}"))
+                values.append(KeyValue("sweep_share_now", f"{self.sweeps.share():.3f}"))
+            if self.last_sweep is not None:
+                values.append(KeyValue("last_sweep_coverage", f"{self.last_sweep.coverage:.3f}"))
         status = DiagnosticStatus(name="tello_bridge: link", hardware_id=self.sensor_id,
                                   level=DiagnosticStatus.ERROR if problem else DiagnosticStatus.OK,
                                   message=problem or "frames and pose are fresh", values=values)

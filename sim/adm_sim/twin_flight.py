@@ -1,4 +1,4 @@
-"""The twin's scripted Tello flight, ROS-free."""
+"""The twin's scripted Tello flight and its camera's mount, ROS-free."""
 from __future__ import annotations
 
 import math
@@ -31,3 +31,22 @@ class DroneFlight:
             turn = math.atan2(math.sin(target_yaw - yaw), math.cos(target_yaw - yaw))
             return position + (target - position) * share, yaw + turn * share
         return self.legs[0][1], self.legs[0][2]
+
+
+MOUNT_OFFSET = 0.05  # m: the camera ahead of the drone's centre (the lab's calibration)
+
+
+def mount_rotation(pitch: float) -> np.ndarray:
+    """Optical axes of the Tello camera in the drone's body frame: z forward and pitched down
+    by `pitch`, x to the drone's right."""
+    forward = np.array([math.cos(pitch), 0.0, -math.sin(pitch)])
+    right = np.array([0.0, -1.0, 0.0])
+    down = np.cross(forward, right)
+    return np.stack([right, down, forward], axis=1)
+
+
+def camera_pose(position: np.ndarray, yaw: float, pitch: float) -> Tuple[np.ndarray, np.ndarray]:
+    """The camera's optical axes and position in the map, for the drone at `position`, `yaw`."""
+    body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
+                     [0.0, 0.0, 1.0]])
+    return body @ mount_rotation(pitch), position + body @ np.array([MOUNT_OFFSET, 0.0, 0.0])

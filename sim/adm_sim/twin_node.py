@@ -58,7 +58,7 @@ from adm_sim.node import SyntheticSensors, publish_sweep
 from adm_sim.render_worker import RenderWorker
 from adm_sim.twin import (ARM_JOINTS, BIN_HALF, STEP_HZ, Camera,
                           CanSpec, Twin, TwinConfig, steps_per_tick)
-from adm_sim.twin_flight import DroneFlight
+from adm_sim.twin_flight import MOUNT_OFFSET, DroneFlight, camera_pose, mount_rotation
 from adm_sim.twin_jetrover import StockDrivers, full_circle_scan
 from adm_sim.worlds import generate_world
 from adm_sim.world import Container, Station, World, WorldConfig, laps_ended, yaw_quaternion
@@ -207,7 +207,9 @@ class BulletWorldNode:
         self.mocap_pub = rospy.Publisher("vrpn_client_node/tello/pose", PoseStamped, queue_size=10)
         self.diagnostics = rospy.Publisher("/diagnostics", DiagnosticArray, queue_size=1)
         self.truth_pub = rospy.Publisher("twin/truth", String, queue_size=1, latch=True)
-        # The scripted flight's loop covers the arena: each loop that ends is a sweep.
+        # With rendered sensors tello_bridge cuts the sweeps from the drone's frames, as on the
+        # robot. The synthetic sensors have no frames: each loop of the scripted flight that
+        # ends stands for a sweep of the whole arena.
         self.sweep_pub = rospy.Publisher("aerial/sweeps", AerialSweep, queue_size=10)
         self.marker_pub = rospy.Publisher("twin/markers", MarkerArray, queue_size=1)
         self.stock: Optional[StockDrivers] = None
@@ -269,8 +271,8 @@ class BulletWorldNode:
         mount = TransformStamped()
         mount.header.frame_id = "tello"
         mount.child_frame_id = "tello_camera"
-        mount.transform.translation.x = 0.05
-        R = self.tello_mount_rotation()
+        mount.transform.translation.x = MOUNT_OFFSET
+        R = mount_rotation(self.camera_pitch)
         (mount.transform.rotation.x, mount.transform.rotation.y, mount.transform.rotation.z,
          mount.transform.rotation.w) = quaternion_from_matrix(R)
         static = [mount]
@@ -281,15 +283,6 @@ class BulletWorldNode:
             odom.transform.rotation.w = 1.0
             static.append(odom)
         self.tf_static.sendTransform(static)
-
-    def tello_mount_rotation(self) -> np.ndarray:
-        """Optical axes of the Tello camera in the drone's body frame: z forward and pitched
-        down by camera_pitch, x to the drone's right."""
-        p = self.camera_pitch
-        forward = np.array([math.cos(p), 0.0, -math.sin(p)])
-        right = np.array([0.0, -1.0, 0.0])
-        down = np.cross(forward, right)
-        return np.stack([right, down, forward], axis=1)
 
     # --- inputs ------------------------------------------------------------------------
     def on_cmd_vel(self, msg: Twist) -> None:
@@ -456,11 +449,7 @@ class BulletWorldNode:
         self.counters["onboard_frames"] += 1
 
     def publish_tello(self) -> None:
-        position, yaw = self.twin.drone_pose
-        body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
-                         [0.0, 0.0, 1.0]])
-        R = body @ self.tello_mount_rotation()
-        eye = position + body @ np.array([0.05, 0.0, 0.0])
+        R, eye = camera_pose(*self.twin.drone_pose, self.camera_pitch)
         started = time.perf_counter()
         rgb, _ = self.twin.render(self.tello, eye, R[:, 2], -R[:, 1], depth=False)
         self.render_seconds += time.perf_counter() - started
@@ -471,9 +460,7 @@ class BulletWorldNode:
     def publish_markers(self, stamp: rospy.Time) -> None:
         """The drone and the floor its camera sees (the frustum's corners on z = 0), for rviz."""
         position, yaw = self.flight.pose(self.twin.time)
-        body = np.array([[math.cos(yaw), -math.sin(yaw), 0.0], [math.sin(yaw), math.cos(yaw), 0.0],
-                         [0.0, 0.0, 1.0]])
-        R = body @ self.tello_mount_rotation()
+        R, _ = camera_pose(position, yaw, self.camera_pitch)
         drone = Marker(type=Marker.CUBE, action=Marker.ADD, ns="tello", id=0)
         drone.header.frame_id, drone.header.stamp = "map", stamp
         drone.pose.position = Point(*position)
@@ -558,8 +545,9 @@ class BulletWorldNode:
             stamp = self.stamp()
             t = twin.time
             self.clock.publish(Clock(clock=stamp))
-            for started in laps_ended(before, t, self.flight.period):
-                publish_sweep(self.sweep_pub, stamp, rospy.Time.from_sec(max(started, 1e-3)))
+            if self.synthetic is not None:
+                for started in laps_ended(before, t, self.flight.period):
+                    publish_sweep(self.sweep_pub, stamp, rospy.Time.from_sec(max(started, 1e-3)))
             if self.rates["tf"].due(t):
                 self.publish_tf(stamp)
             if self.rates["markers"].due(t):
