@@ -11,6 +11,12 @@ scenarios:
 # Shared by all scenarios.
 report_period: 4          # the drone sweeps the arena every 4 steps (a Tello lap of a small arena)
 relocation_unit: container  # "relocation 0 to 0.025" is per container a step (our reading); arena: one container a step
+static_content: sweep     # static memory's "initial map": the step-0 sweep, misses and false reports kept (our reading); layout: where every container stood
+no_memory_reports: none   # no memory sees only its view (our reading); current: and the aerial reports of this step, forgotten the next
+no_memory_exploration: sweep  # no memory explores by the step-indexed serpentine sweep (our reading); random_walk: to a random neighbour each step
+unfiltered:               # "appending every observation ... retains mutually inconsistent records", our reading:
+  threshold: true         #   only reports at or above the acceptance threshold are appended
+  supersedes: true        #   a record the robot's own view disproves is dropped
 relocation_radius: 2      # a relocated container lands within 2 cells (pushed, not teleported)
 pick_failure: 0.05        # PICK fails with this probability (gripper slip), drawn on the tape
 view_radius: 1            # onboard camera: the robot's cell and its 8 neighbours

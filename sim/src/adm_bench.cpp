@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include <unistd.h>
@@ -246,6 +247,18 @@ int parse(int argc, char** argv, Options& o) {
   return -1;
 }
 
+/// The figures of the CSVs in o.out (scripts/plot_bench.py), unless --no-plot.
+int plot(const Options& o) {
+  std::fflush(stdout);
+  if (o.plot.empty()) return 0;
+  const std::string command = "/usr/bin/python3 '" + o.plot + "' '" + o.out + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "adm_bench: plotting failed (%s)\n", command.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 /// Table II under the repository's reading, each other reading alone, and every combination
 /// of them; readings.csv, and the combination closest to the paper.
 int runReadings(const Options& o, const BenchmarkConfig& base) {
@@ -255,8 +268,13 @@ int runReadings(const Options& o, const BenchmarkConfig& base) {
   std::ofstream csv(o.out + "/readings.csv");
   csv << "readings,cells_inside,cells,orderings_kept,orderings,orderings_broken";
   for (const auto& scenario : {"D-10", "DN-14"})
-    for (const Method m : allMethods()) csv << ',' << scenario << ' ' << toString(m);
+    for (const Method m : allMethods()) csv << ',' << scenario << ' ' << toString(m) << " %";
   csv << ",DN-14 context adm,DN-14 context unfiltered\n";
+  // The paper's own figures first, to read each reading against.
+  csv << "paper,,,,,";
+  for (const auto& scenario : {"D-10", "DN-14"})
+    for (const Method m : allMethods()) csv << ',' << paperSuccess(scenario, m);
+  csv << ',' << paperContext(Method::kAdm) << ',' << paperContext(Method::kUnfiltered) << '\n';
   std::printf(
       "Table II under each reading (%d seeds); paper cells inside our 95%% intervals of 20, "
       "orderings kept of 9\n",
@@ -265,6 +283,9 @@ int runReadings(const Options& o, const BenchmarkConfig& base) {
               "readings", "cells", "order");
   std::string best_name;
   Closeness best;
+  // A method's cell under a combination is its cell under the readings of it that change the
+  // method (Reading::methods): each is run once.
+  std::map<std::tuple<std::string, Method, std::size_t>, TableCell> runs;
   for (std::size_t subset = 0; subset < (std::size_t{1} << all.size()); ++subset) {
     BenchmarkConfig config = base;
     std::string name;
@@ -277,9 +298,16 @@ int runReadings(const Options& o, const BenchmarkConfig& base) {
     TableResult table;
     for (const auto& scenario : {"S-6", "D-10", "DN-14"}) {
       for (const Method m : allMethods()) {
-        const auto episodes = runSeeds(config.scenarios.at(scenario), config.adm, m, quiet, "");
-        table[scenario][m] = {successes(episodes), static_cast<int>(episodes.size()),
-                              column(episodes, kContext)};
+        std::size_t relevant = 0;
+        for (std::size_t i = 0; i < all.size(); ++i)
+          if (all[i].changes(m)) relevant |= subset & (std::size_t{1} << i);
+        const auto key = std::make_tuple(std::string(scenario), m, relevant);
+        if (runs.count(key) == 0) {
+          const auto episodes = runSeeds(config.scenarios.at(scenario), config.adm, m, quiet, "");
+          runs[key] = {successes(episodes), static_cast<int>(episodes.size()),
+                       column(episodes, kContext)};
+        }
+        table[scenario][m] = runs.at(key);
       }
     }
     const Closeness c = closeness(table);
@@ -287,8 +315,12 @@ int runReadings(const Options& o, const BenchmarkConfig& base) {
     for (const auto& b : c.orderings_broken) broken += (broken.empty() ? "" : "; ") + b;
     csv << name << ',' << c.cells_inside << ',' << c.cells << ',' << c.orderings_kept << ','
         << c.orderings << ",\"" << broken << '"';
-    for (const auto& scenario : {"D-10", "DN-14"})
-      for (const Method m : allMethods()) csv << ',' << table[scenario][m].successes;
+    for (const auto& scenario : {"D-10", "DN-14"}) {
+      for (const Method m : allMethods()) {
+        const TableCell& cell = table[scenario][m];
+        csv << ',' << 100.0 * cell.successes / std::max(1, cell.trials);
+      }
+    }
     csv << ',' << meanContext(table["DN-14"][Method::kAdm]) << ','
         << meanContext(table["DN-14"][Method::kUnfiltered]) << '\n';
     const auto& dn = table["DN-14"];
@@ -397,7 +429,7 @@ int main(int argc, char** argv) {
     std::printf("wall time %.1f s on %u threads; CSV in %s/readings.csv\n",
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
                 o.threads, o.out.c_str());
-    return code;
+    return code != 0 ? code : plot(o);
   }
   if (!o.live_url.empty()) {
     try {
@@ -473,13 +505,5 @@ int main(int argc, char** argv) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("\nwall time %.1f s on %u threads; CSV in %s\n", wall, o.threads, o.out.c_str());
-  std::fflush(stdout);
-  if (!o.plot.empty()) {
-    const std::string command = "/usr/bin/python3 '" + o.plot + "' '" + o.out + "'";
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "adm_bench: plotting failed (%s)\n", command.c_str());
-      return 1;
-    }
-  }
-  return 0;
+  return plot(o);
 }

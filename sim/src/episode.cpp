@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -334,12 +335,15 @@ class AdmMemory : public MethodMemory {
 
 /// Unfiltered dynamic memory: every accepted report is its own record, never decayed,
 /// filtered or bounded; onboard sightings are appended when a container comes into view, and
-/// the view's empty cells supersede the records behind them. A new record and a superseded
-/// one are its changes, not every report.
+/// (Scenario::unfiltered_supersedes) the view's empty cells supersede the records behind
+/// them. A new record and a superseded one are its changes, not every report.
 class UnfilteredMemory : public MethodMemory {
  public:
   UnfilteredMemory(const Scenario& s, double threshold)
-      : threshold_(threshold), onboard_confidence_(s.onboard_confidence), visits_(s.grid) {}
+      : threshold_(threshold),
+        supersedes_(s.unfiltered_supersedes),
+        onboard_confidence_(s.onboard_confidence),
+        visits_(s.grid) {}
   Cell exploreTarget(const Cell& robot, int) override { return visits_.leastRecentlySeen(robot); }
   void report(const Report& r, int) override {
     if (r.confidence < threshold_) return;
@@ -354,6 +358,7 @@ class UnfilteredMemory : public MethodMemory {
       add({static_cast<int>(records_.size()), s.cls, s.cell, onboard_confidence_, 0.0, t});
     }
     in_view_ = now;
+    if (!supersedes_) return;
     for (const auto& r : records_) {
       if (!superseded_[static_cast<std::size_t>(r.key)] && visits_.disproved(r)) {
         superseded_[static_cast<std::size_t>(r.key)] = true;
@@ -379,6 +384,7 @@ class UnfilteredMemory : public MethodMemory {
   }
 
   double threshold_;
+  bool supersedes_;
   double onboard_confidence_;
   VisitMap visits_;
   std::vector<Candidate> records_;
@@ -386,18 +392,34 @@ class UnfilteredMemory : public MethodMemory {
   std::set<int> in_view_;
 };
 
-/// No memory: only what is in view now, no report at all. Static memory: the same, plus the
-/// initial scan, never revised; a scan entry the robot delivered or found missing is done
-/// (the plan's progress, not a revision), one whose pick slipped is tried again. What is in
+/// No memory: only what is in view now, no report at all (or, Scenario::no_memory_reports,
+/// also the aerial reports that arrive this step, forgotten the next). Static memory: the
+/// same, plus the initial scan, never revised; a scan entry the robot delivered or found missing is
+/// done (the plan's progress, not a revision), one whose pick slipped is tried again. What is in
 /// view is acted on and never stored. Neither remembers where it has been: both explore by
-/// the step-indexed coverage sweep. The only change either reports is a container coming
+/// the step-indexed coverage sweep (or no memory, Scenario::no_memory_random_walk, by a
+/// random walk). The only change either reports is a container coming
 /// into view (perception, not memory): it ends the wait for evidence, and no plan reads it.
 class ViewMemory : public MethodMemory {
  public:
-  ViewMemory(const Scenario& s, bool keep_initial_scan)
-      : sweep_(s), keep_scan_(keep_initial_scan), onboard_confidence_(s.onboard_confidence) {}
-  Cell exploreTarget(const Cell&, int t) override { return sweep_.at(t); }
+  ViewMemory(const Scenario& s, bool keep_initial_scan, bool shows_current_reports,
+             std::optional<RandomWalk> walk = std::nullopt)
+      : sweep_(s),
+        walk_(std::move(walk)),
+        keep_scan_(keep_initial_scan),
+        current_reports_(shows_current_reports),
+        onboard_confidence_(s.onboard_confidence) {}
+  Cell exploreTarget(const Cell& robot, int t) override {
+    return walk_ ? walk_->from(robot) : sweep_.at(t);
+  }
   void report(const Report& r, int t) override {
+    if (current_reports_) {
+      if (reports_step_ != t) reports_now_.clear();  // the last step's are forgotten
+      reports_step_ = t;
+      const int key = next_view_key_++;  // nothing says it is a report seen before
+      reports_now_.push_back({key, r.cls, r.cell, r.confidence, 0.0, r.made});
+      changed(key, memory::Field::kPose);
+    }
     if (!keep_scan_ || t != 0) return;
     scan_.push_back({static_cast<int>(scan_.size()), r.cls, r.cell, r.confidence, 0.0, r.made});
   }
@@ -418,21 +440,26 @@ class ViewMemory : public MethodMemory {
   void delivered(int key, int, int) override { done_.insert(key); }
   void picked(int key, int) override { done_.insert(key); }
   void missing(int key) override { done_.insert(key); }
-  std::vector<Candidate> present(const Cell& robot, int) override {
+  std::vector<Candidate> present(const Cell& robot, int t) override {
     std::vector<Candidate> out;
     for (const auto& c : scan_) {
       if (!done_.count(c.key)) out.push_back(c);
     }
     out.insert(out.end(), view_.begin(), view_.end());
+    if (reports_step_ == t) out.insert(out.end(), reports_now_.begin(), reports_now_.end());
     for (auto& c : out) c.score = score(c.confidence, robot, c.cell);
     return out;
   }
 
  private:
   CoverageSweep sweep_;
+  std::optional<RandomWalk> walk_;
   bool keep_scan_;
+  bool current_reports_;
   double onboard_confidence_;
   std::vector<Candidate> scan_, view_;
+  std::vector<Candidate> reports_now_;  ///< the reports of step reports_step_
+  int reports_step_ = -1;
   std::map<int, int> in_view_;   ///< container -> key of its sighting
   int next_view_key_ = 1000000;  ///< sightings' keys, clear of the scan's
   std::set<int> done_;           ///< scan entries attempted: delivered, or found missing
@@ -659,6 +686,26 @@ Cell CoverageSweep::at(int t) const {
   return waypoints_[static_cast<std::size_t>((t / spacing_) % static_cast<int>(waypoints_.size()))];
 }
 
+RandomWalk::RandomWalk(const Scenario& s, std::uint64_t seed)
+    : grid_(s.grid), rng_(seed ^ 0x9E3779B97F4A7C15ULL) {}  // a stream apart from the tape's
+
+Cell RandomWalk::from(const Cell& robot) {
+  std::vector<Cell> next;
+  for (const Cell step : {Cell{1, 0}, Cell{-1, 0}, Cell{0, 1}, Cell{0, -1}}) {
+    const Cell c{robot.x + step.x, robot.y + step.y};
+    if (c.x >= 0 && c.y >= 0 && c.x < grid_ && c.y < grid_) next.push_back(c);
+  }
+  return next[static_cast<std::size_t>(rng_() % next.size())];
+}
+
+std::vector<Report> initialLayout(const Tape& tape) {
+  std::vector<Report> layout;
+  for (std::size_t c = 0; c < tape.classes.size(); ++c) {
+    layout.push_back({0, 0, static_cast<int>(c), tape.classes[c], tape.positions.at(0)[c], 1.0});
+  }
+  return layout;
+}
+
 const char* toString(Method method) {
   switch (method) {
     case Method::kAdm:
@@ -689,13 +736,17 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
       memory = std::make_unique<AdmMemory>(s, adm, tape);
       break;
     case Method::kUnfiltered:
-      memory = std::make_unique<UnfilteredMemory>(s, adm.acceptance_threshold);
+      memory = std::make_unique<UnfilteredMemory>(
+          s, s.unfiltered_threshold ? adm.acceptance_threshold : 0.0);
       break;
     case Method::kStatic:
-      memory = std::make_unique<ViewMemory>(s, true);
+      memory = std::make_unique<ViewMemory>(s, true, false);
       break;
     case Method::kNoMemory:
-      memory = std::make_unique<ViewMemory>(s, false);
+      memory = std::make_unique<ViewMemory>(
+          s, false, s.no_memory_reports,
+          s.no_memory_random_walk ? std::optional<RandomWalk>(RandomWalk(s, tape.seed))
+                                  : std::nullopt);
       break;
     case Method::kOracle:
       memory = std::make_unique<OracleMemory>(s, tape, on_floor);
@@ -760,7 +811,9 @@ EpisodeResult runEpisode(const Scenario& s, const AdmParameters& adm, Method met
   for (int t = 0; t < s.budget; ++t) {
     const auto& positions = tape.positions[static_cast<std::size_t>(t)];
     if (t == 0) {
-      for (const auto& r : tape.initial_scan) memory->report(r, 0);
+      const bool layout =
+          method == Method::kStatic && s.static_content == StaticContent::kInitialLayout;
+      for (const auto& r : layout ? initialLayout(tape) : tape.initial_scan) memory->report(r, 0);
     }
     for (const auto& r : tape.arrivals[static_cast<std::size_t>(t)]) {
       // The drone cannot have seen a container the robot had already picked up.

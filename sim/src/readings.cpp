@@ -1,5 +1,6 @@
 #include "adm/sim/readings.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "adm/sim/stats.hpp"
@@ -24,7 +25,49 @@ std::vector<Reading> readings() {
          d10.latency = s6.latency;
          d10.detection = s6.detection;
        }},
+      {"static_initial_layout",
+       "\"Keeping only the initial map\", \"initial static memory\": the initial layout, "
+       "every container where it stood, not the step-0 sweep with its misses and false "
+       "reports (ours)",
+       [](BenchmarkConfig& c) {
+         for (auto& [name, s] : c.scenarios) s.static_content = StaticContent::kInitialLayout;
+       },
+       {Method::kStatic}},
+      {"no_memory_current_reports",
+       "\"No memory\" (Huang et al., zero-shot planners that act on the observation at hand): "
+       "the planner is shown this step's aerial reports as well as its view, and keeps none "
+       "(ours shows it no report)",
+       [](BenchmarkConfig& c) {
+         for (auto& [name, s] : c.scenarios) s.no_memory_reports = true;
+       },
+       {Method::kNoMemory}},
+      {"no_memory_random_walk",
+       "\"No memory\" (Huang et al.) keeps nothing between steps, not even where it has "
+       "searched: it explores by a random walk (ours by a step-indexed serpentine sweep, "
+       "whose phase covers the arena in order)",
+       [](BenchmarkConfig& c) {
+         for (auto& [name, s] : c.scenarios) s.no_memory_random_walk = true;
+       },
+       {Method::kNoMemory}},
+      {"unfiltered_every_report",
+       "\"Appending every observation\": every aerial report, not only those at or above the "
+       "acceptance threshold, which the paper names as part of Attention (ours applies it)",
+       [](BenchmarkConfig& c) {
+         for (auto& [name, s] : c.scenarios) s.unfiltered_threshold = false;
+       },
+       {Method::kUnfiltered}},
+      {"unfiltered_never_superseded",
+       "Appending every observation \"retains mutually inconsistent records\": none is "
+       "dropped when the robot's own view disproves it (ours drops it)",
+       [](BenchmarkConfig& c) {
+         for (auto& [name, s] : c.scenarios) s.unfiltered_supersedes = false;
+       },
+       {Method::kUnfiltered}},
   };
+}
+
+bool Reading::changes(Method method) const {
+  return methods.empty() || std::find(methods.begin(), methods.end(), method) != methods.end();
 }
 
 double paperSuccess(const std::string& scenario, Method method) {

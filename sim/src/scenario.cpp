@@ -25,6 +25,18 @@ void readRange(const YAML::Node& node, const char* key, std::pair<double, double
   range = {node[key][0].as<double>(), node[key][1].as<double>()};
 }
 
+/// A key naming one of two readings: whether it names `other` (absent: `current`).
+bool namesOther(const YAML::Node& node, const char* key, const char* ours, const char* other,
+                bool current) {
+  if (!node[key]) return current;
+  const std::string value = node[key].as<std::string>();
+  if (value != ours && value != other) {
+    throw memory::MemoryError(std::string("benchmark config: ") + key + " must be " + ours +
+                              " or " + other + ", not '" + value + "'");
+  }
+  return value == other;
+}
+
 Scenario readScenario(const YAML::Node& node, const std::string& name, Scenario base) {
   base.name = name;
   read(node, "containers", base.containers, name);
@@ -66,13 +78,18 @@ BenchmarkConfig loadBenchmarkConfig(const std::string& path) {
   Scenario shared;
   read(root, "report_period", shared.report_period, "root");
   read(root, "relocation_radius", shared.relocation_radius, "root");
-  if (root["relocation_unit"]) {
-    const std::string unit = root["relocation_unit"].as<std::string>();
-    if (unit != "container" && unit != "arena") {
-      throw memory::MemoryError(
-          "benchmark config: relocation_unit must be container or arena, not '" + unit + "'");
-    }
-    shared.relocation_unit = unit == "arena" ? RelocationUnit::kArena : RelocationUnit::kContainer;
+  shared.relocation_unit = namesOther(root, "relocation_unit", "container", "arena", false)
+                               ? RelocationUnit::kArena
+                               : RelocationUnit::kContainer;
+  shared.static_content = namesOther(root, "static_content", "sweep", "layout", false)
+                              ? StaticContent::kInitialLayout
+                              : StaticContent::kInitialSweep;
+  shared.no_memory_reports = namesOther(root, "no_memory_reports", "none", "current", false);
+  shared.no_memory_random_walk =
+      namesOther(root, "no_memory_exploration", "sweep", "random_walk", false);
+  if (const YAML::Node unfiltered = root["unfiltered"]) {
+    read(unfiltered, "threshold", shared.unfiltered_threshold, "unfiltered");
+    read(unfiltered, "supersedes", shared.unfiltered_supersedes, "unfiltered");
   }
   read(root, "pick_failure", shared.pick_failure, "root");
   read(root, "view_radius", shared.view_radius, "root");

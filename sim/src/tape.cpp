@@ -56,6 +56,7 @@ int chebyshev(const Cell& a, const Cell& b) {
 Tape makeTape(const Scenario& s, std::uint64_t seed) {
   Random rng(seed * 0x100000001B3ULL ^ std::hash<std::string>{}(s.name));
   Tape tape;
+  tape.seed = seed;
   tape.stations[0] = {s.grid - 1, 0};
   tape.stations[1] = {s.grid - 1, s.grid - 1};
   std::vector<Cell> cells;

@@ -1,8 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <numeric>
+#include <optional>
+#include <string>
 
 #include "adm/sim/episode.hpp"
 #include "adm/sim/llm_chooser.hpp"
@@ -414,6 +418,208 @@ TEST(Fairness, StaleVisitsAreArrivalsAtAnEmptyCell) {
     static_stale += runEpisode(s, c.adm, Method::kStatic, tape).stale_visits;
   }
   EXPECT_LT(adm_stale, static_stale);
+}
+
+/// One episode in the one-container world under a reading: `report`, when given, is the
+/// only aerial report, arriving at step 0; `spy` sees each planning call.
+EpisodeResult runReading(Method method, const Scenario& reading, Cell (*where)(int),
+                         const std::optional<Report>& report, std::vector<Spy::Call>* calls) {
+  Scenario s = reading;
+  s.containers = 1;
+  s.grid = 5;
+  s.budget = 40;
+  s.view_radius = 1;
+  Tape tape = oneContainerTape(s.budget, where);
+  if (report) tape.arrivals[0].push_back(*report);
+  Spy spy(tape);
+  const EpisodeResult r = runEpisode(s, config().adm, method, tape, &spy);
+  if (calls != nullptr) *calls = spy.calls;
+  return r;
+}
+
+Cell atFourTwo(int) { return {4, 2}; }
+
+TEST(Readings, StaticMemoryOfTheInitialLayoutKnowsWhatTheSweepMissed) {
+  // The step-0 sweep missed the container at (4, 2) (the tape's initial scan is empty).
+  // Read as that sweep, static memory knows nothing and explores as no memory does: 11 steps,
+  // 2 planning calls (Controller.ExploringWithoutNewEvidence...). Read as the initial layout,
+  // it fetches the container from step 0: navigate (1, 0) (2, 0) (3, 0) (4, 0) (4, 1) (4, 2)
+  // at t 0-5, grasp t 6, navigate (4, 1) (4, 0) t 7-8, deliver t 9: 10 steps, 1 call (its
+  // sighting at t 5 is no change of the plan's entity, the layout's key 0).
+  Scenario sweep;
+  const EpisodeResult missed = runReading(Method::kStatic, sweep, atFourTwo, std::nullopt, nullptr);
+  ASSERT_TRUE(missed.success);
+  EXPECT_EQ(missed.steps, 11);
+  EXPECT_EQ(missed.planner_calls, 2);
+  Scenario layout;
+  layout.static_content = StaticContent::kInitialLayout;
+  std::vector<Spy::Call> calls;
+  const EpisodeResult known = runReading(Method::kStatic, layout, atFourTwo, std::nullopt, &calls);
+  ASSERT_TRUE(known.success);
+  EXPECT_EQ(known.steps, 10);
+  EXPECT_EQ(known.planner_calls, 1);
+  ASSERT_EQ(calls.size(), 1U);
+  ASSERT_EQ(calls[0].shown.size(), 1U);
+  EXPECT_EQ(calls[0].shown[0].cell, (Cell{4, 2}));
+  EXPECT_DOUBLE_EQ(calls[0].shown[0].confidence, 1.0);
+}
+
+TEST(Readings, UnfilteredMemoryOfEveryReportKeepsOneBelowTheThreshold) {
+  // One aerial report of the container at (4, 2), scored 0.50, below the 0.55 threshold.
+  // Thresholded (ours), unfiltered memory drops it and its first planning call is shown
+  // nothing; appending every report, the call is shown it, and the robot fetches it from step
+  // 0 in the 10 steps worked out above.
+  const Report low{0, 0, 0, 0, {4, 2}, 0.50};
+  std::vector<Spy::Call> calls;
+  Scenario ours;
+  runReading(Method::kUnfiltered, ours, atFourTwo, low, &calls);
+  ASSERT_FALSE(calls.empty());
+  EXPECT_TRUE(calls[0].shown.empty());
+  Scenario every;
+  every.unfiltered_threshold = false;
+  const EpisodeResult r = runReading(Method::kUnfiltered, every, atFourTwo, low, &calls);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.steps, 10);
+  ASSERT_EQ(calls[0].shown.size(), 1U);
+  EXPECT_EQ(calls[0].shown[0].cell, (Cell{4, 2}));
+}
+
+TEST(Readings, UnfilteredMemoryThatNeverSupersedesKeepsADisprovedRecord) {
+  // A false report at (2, 0), scored 0.90, arrives at step 0; the container is at (4, 2).
+  // The first call is shown the false record and the robot goes for it. From (1, 0) at t 1
+  // its view holds (2, 0), empty. Superseding (ours), the record is dropped there and no
+  // later call is shown it; never superseded, every later call is still shown it.
+  const Report decoy{0, 0, -1, 0, {2, 0}, 0.90};
+  const auto showsDecoy = [](const Spy::Call& call) {
+    for (const auto& c : call.shown)
+      if (c.cell == Cell{2, 0}) return true;
+    return false;
+  };
+  std::vector<Spy::Call> calls;
+  Scenario ours;
+  runReading(Method::kUnfiltered, ours, atFourTwo, decoy, &calls);
+  ASSERT_GE(calls.size(), 2U);
+  EXPECT_TRUE(showsDecoy(calls[0]));
+  for (std::size_t i = 1; i < calls.size(); ++i) EXPECT_FALSE(showsDecoy(calls[i])) << i;
+  Scenario kept;
+  kept.unfiltered_supersedes = false;
+  runReading(Method::kUnfiltered, kept, atFourTwo, decoy, &calls);
+  ASSERT_GE(calls.size(), 2U);
+  for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_TRUE(showsDecoy(calls[i])) << i;
+}
+
+TEST(Readings, NoMemoryShownThisStepsReportsFetchesWhatItReports) {
+  // An aerial report of the container at (4, 2), scored 0.90, arrives at step 0. No memory as
+  // ours (no report) explores and finds it in 11 steps with 2 calls
+  // (Controller.ExploringWithoutNewEvidence...). Shown the step's reports, its first call is
+  // shown this one and fetches the container in the 10 steps worked out above, with 1 call:
+  // the report is forgotten at step 1, which is no change the plan reads.
+  const Report seen{0, 0, 0, 0, {4, 2}, 0.90};
+  Scenario ours;
+  const EpisodeResult blind = runReading(Method::kNoMemory, ours, atFourTwo, seen, nullptr);
+  ASSERT_TRUE(blind.success);
+  EXPECT_EQ(blind.steps, 11);
+  EXPECT_EQ(blind.planner_calls, 2);
+  Scenario current;
+  current.no_memory_reports = true;
+  std::vector<Spy::Call> calls;
+  const EpisodeResult r = runReading(Method::kNoMemory, current, atFourTwo, seen, &calls);
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(r.steps, 10);
+  EXPECT_EQ(r.planner_calls, 1);
+  ASSERT_EQ(calls[0].shown.size(), 1U);
+  EXPECT_EQ(calls[0].shown[0].cell, (Cell{4, 2}));
+}
+
+TEST(Readings, NoMemoryOnARandomWalkFindsLaterWhatTheSweepFindsInOrder) {
+  // The container at (4, 2), a budget of 11 steps. The sweep reaches (3, 1) in 5 moves (it
+  // waits once at (1, 1)), sees the container and has delivered it after 11 steps whatever the
+  // seed (Controller.ExploringWithoutNewEvidence...). A random walk from (0, 0) needs 3 moves
+  // along x and 1 along y before it is in view, then the same 6 steps to fetch it: 10 at the
+  // least, and only when its first moves happen to go straight there. Each of its moves is to
+  // a 4-neighbour, and a seed replays its walk.
+  Scenario s;
+  s.containers = 1;
+  s.grid = 5;
+  s.budget = 11;
+  s.view_radius = 1;
+  Scenario walk = s;
+  walk.no_memory_random_walk = true;
+  int sweep_successes = 0, walk_successes = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    Tape tape = oneContainerTape(s.budget, atFourTwo);
+    tape.seed = seed;
+    sweep_successes += runEpisode(s, config().adm, Method::kNoMemory, tape).success;
+    const EpisodeResult r = runEpisode(walk, config().adm, Method::kNoMemory, tape);
+    walk_successes += r.success;
+    if (r.success) {
+      EXPECT_GE(r.steps, 10) << "seed " << seed;
+    }
+    Cell at{0, 0};
+    for (const Cell& next : r.path) {
+      EXPECT_LE(std::abs(next.x - at.x) + std::abs(next.y - at.y), 1) << "seed " << seed;
+      at = next;
+    }
+    EXPECT_EQ(runEpisode(walk, config().adm, Method::kNoMemory, tape).path, r.path);
+  }
+  EXPECT_EQ(sweep_successes, 100);
+  EXPECT_LT(walk_successes, 50);
+  // The walk differs between seeds: 100 seeds do not all take one path.
+  Tape first = oneContainerTape(s.budget, atFourTwo), second = first;
+  second.seed = 1;
+  EXPECT_NE(runEpisode(walk, config().adm, Method::kNoMemory, first).path,
+            runEpisode(walk, config().adm, Method::kNoMemory, second).path);
+}
+
+TEST(Readings, EachReadingChangesOnlyTheMethodsItNames) {
+  // adm_bench --readings runs a method once per combination of the readings that change it;
+  // that is sound only if a reading leaves every other method's episodes as they were.
+  const BenchmarkConfig base = config();
+  for (const Reading& reading : readings()) {
+    if (reading.methods.empty()) continue;
+    BenchmarkConfig read = base;
+    reading.apply(read);
+    for (const Method m : allMethods()) {
+      if (reading.changes(m)) continue;
+      for (const auto& name : {"D-10", "DN-14"}) {
+        for (int seed = 1; seed <= 8; ++seed) {
+          const Tape tape = makeTape(base.scenarios.at(name), seed);
+          const EpisodeResult a = runEpisode(base.scenarios.at(name), base.adm, m, tape);
+          const EpisodeResult b = runEpisode(read.scenarios.at(name), read.adm, m, tape);
+          EXPECT_EQ(a.path, b.path) << reading.name << " " << toString(m) << " " << name;
+          EXPECT_EQ(a.context, b.context) << reading.name << " " << toString(m) << " " << name;
+        }
+      }
+    }
+  }
+}
+
+TEST(Readings, TheConfigNamesEachReadingAndRefusesOthers) {
+  const auto c = config();
+  for (const auto& [name, s] : c.scenarios) {
+    EXPECT_EQ(s.static_content, StaticContent::kInitialSweep) << name;
+    EXPECT_TRUE(s.unfiltered_threshold) << name;
+    EXPECT_TRUE(s.unfiltered_supersedes) << name;
+    EXPECT_FALSE(s.no_memory_reports) << name;
+    EXPECT_FALSE(s.no_memory_random_walk) << name;
+  }
+  const std::string path = ::testing::TempDir() + "readings_bad.yaml";
+  {
+    std::ifstream shipped(std::string(ADM_CONFIG_DIR) + "/benchmark.yaml");
+    std::string text((std::istreambuf_iterator<char>(shipped)), {});
+    const std::string ours = "static_content: sweep";
+    ASSERT_NE(text.find(ours), std::string::npos);
+    text.replace(text.find(ours), ours.size(), "static_content: everything");
+    std::ofstream(path) << text;
+  }
+  try {
+    loadBenchmarkConfig(path);
+    ADD_FAILURE() << "a static_content that names no reading was taken";
+  } catch (const memory::MemoryError& e) {
+    EXPECT_STREQ(e.what(),
+                 "benchmark config: static_content must be sweep or layout, not 'everything'");
+  }
+  std::remove(path.c_str());
 }
 
 TEST(LiveLlm, PlansThePilotThroughTheTransportAndFallsBackOnBadPlans) {

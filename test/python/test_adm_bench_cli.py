@@ -29,6 +29,22 @@ def test_reduced_table_csv_and_figures(tmp_path: Path) -> None:
     assert (tmp_path / "table2.png").stat().st_size > 10000
 
 
+def test_the_readings_table_puts_the_paper_beside_each_reading(tmp_path: Path) -> None:
+    out = subprocess.run([str(bench_binary()), "--readings", "--out", str(tmp_path), "--seeds",
+                          "4"], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert "closest to the paper:" in out.stdout
+    with (tmp_path / "readings.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert rows[0]["readings"] == "paper"
+    assert rows[0]["DN-14 static_memory %"] == "62" and rows[0]["DN-14 context adm"] == "2212"
+    assert rows[1]["readings"] == "repository"
+    assert len(rows) == 1 + 2 ** 7  # the paper, then every combination of the 7 readings
+    for row in rows[1:]:
+        assert 0 <= int(row["cells_inside"]) <= 20 and 0 <= int(row["orderings_kept"]) <= 9
+    assert (tmp_path / "readings.png").stat().st_size > 10000
+
+
 def test_the_same_seed_gives_the_same_table(tmp_path: Path) -> None:
     runs = []
     for i in range(2):

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ extern const char* const kClassNames[2];
 memory::StaticMemory arenaStatics(const Tape& tape);
 
 enum class Method { kAdm, kUnfiltered, kStatic, kNoMemory, kOracle };
+/// The initial layout as a map would give it: each container where it stood at step 0, of its
+/// class, with confidence 1 (static memory's content under StaticContent::kInitialLayout).
+std::vector<Report> initialLayout(const Tape& tape);
+
 const char* toString(Method method);
 std::vector<Method> allMethods();
 
@@ -47,6 +52,19 @@ class CoverageSweep {
  private:
   int spacing_;
   std::vector<Cell> waypoints_;
+};
+
+/// Where a method without memory explores under the random-walk reading: each waypoint is one
+/// of the robot's in-grid 4-neighbours, drawn uniformly by a generator seeded from the tape's
+/// seed (so an episode replays), whatever it has visited before.
+class RandomWalk {
+ public:
+  RandomWalk(const Scenario& s, std::uint64_t seed);
+  Cell from(const Cell& robot);
+
+ private:
+  int grid_;
+  std::mt19937_64 rng_;
 };
 
 /// The planner of every method: choose a target among the presented records by the

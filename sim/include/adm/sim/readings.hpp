@@ -16,6 +16,12 @@ struct Reading {
   std::string name;
   std::string sentence;  ///< the paper's words it reads
   std::function<void(BenchmarkConfig&)> apply;
+  /// The methods whose episodes it changes; empty: every method (it changes the world). A
+  /// method's table under a combination is that under the readings that change it
+  /// (Readings.EachReadingChangesOnlyTheMethodsItNames), so adm_bench runs each once.
+  std::vector<Method> methods;
+
+  bool changes(Method method) const;
 };
 
 /// The readings beside the repository's own (config/benchmark.yaml as shipped).

@@ -13,6 +13,11 @@ namespace adm::sim {
 /// arena does.
 enum class RelocationUnit { kContainer, kArena };
 
+/// What static memory's "initial map" holds ("keeping only the initial map", "initial static
+/// memory"), which the paper leaves open: the step-0 sweep with its misses and false reports
+/// (the repository's reading), or the initial layout itself, every container where it stood.
+enum class StaticContent { kInitialSweep, kInitialLayout };
+
 /// One scenario of the task-level benchmark and the choices shared by all of them
 /// (config/benchmark.yaml, documented in docs/benchmark.md).
 struct Scenario {
@@ -32,6 +37,20 @@ struct Scenario {
   std::pair<double, double> true_confidence{0.55, 0.95};
   std::pair<double, double> false_confidence{0.30, 0.80};
   double onboard_confidence = 0.95;
+  StaticContent static_content = StaticContent::kInitialSweep;
+  /// Unfiltered memory "appending every observation ... retains mutually inconsistent
+  /// records". The repository's reading applies the acceptance threshold to what it appends
+  /// (the paper names the threshold as part of Attention, so a reading without it is as
+  /// faithful) and drops a record its own view disproves.
+  bool unfiltered_threshold = true;
+  bool unfiltered_supersedes = true;
+  /// "No memory" keeps nothing between steps. The repository's reading gives it no report at
+  /// all, only its view; the other shows it the aerial reports that arrive in this step too.
+  bool no_memory_reports = false;
+  /// Where no memory explores: the repository's reading, a step-indexed serpentine sweep
+  /// (CoverageSweep: it needs no record, yet its phase says where it has been), or a random
+  /// walk, which keeps nothing at all.
+  bool no_memory_random_walk = false;
 };
 
 /// ADM parameters of the benchmark (paper: K = 8, threshold 0.55, beta = 18).

@@ -37,6 +37,7 @@ struct Tape {
   std::vector<Report> initial_scan;           ///< the static map, a sweep at step 0
   std::vector<double> pick_draws;             ///< [step] uniform draw for PICK failure
   Cell stations[2];                           ///< station of class 0 and of class 1
+  std::uint64_t seed = 0;                     ///< the seed it was drawn from
 };
 
 /// Deterministic in (scenario, seed).
