@@ -21,6 +21,8 @@
   <arg name="camera" default="d435i"
        doc="the onboard RGB-D camera: d435i (the paper's lab) or dabai (the stock JetRover's wrist camera)"/>
   <arg name="cmd_vel" default="cmd_vel" doc="where the executor's approach drives the base"/>
+  <arg name="base" default="omnidirectional"
+       doc="the base's kinematics, as the executor's approach drives it: omnidirectional (the JetRover's mecanum) or differential"/>
   <arg name="joint_states" default="joint_states" doc="the arm's feedback, in the executor's angles"/>
   <arg name="tello_camera_info_url" default=""
        doc="calibration file of the Tello camera (camera_info_manager format); empty: tello/camera_info"/>
@@ -82,6 +84,7 @@
     <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml" ns="camera"/>
     <param name="static_memory" value="$(arg static_memory)"/>
     <param name="skills_file" value="$(arg skills_file)"/>
+    <param name="base" value="$(arg base)"/>
     <remap from="cmd_vel" to="$(arg cmd_vel)"/>
     <remap from="joint_states" to="$(arg joint_states)"/>
   </node>

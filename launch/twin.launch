@@ -10,6 +10,8 @@
        doc="twin (our interfaces, config/twin/executor.yaml's arm) or jetrover (the stock robot: its URDF, its drivers' interfaces, jetrover_graph.launch)"/>
   <arg name="camera" default="$(eval 'dabai' if arg('robot') == 'jetrover' else 'd435i')"
        doc="the grasp camera: d435i (the paper's lab, on the deck) or dabai (the stock wrist camera; robot:=jetrover)"/>
+  <arg name="base" default="omnidirectional"
+       doc="omnidirectional (the JetRover's mecanum base) or differential (a diff-drive controller's interface: cmd_vel's linear.x and angular.z; robot:=twin only)"/>
   <arg name="mission" default="$(find adm)/config/twin/mission.yaml"/>
   <arg name="static_memory" default="$(find adm)/config/twin/static_memory.yaml"/>
   <arg name="seed" default="1"/>
@@ -46,6 +48,7 @@
     <!-- the synthetic sensors' verified absence: onboard_detector's radius and confidence -->
     <param name="classes" value="$(find adm)/config/perception_classes.yaml"/>
     <param name="robot" value="$(arg robot)"/>
+    <param name="base" value="$(arg base)"/>
     <param name="camera" value="$(arg camera)"/>
     <param name="sensors" value="$(arg sensors)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -63,6 +66,10 @@
          (0.206; the executor's footprint_radius 0.22). -->
     <param name="footprint_radius" value="$(eval 0.22 if robot == 'jetrover' else 0.2)"/>
     <param name="max_vel_x" value="0.4"/>
+    <!-- TEB's names: a differential base has no lateral velocity, and turns in place at the
+         goal once the position is within tolerance. -->
+    <param name="max_vel_y" value="$(eval 0.0 if base == 'differential' else 0.4)"/>
+    <param name="latch_xy_goal_tolerance" value="$(eval base == 'differential')"/>
     <remap if="$(eval robot == 'jetrover')" from="cmd_vel" to="/hiwonder_controller/cmd_vel"/>
   </node>
 
@@ -83,6 +90,7 @@
     <arg name="model" value="$(arg model)"/>
     <arg name="static_memory" value="$(arg static_memory)"/>
     <arg name="executor_overrides" value="$(find adm)/config/twin/executor.yaml"/>
+    <arg name="base" value="$(arg base)"/>
     <arg name="perception" value="$(eval sensors == 'rendered')"/>
     <arg name="tello_camera_info_url" value="file://$(find adm)/config/twin/tello_camera.yaml"/>
     <arg name="output" value="$(arg output)"/>

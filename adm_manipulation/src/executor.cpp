@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 namespace adm::manipulation {
@@ -347,29 +349,80 @@ Eigen::Vector2d inBaseFrame(const Eigen::Vector2d& point, const Eigen::Vector2d&
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
                                 double max_speed, double tolerance) {
   const Eigen::Vector2d error(target_in_base.x() - distance, target_in_base.y());
-  if (std::abs(error.x()) < tolerance && std::abs(error.y()) < tolerance) return {0.0, 0.0, true};
+  if (std::abs(error.x()) < tolerance && std::abs(error.y()) < tolerance) {
+    return {0.0, 0.0, 0.0, true};
+  }
   Eigen::Vector2d v = gain * error;
   if (v.norm() > max_speed) v *= max_speed / v.norm();
-  return {v.x(), v.y(), false};
+  return {v.x(), v.y(), 0.0, false};
 }
 
-std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
-                                            const Eigen::Vector3d& target, double standoff,
-                                            double footprint_radius) {
+BaseKinematics baseKinematicsFrom(const std::string& name) {
+  if (name == "omnidirectional") return BaseKinematics::kOmnidirectional;
+  if (name == "differential") return BaseKinematics::kDifferential;
+  throw std::invalid_argument("base must be omnidirectional or differential, not '" + name + "'");
+}
+
+ApproachCommand differentialApproachCommand(const Eigen::Vector2d& target_in_base, double distance,
+                                            double gain, double max_speed, double max_turn,
+                                            double tolerance) {
+  const double range_error = target_in_base.x() - distance;
+  if (std::abs(range_error) < tolerance && std::abs(target_in_base.y()) < tolerance) {
+    return {0.0, 0.0, 0.0, true};
+  }
+  // Facing the target moves it onto the x axis; a target behind the base is turned toward.
+  const double bearing = std::atan2(target_in_base.y(), target_in_base.x());
+  ApproachCommand command;
+  command.wz = std::clamp(gain * bearing, -max_turn, max_turn);
+  if (std::abs(bearing) < kDriveBearing) {
+    command.vx = std::clamp(gain * range_error, -max_speed, max_speed);
+  }
+  return command;
+}
+
+namespace {
+
+/// The first standoff pose around `target` where `free(x, y)`: the direct one, then rotated
+/// about the target in 30 degree steps, alternating sides.
+std::optional<planner::Pose2D> firstStandoff(const Eigen::Vector3d& robot,
+                                             const Eigen::Vector3d& target, double standoff,
+                                             const std::function<bool(double, double)>& free) {
   const planner::Pose2D direct = standoffPose(robot, target, standoff);
-  if (!discCollides(grid, direct.x, direct.y, footprint_radius)) return direct;
+  if (free(direct.x, direct.y)) return direct;
   const double base = std::atan2(direct.y - target.y(), direct.x - target.x());
   for (int k = 1; k <= 6; ++k) {
     for (const int sign : {1, -1}) {
       const double angle = base + sign * k * M_PI / 6.0;
       const double x = target.x() + standoff * std::cos(angle);
       const double y = target.y() + standoff * std::sin(angle);
-      if (!discCollides(grid, x, y, footprint_radius)) {
-        return planner::Pose2D{x, y, std::atan2(target.y() - y, target.x() - x)};
-      }
+      if (free(x, y)) return planner::Pose2D{x, y, std::atan2(target.y() - y, target.x() - x)};
     }
   }
   return std::nullopt;
+}
+
+}  // namespace
+
+bool clearOf(const std::vector<Eigen::Vector2d>& points, double x, double y, double distance) {
+  for (const auto& p : points) {
+    if ((p - Eigen::Vector2d(x, y)).squaredNorm() < distance * distance) return false;
+  }
+  return true;
+}
+
+std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
+                                            const Eigen::Vector3d& target, double standoff,
+                                            double footprint_radius,
+                                            const std::vector<Eigen::Vector2d>& containers,
+                                            double container_radius) {
+  const auto on_the_map = [&](double x, double y) {
+    return !discCollides(grid, x, y, footprint_radius);
+  };
+  const auto clear = [&](double x, double y) {
+    return on_the_map(x, y) && clearOf(containers, x, y, footprint_radius + container_radius);
+  };
+  if (auto pose = firstStandoff(robot, target, standoff, clear)) return pose;
+  return firstStandoff(robot, target, standoff, on_the_map);
 }
 
 std::optional<std::string> firstSilentJoint(const std::vector<std::string>& names,

@@ -258,6 +258,37 @@ TEST(ApproachCommand, CentresTheTargetAtTheGraspDistanceWithYawHeld) {
   c = approachCommand(Eigen::Vector2d(1.35, 0.0), 0.35, 1.0, 0.3, 0.02);  // clipped to 0.3
   EXPECT_NEAR(c.vx, 0.3, 1e-12);
   EXPECT_TRUE(approachCommand(Eigen::Vector2d(0.36, -0.01), 0.35, 1.0, 0.3, 0.02).done);
+  EXPECT_EQ(c.wz, 0.0);
+}
+
+TEST(ApproachCommand, ADifferentialBaseTurnsToFaceTheTargetAndDrivesOnlyOnceItNearlyDoes) {
+  // target 0.55 ahead and 0.1 left: bearing atan2(0.1, 0.55) = 0.17985 rad, under 0.3, so it
+  // turns at gain 1 x 0.17985 and drives at 1 x (0.55 - 0.35) = 0.2, never sideways
+  ApproachCommand c =
+      differentialApproachCommand(Eigen::Vector2d(0.55, 0.1), 0.35, 1.0, 0.3, 1.0, 0.02);
+  EXPECT_NEAR(c.wz, 0.17985, 1e-5);
+  EXPECT_NEAR(c.vx, 0.2, 1e-12);
+  EXPECT_EQ(c.vy, 0.0);
+  EXPECT_FALSE(c.done);
+  // (0.2, 0.3): bearing 0.98279; gain 2 asks 1.9656 rad/s, clipped to 1.5; beyond 0.3 rad it
+  // turns in place
+  c = differentialApproachCommand(Eigen::Vector2d(0.2, 0.3), 0.35, 2.0, 0.3, 1.5, 0.02);
+  EXPECT_NEAR(c.wz, 1.5, 1e-12);
+  EXPECT_EQ(c.vx, 0.0);
+  // behind the base (bearing pi): it turns around first
+  c = differentialApproachCommand(Eigen::Vector2d(-0.3, 0.0), 0.35, 1.0, 0.3, 1.0, 0.02);
+  EXPECT_NEAR(c.wz, 1.0, 1e-12);
+  EXPECT_EQ(c.vx, 0.0);
+  // within 0.02 on x and y: done, and the command is zero
+  c = differentialApproachCommand(Eigen::Vector2d(0.36, -0.01), 0.35, 1.0, 0.3, 1.0, 0.02);
+  EXPECT_TRUE(c.done);
+  EXPECT_EQ(c.wz, 0.0);
+}
+
+TEST(ApproachCommand, TheBaseIsNamedOmnidirectionalOrDifferential) {
+  EXPECT_EQ(baseKinematicsFrom("omnidirectional"), BaseKinematics::kOmnidirectional);
+  EXPECT_EQ(baseKinematicsFrom("differential"), BaseKinematics::kDifferential);
+  EXPECT_THROW(baseKinematicsFrom("mecanum"), std::invalid_argument);
 }
 
 OccupancyGrid grid() {
@@ -287,6 +318,38 @@ TEST(FreeStandoff, RotatesAroundTheTargetWhenTheDirectPoseIsBlocked) {
   EXPECT_NEAR(std::hypot(p->x - 3.05, p->y - 2.05), 0.5, 1e-9);
   EXPECT_FALSE(discCollides(g, p->x, p->y, 0.15));
   EXPECT_GT(std::hypot(p->x - 2.55, p->y - 2.05), 0.2);  // not the blocked direct pose
+}
+
+TEST(FreeStandoff, KeepsTheFootprintClearOfTheContainersMemoryKnowsOnTheFloor) {
+  OccupancyGrid g = grid();
+  g.data.assign(g.data.size(), 0);  // nothing on the map
+  // Target (2, 2), robot at (0.5, 2): the direct standoff at 0.5 is (1.5, 2). A can at
+  // (1.5, 2.15) is 0.15 from it, under 0.15 + 0.05: rotated +30 degrees about the target,
+  // (2 + 0.5 cos 210°, 2 + 0.5 sin 210°) = (1.5670, 1.75), 0.4056 from the can, facing the
+  // target at atan2(0.25, 0.4330) = 30°.
+  const std::vector<Eigen::Vector2d> can = {{1.5, 2.15}};
+  const Eigen::Vector3d robot(0.5, 2.0, 0), target(2.0, 2.0, 0);
+  auto p = freeStandoff(g, robot, target, 0.5, 0.15, can, 0.05);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x, 1.5670, 1e-4);
+  EXPECT_NEAR(p->y, 1.75, 1e-9);
+  EXPECT_NEAR(p->yaw, M_PI / 6.0, 1e-9);
+  // Without the can, or with it 0.25 away, the direct pose.
+  p = freeStandoff(g, robot, target, 0.5, 0.15, {{1.5, 2.25}}, 0.05);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x, 1.5, 1e-9);
+  EXPECT_NEAR(p->y, 2.0, 1e-9);
+  // A ring of cans 0.5 around the target at every 30 degrees blocks every pose: the map
+  // alone decides, and the direct pose is free on it.
+  std::vector<Eigen::Vector2d> ring;
+  for (int k = 0; k < 12; ++k) {
+    ring.emplace_back(2.0 + 0.5 * std::cos(k * M_PI / 6.0), 2.0 + 0.5 * std::sin(k * M_PI / 6.0));
+  }
+  p = freeStandoff(g, robot, target, 0.5, 0.15, ring, 0.05);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->x, 1.5, 1e-9);
+  EXPECT_FALSE(clearOf(ring, 1.5, 2.0, 0.2));
+  EXPECT_TRUE(clearOf({}, 1.5, 2.0, 0.2));
 }
 
 class Recorder : public SkillBackend {

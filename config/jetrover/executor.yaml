@@ -53,6 +53,7 @@ arm_move_time: 1.5
 entity_standoff: 0.45          # m: navigate stops short of the can, approach finishes
 station_standoff: 0.44         # m: a bin 0.31 m across (the twin's: measure yours) + footprint_radius + 6.5 cm
 footprint_radius: 0.22         # m, JetRover base
+container_radius: 0.06         # m a container on the floor reaches: a lying can's half-length (standoffs keep clear of it)
 approach_gain: 1.5
 approach_speed: 0.15           # m/s during centring
 approach_timeout: 15.0

@@ -15,8 +15,8 @@ from nav_msgs.msg import OccupancyGrid, Path
 
 from adm.msg import EntityRecord, MemorySnapshot
 
-from adm_sim.navigation import (Point, follow, inflate, mark_discs, occupied_centres, plan_path,
-                                simplify)
+from adm_sim.navigation import (Point, follow, follow_differential, inflate, mark_discs,
+                                occupied_centres, plan_path, simplify)
 
 CAN_RADIUS = 0.033
 ON_THE_FLOOR = (EntityRecord.OBSERVED, EntityRecord.ASSIGNED, EntityRecord.FAILED)
@@ -33,7 +33,10 @@ class TwinMoveBase:
     (`perception/low_obstacles`, onboard_detector's; jetrover.launch gives the same grid to
     move_base's global costmap as a second static layer), all inflated by ~footprint_radius;
     follow with cmd_vel, succeed within ~xy_goal_tolerance and ~yaw_goal_tolerance, abort
-    when no path exists or ~timeout passes. The plan is published on ~plan for rviz."""
+    when no path exists or ~timeout passes. The plan is published on ~plan for rviz.
+    ~max_vel_y is TEB's: 0 means a differential base, which turns toward its waypoints and,
+    with ~latch_xy_goal_tolerance (move_base's local planners' parameter), turns in place at
+    the goal without going back for the position it has already reached."""
 
     def __init__(self) -> None:
         self.map_frame = rospy.get_param("~global_frame", "map")
@@ -43,6 +46,8 @@ class TwinMoveBase:
         self.xy_tolerance = float(rospy.get_param("~xy_goal_tolerance", 0.03))
         self.yaw_tolerance = float(rospy.get_param("~yaw_goal_tolerance", 0.05))
         self.timeout = float(rospy.get_param("~timeout", 60.0))
+        self.differential = float(rospy.get_param("~max_vel_y", self.speed)) == 0.0
+        self.latch_xy = bool(rospy.get_param("~latch_xy_goal_tolerance", False))
         self.grid = None
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
@@ -132,6 +137,7 @@ class TwinMoveBase:
         deadline = rospy.Time.now() + rospy.Duration(self.timeout)
         rate = rospy.Rate(20.0)
         index = 1
+        arrived = False  # within ~xy_goal_tolerance once, with the tolerance latched
         while not rospy.is_shutdown():
             if self.server.is_preempt_requested():
                 self.cmd.publish(Twist())
@@ -150,12 +156,17 @@ class TwinMoveBase:
                 index += 1
             last = index == len(route) - 1
             yaw_error = abs(math.atan2(math.sin(gyaw - robot[2]), math.cos(gyaw - robot[2])))
-            if last and math.dist(robot[:2], (gx, gy)) < self.xy_tolerance and \
-                    yaw_error < self.yaw_tolerance:
+            at_goal = last and math.dist(robot[:2], (gx, gy)) < self.xy_tolerance
+            arrived = at_goal or (arrived and self.latch_xy)
+            if arrived and yaw_error < self.yaw_tolerance:
                 self.cmd.publish(Twist())
                 self.server.set_succeeded(text="goal reached")
                 return
-            vx, vy, wz = follow(robot, route[index], gyaw, last, self.speed)
+            if self.differential:
+                vx, vy, wz = follow_differential(robot, route[index], gyaw, last, arrived,
+                                                 self.speed)
+            else:
+                vx, vy, wz = follow(robot, route[index], gyaw, last, self.speed)
             cmd = Twist()
             cmd.linear.x, cmd.linear.y, cmd.angular.z = vx, vy, wz
             self.cmd.publish(cmd)

@@ -1,4 +1,5 @@
-"""The twin's navigation: a grid A* on the map and a holonomic path follower, behind
+"""The twin's navigation: a grid A* on the map and a path follower for an omnidirectional or a
+differential base, behind
 move_base's action interface (move_base_msgs/MoveBaseAction). move_base and TEB are not packaged for
 Debian, so twin.launch runs this in their place; jetrover.launch runs the real ones.
 ROS-free and unit-tested; adm_sim.move_base_node puts it on ROS."""
@@ -126,3 +127,28 @@ def follow(robot: Tuple[float, float, float], waypoint: Point, goal_yaw: float, 
     turn = math.atan2(math.sin(goal_yaw - yaw), math.cos(goal_yaw - yaw))
     return c * wx + s * wy, -s * wx + c * wy, turn_gain * turn
 
+
+
+# Beyond this bearing to its waypoint a differential base turns in place before it drives.
+DRIVE_BEARING = 0.3  # rad
+
+
+def wrap(angle: float) -> float:
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def follow_differential(robot: Tuple[float, float, float], waypoint: Point, goal_yaw: float,
+                        last: bool, arrived: bool, speed: float, gain: float = 1.5,
+                        turn_gain: float = 2.0) -> Tuple[float, float, float]:
+    """A differential base's body-frame command (vx, 0, wz): turn toward the waypoint, drive
+    (at speed times the cosine of the bearing, slowing near the last one) only while the
+    bearing is under DRIVE_BEARING; once `arrived` at the goal, turn in place to goal_yaw."""
+    x, y, yaw = robot
+    if arrived:
+        return 0.0, 0.0, turn_gain * wrap(goal_yaw - yaw)
+    dx, dy = waypoint[0] - x, waypoint[1] - y
+    distance = math.hypot(dx, dy)
+    bearing = wrap(math.atan2(dy, dx) - yaw)
+    v = min(speed, gain * distance) if last else speed
+    vx = v * math.cos(bearing) if abs(bearing) < DRIVE_BEARING else 0.0
+    return vx, 0.0, turn_gain * bearing

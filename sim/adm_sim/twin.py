@@ -1,6 +1,7 @@
 """The twin's physics: PyBullet 3.2.7 in headless DIRECT mode at 120 Hz. The arena, its bins,
 containers (standing or lying) and obstacles; the JetRover-like robot of
-sim/urdf/jetrover_twin.urdf driven holonomically from a body-frame velocity; its arm and
+sim/urdf/jetrover_twin.urdf driven from a body-frame velocity (omnidirectional, or with
+`base` differential as a diff-drive base); its arm and
 gripper under position control; contact-gated grasps; a scripted Tello; and the cameras and
 LiDAR rendered or ray-cast from the bodies' poses. ROS-free: bullet_world (adm_sim.twin_node)
 puts it on ROS, and the tests drive it directly."""
@@ -71,6 +72,9 @@ class Camera:
                                              self.far)
 
 
+BASES = ("omnidirectional", "differential")
+
+
 @dataclass
 class TwinConfig:
     arena: Tuple[float, float, float, float] = (-0.5, -1.75, 3.0, 1.75)  # x0, y0, x1, y1
@@ -81,6 +85,10 @@ class TwinConfig:
     light: float = 1.0                 # ambient scale of the rendered cameras (0.2 = dim)
     light_direction: Tuple[float, float, float] = (0.3, 0.2, 1.0)
     light_colour: Tuple[float, float, float] = (1.0, 1.0, 1.0)  # the illuminant; warm: (1, .75, .45)
+    # omnidirectional (the JetRover's mecanum base: cmd_vel's linear.x, linear.y, angular.z) or
+    # differential (diff_drive_controller's interface: it reads linear.x and angular.z only,
+    # and a linear.y is dropped without a word, as that controller does)
+    base: str = "omnidirectional"
     max_speed: float = 0.5             # m/s, the base's limit
     max_turn: float = 1.5              # rad/s
     # The base stops when no command has come for this long, as ROS base controllers do
@@ -97,6 +105,8 @@ class Twin:
     """One physics world. Time advances only through step()."""
 
     def __init__(self, config: TwinConfig, urdf_path: str, lidar_link: str = "laser") -> None:
+        if config.base not in BASES:
+            raise ValueError(f"base must be one of {', '.join(BASES)}, not {config.base!r}")
         self.config = config
         self.lidar_link = lidar_link
         self.client = pb.connect(pb.DIRECT)
@@ -257,6 +267,8 @@ class Twin:
     # --- commands ----------------------------------------------------------------------
     def drive(self, vx: float, vy: float, wz: float) -> None:
         """Body-frame velocity, as cmd_vel gives it, clamped to the base's limits."""
+        if self.config.base == "differential":
+            vy = 0.0
         speed = math.hypot(vx, vy)
         if speed > self.config.max_speed:
             vx, vy = vx * self.config.max_speed / speed, vy * self.config.max_speed / speed
@@ -331,7 +343,8 @@ class Twin:
         vx, vy, wz = self.velocity
         c, s = math.cos(yaw), math.sin(yaw)
         linear, _ = pb.getBaseVelocity(self.robot, physicsClientId=self.client)
-        # Holonomic drive: the commanded body velocity in the world, gravity kept on z.
+        # The commanded body velocity in the world (a differential base's has no vy), gravity
+        # kept on z.
         pb.resetBaseVelocity(self.robot, [c * vx - s * vy, s * vx + c * vy, min(linear[2], 0.0)],
                              [0.0, 0.0, wz], physicsClientId=self.client)
         state = self.joint_positions()

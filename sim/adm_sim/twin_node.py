@@ -117,7 +117,7 @@ def quaternion_from_matrix(R: np.ndarray) -> Tuple[float, float, float, float]:
     return x, y, z, w
 
 
-def load_twin_config(mission: dict, statics: dict) -> TwinConfig:
+def load_twin_config(mission: dict, statics: dict, base: str = "omnidirectional") -> TwinConfig:
     x0, y0, x1, y1 = (float(v) for v in mission["arena"])
     bins = [(s["id"], float(s["position"][0]), float(s["position"][1]), s["accepts"][0])
             for s in statics["stations"]]
@@ -127,7 +127,7 @@ def load_twin_config(mission: dict, statics: dict) -> TwinConfig:
                       obstacles=[tuple(float(v) for v in o) for o in mission.get("obstacles", [])],
                       bins=bins, cans=cans,
                       robot_start=tuple(float(v) for v in mission.get("robot_start", [0, 0, 0])),
-                      light=float(mission.get("light", 1.0)))
+                      light=float(mission.get("light", 1.0)), base=base)
 
 
 class BulletWorldNode:
@@ -139,7 +139,11 @@ class BulletWorldNode:
         self.robot = rospy.get_param("~robot", "twin")
         if self.robot not in ("twin", "jetrover"):
             raise ValueError(f"~robot must be twin or jetrover, not {self.robot!r}")
-        config = load_twin_config(mission, statics)
+        base = rospy.get_param("~base", "omnidirectional")
+        if self.robot == "jetrover" and base != "omnidirectional":
+            raise ValueError("~base differential is the twin's option: the stock JetRover's "
+                             "base is mecanum (omnidirectional)")
+        config = load_twin_config(mission, statics, base)
         lidar_link = "lidar_frame" if self.robot == "jetrover" else "laser"
         self.twin = Twin(config, urdf, lidar_link=lidar_link)
         self.sensors_mode = rospy.get_param("~sensors", "synthetic")

@@ -1,5 +1,6 @@
 """The twin's move_base stand-in (adm_sim.navigation): inflation, A* around an obstacle,
-path simplification and the holonomic follower, on grids small enough to check by hand."""
+path simplification and the followers of an omnidirectional and a differential base, on grids
+small enough to check by hand."""
 from __future__ import annotations
 
 import math
@@ -10,8 +11,8 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "sim"))
-from adm_sim.navigation import (follow, inflate, mark_discs, occupied_centres,  # noqa: E402
-                                plan_path, simplify)
+from adm_sim.navigation import (follow, follow_differential, inflate, mark_discs,  # noqa: E402
+                                occupied_centres, plan_path, simplify)
 
 
 def test_inflation_marks_the_disc_around_each_occupied_cell():
@@ -70,3 +71,34 @@ def test_the_follower_commands_body_frame_velocities():
     # The last waypoint 0.1 m away: gain 1.5 gives 0.15 m/s; a yaw error of 0.1 gives 0.2 rad/s.
     vx, vy, wz = follow((0.0, 0.0, 0.0), (0.1, 0.0), 0.1, True, 0.4)
     assert (vx, vy, wz) == pytest.approx((0.15, 0.0, 0.2))
+
+
+def test_a_differential_base_turns_toward_its_waypoint_and_drives_only_once_it_nearly_faces_it():
+    # (1, 0.1) from the origin facing +x: bearing atan2(0.1, 1) = 0.09967, under 0.3 rad, so it
+    # drives at 0.4 cos 0.09967 = 0.39801 m/s and turns at 2 x 0.09967, never sideways
+    vx, vy, wz = follow_differential((0.0, 0.0, 0.0), (1.0, 0.1), 0.0, False, False, 0.4)
+    assert (vx, vy, wz) == pytest.approx((0.39801, 0.0, 0.19934), abs=1e-5)
+    # (0, 1): bearing pi / 2, beyond 0.3 rad: it turns in place
+    assert follow_differential((0.0, 0.0, 0.0), (0.0, 1.0), 0.0, False, False, 0.4) == \
+        pytest.approx((0.0, 0.0, math.pi))
+    # arrived at the goal facing 0, the goal's yaw 0.5: it turns in place at 2 x 0.5
+    assert follow_differential((1.0, 0.0, 0.0), (1.0, 0.0), 0.5, True, True, 0.4) == \
+        pytest.approx((0.0, 0.0, 1.0))
+
+
+def test_a_differential_base_reaches_the_goal_and_its_heading_without_going_sideways():
+    # A unicycle at 20 Hz, as move_base's stand-in runs, with the xy tolerance latched: from
+    # (0, 0) facing +x to (1, 1) facing -x, its speed and turn clipped as the twin's base.
+    x, y, yaw, arrived = 0.0, 0.0, 0.0, False
+    goal, goal_yaw, dt = (1.0, 1.0), math.pi, 0.05
+    for _ in range(400):
+        arrived = arrived or math.dist((x, y), goal) < 0.03
+        if arrived and abs(math.atan2(math.sin(goal_yaw - yaw), math.cos(goal_yaw - yaw))) < 0.05:
+            break
+        vx, vy, wz = follow_differential((x, y, yaw), goal, goal_yaw, True, arrived, 0.4)
+        assert vy == 0.0
+        wz = max(-1.5, min(1.5, wz))
+        x, y, yaw = x + vx * math.cos(yaw) * dt, y + vx * math.sin(yaw) * dt, yaw + wz * dt
+    else:
+        pytest.fail(f"not at the goal after 20 s: ({x:.3f}, {y:.3f}, {yaw:.3f})")
+    assert math.dist((x, y), goal) < 0.03

@@ -74,6 +74,20 @@ def test_the_base_moves_as_cmd_vel_says(twin):
     assert twin.velocity == (0.5, 0.0, 0.0)
 
 
+def test_a_differential_base_drops_the_sideways_command_as_diff_drive_controller_does():
+    world = Twin(TwinConfig(base="differential"), URDF)
+    try:
+        run(world, 0.5)
+        drive_for(world, 0.1, 0.2, 1.0)  # linear.y is not read: 0.1 m ahead, none to the left
+        world.drive(0.0, 0.0, 0.0)
+        run(world, 0.2)
+        assert world.robot_pose() == pytest.approx((0.1, 0.0, 0.0), abs=0.01)
+    finally:
+        world.close()
+    with pytest.raises(ValueError, match="omnidirectional, differential, not 'mecanum'"):
+        Twin(TwinConfig(base="mecanum"), URDF)
+
+
 def test_the_base_stops_when_commands_stop_coming(twin):
     run(twin, 0.5)
     twin.drive(0.2, 0.0, 0.0)  # one command, then silence: 0.5 s at 0.2 m/s is 0.1 m

@@ -1,5 +1,8 @@
 #include "backends.hpp"
 
+#include "adm/planner/retrieval.hpp"
+#include "adm/planner/ros/messages.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -26,6 +29,15 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("approach_gain", approach_gain_, approach_gain_);
   pnh.param("approach_speed", approach_speed_, approach_speed_);
   pnh.param("approach_timeout", approach_timeout_, approach_timeout_);
+  pnh.param("approach_max_turn", approach_max_turn_, approach_max_turn_);
+  pnh.param("container_radius", container_radius_, container_radius_);
+  std::string base = "omnidirectional";
+  pnh.param("base", base, base);
+  try {
+    base_ = baseKinematicsFrom(base);
+  } catch (const std::invalid_argument& e) {
+    throw memory::MemoryError(std::string("skill_executor: ~") + e.what());
+  }
   pnh.param("grasp_average_window", grasp_average_window_, grasp_average_window_);
   pnh.param("target_max_age", target_max_age_, target_max_age_);
   pnh.param("navigation_timeout", navigation_timeout_, navigation_timeout_);
@@ -60,6 +72,25 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
                    grasp_average_window_) {
           recent_detections_.pop_front();
         }
+      });
+  records_sub_ = nh_.subscribe<adm::MemorySnapshot>(
+      "memory/records", 1, [this](const adm::MemorySnapshot::ConstPtr& msg) {
+        std::vector<std::pair<memory::EntityId, Eigen::Vector2d>> on_the_floor;
+        for (const auto& r : msg->records) {
+          const auto record = messages::recordFromMessage(r);
+          if (!record) {
+            ROS_WARN_STREAM_THROTTLE_NAMED(10.0, "executor",
+                                           "memory/records: entity "
+                                               << r.id << " has an unknown status "
+                                               << static_cast<int>(r.status) << ": not avoided");
+            continue;
+          }
+          if (planner::isRetrievable(record->status) && r.num_candidates > 0) {
+            on_the_floor.emplace_back(record->id, record->position.head<2>());
+          }
+        }
+        std::lock_guard<std::mutex> lock(mutex_);
+        containers_ = std::move(on_the_floor);
       });
   cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
 }
@@ -98,7 +129,12 @@ std::optional<planner::Pose2D> RosBackendBase::goalFor(const SkillRequest& reque
   const double standoff = to_entity ? entity_standoff_ : station_standoff_;
   std::lock_guard<std::mutex> lock(mutex_);
   if (!map_) return standoffPose(robot, target, standoff);  // no map yet: trust the planner's pose
-  const auto goal = freeStandoff(*map_, robot, target, standoff, footprint_radius_);
+  std::vector<Eigen::Vector2d> others;  // the containers on the floor, the target aside
+  for (const auto& [id, position] : containers_) {
+    if (!to_entity || id != request.entity) others.push_back(position);
+  }
+  const auto goal =
+      freeStandoff(*map_, robot, target, standoff, footprint_radius_, others, container_radius_);
   if (!goal) {
     why = {SkillFailure::kNavigationFailed,
            "every standoff pose around the target collides with the map"};
@@ -122,10 +158,20 @@ Eigen::Vector2d RosBackendBase::targetNow(const Eigen::Vector2d& seen, const ros
   }
 }
 
+ApproachCommand RosBackendBase::approachOn(const Eigen::Vector2d& target_in_base, double distance,
+                                           double tolerance) const {
+  if (base_ == BaseKinematics::kDifferential) {
+    return differentialApproachCommand(target_in_base, distance, approach_gain_, approach_speed_,
+                                       approach_max_turn_, tolerance);
+  }
+  return approachCommand(target_in_base, distance, approach_gain_, approach_speed_, tolerance);
+}
+
 void RosBackendBase::drive(const ApproachCommand& command) {
   geometry_msgs::Twist cmd;  // zero once done
   cmd.linear.x = command.vx;
-  cmd.linear.y = command.vy;  // omnidirectional base: yaw stays fixed
+  cmd.linear.y = command.vy;
+  cmd.angular.z = command.wz;
   cmd_vel_pub_.publish(cmd);
 }
 
@@ -155,8 +201,7 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
       cmd_vel_pub_.publish(stop);  // lost sight of the requested class: wait in place
     } else {
       seen_class = true;
-      const ApproachCommand c =
-          approachCommand(*target, grasp_distance_, approach_gain_, approach_speed_, 0.02);
+      const ApproachCommand c = approachOn(*target, grasp_distance_, 0.02);
       drive(c);
       if (c.done) {
         return succeeded("target centred " + std::to_string(grasp_distance_) + " m ahead");
@@ -604,6 +649,7 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
   const ros::Time deadline = ros::Time::now() + ros::Duration(approach_timeout_);
   ros::Rate rate(20.0);
   geometry_msgs::Twist stop;
+  Eigen::Vector2d seen = Eigen::Vector2d::Constant(std::nan(""));  // the point, base frame
   while (ros::ok() && ros::Time::now() < deadline) {
     if (preempted()) {
       cmd_vel_pub_.publish(stop);
@@ -618,14 +664,19 @@ bool JetroverBackend::alignOn(const Eigen::Vector2d& point, double distance,
              "no robot pose (" + map_frame_ + " -> " + base_frame_ + ") to align on"};
       return false;
     }
-    const ApproachCommand c = approachCommand(inBaseFrame(point, robot.head<2>(), yaw), distance,
-                                              approach_gain_, approach_speed_, 0.01);
+    seen = inBaseFrame(point, robot.head<2>(), yaw);
+    const ApproachCommand c = approachOn(seen, distance, 0.01);
     drive(c);
     if (c.done) return true;
     rate.sleep();
   }
   cmd_vel_pub_.publish(stop);
-  why = {SkillFailure::kNavigationFailed, "the base did not align in time"};
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "the base did not align in time: the point last at (%.3f, %.3f) in the base "
+                "frame, wanted (%.3f, 0) within 0.01",
+                seen.x(), seen.y(), distance);
+  why = {SkillFailure::kNavigationFailed, text};
   return false;
 }
 

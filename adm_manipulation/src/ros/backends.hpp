@@ -6,6 +6,7 @@
 #include <string>
 
 #include <actionlib/client/simple_action_client.h>
+#include <adm/MemorySnapshot.h>
 #include <adm/ObservationArray.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -28,15 +29,19 @@ class RosBackendBase : public SkillBackend {
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
-  /// A collision-free standoff goal for the request's target (entity, station or pose).
+  /// A collision-free standoff goal for the request's target (entity, station or pose), clear
+  /// of the map and of the other containers memory knows on the floor.
   std::optional<planner::Pose2D> goalFor(const SkillRequest& request, Failure& why);
-  /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead
-  /// with yaw held (approach skill).
+  /// Centre the nearest detection of the requested entity's class `grasp_distance_` ahead:
+  /// an omnidirectional base holds its yaw, a differential one turns (approach skill).
   SkillResult centreOnTarget(const SkillRequest& request, const Preempted& preempted);
   /// A target seen in the base frame at `stamp`, in the base frame now: the base moved while
   /// the frame was rendered and processed, and steering on the old position overshoots.
   Eigen::Vector2d targetNow(const Eigen::Vector2d& seen, const ros::Time& stamp);
-  /// One holonomic base command on cmd_vel (approachCommand gives zero once done).
+  /// One cycle of centring `target_in_base` `distance` ahead, for this base's kinematics.
+  ApproachCommand approachOn(const Eigen::Vector2d& target_in_base, double distance,
+                             double tolerance) const;
+  /// One base command on cmd_vel (zero once the approach is done).
   void drive(const ApproachCommand& command);
   /// Whether the latest perception/targets is at most ~target_max_age old. Call under mutex_.
   bool latestIsFresh() const;
@@ -51,6 +56,10 @@ class RosBackendBase : public SkillBackend {
   double approach_gain_ = 1.5;
   double approach_speed_ = 0.25;
   double approach_timeout_ = 15.0;
+  double approach_max_turn_ = 1.0;  // rad/s, a differential base's turn while centring
+  double container_radius_ =
+      0.06;  // m a container reaches from its centre: a lying can's half-length
+  BaseKinematics base_ = BaseKinematics::kOmnidirectional;
   double target_max_age_ = 0.5;
   double navigation_timeout_ = 60.0;
 
@@ -58,12 +67,15 @@ class RosBackendBase : public SkillBackend {
   tf2_ros::TransformListener tf_listener_;
   std::mutex mutex_;  // guards the latest map and detections
   std::unique_ptr<OccupancyGrid> map_;
+  /// Where memory/records puts each container on the floor (retrievable, with a candidate).
+  std::vector<std::pair<memory::EntityId, Eigen::Vector2d>> containers_;
   /// perception/targets of the last ~grasp_average_window seconds, oldest first; the latest
   /// is at the back.
   std::deque<std::pair<ros::Time, std::vector<BaseDetection>>> recent_detections_;
   double grasp_average_window_ = 1.0;
   ros::Subscriber map_sub_;
   ros::Subscriber target_sub_;
+  ros::Subscriber records_sub_;
   ros::Publisher cmd_vel_pub_;
 };
 

@@ -173,15 +173,31 @@ std::optional<double> averagedLyingAxis(const std::vector<std::vector<BaseDetect
                                         const std::string& class_name,
                                         const Eigen::Vector2d& around, double radius);
 
-/// One cycle of RGB-D centering: hold yaw and translate so the target sits `distance` ahead
-/// of the base on its x axis. The command is clipped to `max_speed` (m/s).
+/// The base's kinematics: an omnidirectional base (the JetRover's mecanum wheels) moves
+/// sideways; a differential one (diff_drive_controller's interface) only along its x axis and
+/// about z, so it turns to face what it centres on.
+enum class BaseKinematics { kOmnidirectional, kDifferential };
+/// "omnidirectional" or "differential"; throws std::invalid_argument on anything else.
+BaseKinematics baseKinematicsFrom(const std::string& name);
+
+/// One cycle of RGB-D centering so that the target sits `distance` ahead of the base on its x
+/// axis, done within `tolerance` on x and y.
 struct ApproachCommand {
   double vx = 0.0;
   double vy = 0.0;
+  double wz = 0.0;
   bool done = false;
 };
+/// Omnidirectional: hold yaw and translate; the command is clipped to `max_speed` (m/s).
 ApproachCommand approachCommand(const Eigen::Vector2d& target_in_base, double distance, double gain,
                                 double max_speed, double tolerance);
+/// Differential: turn toward the target at `gain` rad/s per rad of bearing (clipped to
+/// `max_turn`), and close the range at `gain` per metre (clipped to `max_speed`) only while the
+/// bearing is under kDriveBearing; vy stays 0.
+constexpr double kDriveBearing = 0.3;  // rad: beyond it the base turns in place first
+ApproachCommand differentialApproachCommand(const Eigen::Vector2d& target_in_base, double distance,
+                                            double gain, double max_speed, double max_turn,
+                                            double tolerance);
 
 /// A 5-DOF arm of the JetRover's kind: a yaw joint (joint1) at (shoulder_x, 0) in the base
 /// frame, three pitch joints (joint2-4) with the shoulder at height shoulder_z, links `upper`
@@ -261,11 +277,21 @@ struct OccupancyGrid {
 bool discCollides(const OccupancyGrid& grid, double x, double y, double radius,
                   int occupied_threshold = 65);
 
+/// Whether (x, y) is at least `distance` from every point.
+bool clearOf(const std::vector<Eigen::Vector2d>& points, double x, double y, double distance);
+
 /// The standoff pose nearest to the direct one whose footprint is free: the direct pose
-/// first, then rotated about the target in 30 degree steps. nullopt when none is free.
+/// first, then rotated about the target in 30 degree steps. Free is off the map's obstacles
+/// and `footprint_radius + container_radius` clear of `containers` (those memory knows on the
+/// floor, the target aside: a can lying where the robot would stand stops the base, and
+/// move_base plans around it only if the goal is not on it). When no pose is clear of the
+/// containers, the map alone decides, as move_base's recovery clears its obstacle layer.
+/// nullopt when none is free on the map.
 std::optional<planner::Pose2D> freeStandoff(const OccupancyGrid& grid, const Eigen::Vector3d& robot,
                                             const Eigen::Vector3d& target, double standoff,
-                                            double footprint_radius);
+                                            double footprint_radius,
+                                            const std::vector<Eigen::Vector2d>& containers = {},
+                                            double container_radius = 0.0);
 
 /// Servo feedback: the latest position of each joint and when it arrived (joint_states).
 struct JointReading {
