@@ -61,6 +61,8 @@ class MissionReport:
         self.status: Optional[PlannerStatus] = None
         self.truth: Optional[str] = None
         self.delivered = -1
+        self.start: Optional[float] = None          # ROS time of the first /clock
+        self.last_delivery: Optional[float] = None  # ROS time the delivered count last rose
         self.failed_skills: Dict[str, int] = collections.Counter()
         self.stale_target_visits = 0
         self.stalled = False
@@ -95,11 +97,15 @@ class MissionReport:
         complete, false_completion = self.verdict()
         doc = {"complete": complete, "false_completion": bool(false_completion),
                "planner_done": self.planner_done(), "time": round(elapsed, 2),
+               "delivery_time": (round(self.last_delivery - self.start, 2)
+                                 if self.last_delivery is not None and self.start is not None
+                                 else None),
                "wall": round(wall, 2), "stale_target_visits": self.stale_target_visits,
                "stalled": self.stalled, "ended_by": self.ended_by,
                "failed_skills": dict(self.failed_skills)}
         if s is not None:
             doc.update(delivered=s.delivered, total=s.total, skills_executed=s.skills_executed,
+                       stale_target_disproved=s.disproved_on_the_way,
                        planner_calls=s.planner_calls, snapshot_calls=s.snapshot_calls,
                        llm_sessions=s.llm_sessions,
                        asks=s.backend_calls, reasks=s.reasks, fallbacks=s.fallbacks,
@@ -115,6 +121,8 @@ class MissionReport:
     def on_status(self, msg: PlannerStatus) -> None:
         self.status = msg
         if msg.delivered != self.delivered:
+            if msg.delivered > max(self.delivered, 0):
+                self.last_delivery = rospy.get_time()
             self.delivered = msg.delivered
             rospy.loginfo("mission progress: delivered %d/%d", msg.delivered, msg.total)
 
@@ -144,7 +152,8 @@ class MissionReport:
             f"proxy {s.last_context_proxy}; total proxy {s.context_proxy_total}",
             f"  tokens: input {s.input_tokens}, output {s.output_tokens}",
             f"  replans by reason: {replans}",
-            f"  stale-target visits {self.stale_target_visits}",
+            f"  stale-target visits: {self.stale_target_visits} arrivals with the target gone, "
+            f"{s.disproved_on_the_way} navigations cut short by its disproof",
         ] + ([f"  world truth: {self.truth}"] if self.truth else []))
 
 
@@ -168,7 +177,7 @@ def main(argv: List[str]) -> int:
     # The real-time factor is the mission's: both clocks start at the first /clock, after the
     # simulator has loaded its world.
     wall_start = time.monotonic()
-    start = rospy.get_time()
+    start = report.start = rospy.get_time()
     last_skills, last_progress = (-1, ""), start
     while not rospy.is_shutdown() and rospy.get_time() - start < args.timeout:
         status = report.status

@@ -6,6 +6,11 @@ every method. Writes trials.csv (one row per trial), table3.csv (per method) and
 
 Usage: twin_study.py OUT_DIR [--seeds 20] [--first-seed 0] [--methods static,unfiltered,adm]
                      [--jobs 2] [--max-rtf 5] [--timeout 400] [--sensors synthetic]
+                     [--pushes 2] [--containers 5] [--base omnidirectional]
+
+--containers 6 is the paper's arena: the twin's five cans and a sixth (blue) at a free spot
+drawn by the seed. --pushes sets how many cans someone pushes in each seed. --base differential
+drives the twin as the paper's differential-drive base (twin.launch base:=differential).
 
 Two trials at once, each capped at 5x real time, use the two cores better than one trial
 uncapped: with no cap bullet_world starves the control loops, which then lag in simulated time
@@ -37,6 +42,8 @@ STALL = 90.0
 # The paper's Table III (PyBullet, 20 paired seeds per method).
 PAPER = {"static": (50.0, 87.5, 1828), "unfiltered": (100.0, 100.0, 3976),
          "adm": (100.0, 100.0, 1035)}
+# Its stale-target visits per trial ("from 0.9 to 0.4"); none given for static memory.
+PAPER_STALE = {"static": "", "unfiltered": 0.9, "adm": 0.4}
 
 
 def twin_config() -> Path:
@@ -75,13 +82,23 @@ def free_spot(rng: random.Random, origin: Sequence[float], mission: dict, statio
     raise RuntimeError(f"no free spot for a can pushed from {origin}")
 
 
-def seeded_mission(seed: int, mission: dict, stations: dict, pushes: int = 2) -> dict:
+def seeded_mission(seed: int, mission: dict, stations: dict, pushes: int = 2,
+                   containers: int = 0) -> dict:
     """The arena with this seed's relocation schedule: `pushes` cans, each pushed once at a
-    time in 30-110 s to a free spot 0.5-1.2 m away. One schedule per seed, for every method."""
+    time in 30-110 s to a free spot 0.5-1.2 m away. With `containers` above the mission's own
+    count, cans are added, red and blue in turn as the mission's alternate, each at a free
+    spot 0.5-1.2 m from the arena's centre. One world per seed, for every method."""
     rng = random.Random(seed)
     out = dict(mission)
     cans = [c for c in mission["cans"] if c["class"] != "brown_cup"]
     taken = [tuple(c["position"]) for c in mission["cans"]]
+    x0, y0, x1, y1 = mission["arena"]
+    for i in range(len(cans), containers):
+        spot = free_spot(rng, ((x0 + x1) / 2, (y0 + y1) / 2), mission, stations, taken)
+        taken.append(spot)
+        cans.append({"name": f"c{i + 1}", "class": "red_can" if i % 2 == 0 else "blue_can",
+                     "position": list(spot)})
+    out["cans"] = cans + [c for c in mission["cans"] if c["class"] == "brown_cup"]
     relocations = []
     for can in rng.sample(cans, pushes):
         to = free_spot(rng, can["position"], mission, stations, taken)
@@ -102,8 +119,10 @@ def trial_row(method: str, seed: int, doc: Optional[dict], wall: float, expected
     return {"method": method, "seed": seed, "success": int(success),
             "completion": round(correct / expected, 3) if expected else 0.0,
             "correct": correct, "planner_delivered": doc.get("delivered", 0),
-            "time": doc.get("time", ""), "path": truth.get("path", ""),
+            "time": doc.get("time", ""), "delivery_time": doc.get("delivery_time") or "",
+            "path": truth.get("path", ""),
             "stale_target_visits": doc.get("stale_target_visits", ""),
+            "stale_target_disproved": doc.get("stale_target_disproved", ""),
             "planner_calls": doc.get("planner_calls", ""),
             "context": doc.get("context_proxy_total", ""), "wall": round(wall, 1),
             "report": "ok" if doc else "missing"}
@@ -165,9 +184,17 @@ def summarize(rows: List[dict]) -> List[dict]:
             "wilson_low_pct": round(100.0 * low, 1), "wilson_high_pct": round(100.0 * high, 1),
             "completion_pct": round(100.0 * mean([r["completion"] for r in trials]), 1),
             "success_time_s": _round(mean([float(r["time"]) for r in wins])),
+            # The paper's clock stops at the last delivery ("six completed deliveries over
+            # 166.8 s"); ours runs on until the completion rule's sweeps confirm it.
+            "success_delivery_time_s": _round(mean([float(r["delivery_time"]) for r in wins
+                                                    if r["delivery_time"] != ""])),
             "success_path_m": _round(mean([float(r["path"]) for r in wins])),
             "stale_target_visits": _round(mean([float(r["stale_target_visits"]) for r in trials
                                                 if r["stale_target_visits"] != ""])),
+            "stale_target_disproved": _round(mean([float(r["stale_target_disproved"])
+                                                   for r in trials
+                                                   if r["stale_target_disproved"] != ""])),
+            "paper_stale_target_visits": PAPER_STALE[method],
             "context": _round(mean([float(r["context"]) for r in trials if r["context"] != ""]), 0),
             "paper_success_pct": PAPER[method][0], "paper_completion_pct": PAPER[method][1],
             "paper_context": PAPER[method][2]})
@@ -226,6 +253,12 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--sensors", default="synthetic", choices=("synthetic", "rendered"))
     parser.add_argument("--mission", type=Path, default=twin_config() / "mission.yaml")
     parser.add_argument("--port", type=int, default=11600, help="first ROS master port")
+    parser.add_argument("--pushes", type=int, default=2, help="cans pushed in each seed")
+    parser.add_argument("--containers", type=int, default=0,
+                        help="cans in the arena (0: the mission's own; the paper's is 6)")
+    parser.add_argument("--base", default="omnidirectional",
+                        choices=("omnidirectional", "differential"),
+                        help="the twin's base (the paper's is differential)")
     args = parser.parse_args(argv[1:])
     methods = [m for m in args.methods.split(",") if m]
     unknown = [m for m in methods if m not in METHODS]
@@ -235,13 +268,18 @@ def main(argv: List[str]) -> int:
                      "--seeds, --jobs and --timeout must be positive, --max-rtf not negative")
     mission = yaml.safe_load(args.mission.read_text(encoding="utf-8"))
     stations = yaml.safe_load((twin_config() / "static_memory.yaml").read_text(encoding="utf-8"))
-    expected = len([c for c in mission["cans"] if c["class"] != "brown_cup"])
+    if args.pushes < 0 or args.pushes > len(mission["cans"]) or args.containers < 0:
+        parser.error("--pushes must be between 0 and the cans of the mission, --containers "
+                     "not negative")
     (args.out / "missions").mkdir(parents=True, exist_ok=True)
     (args.out / "trials").mkdir(parents=True, exist_ok=True)
     seeds = list(range(args.first_seed, args.first_seed + args.seeds))
+    expected = 0
     for seed in seeds:
+        world = seeded_mission(seed, mission, stations, args.pushes, args.containers)
+        expected = len([c for c in world["cans"] if c["class"] != "brown_cup"])
         path = args.out / "missions" / f"seed_{seed}.yaml"
-        path.write_text(yaml.safe_dump(seeded_mission(seed, mission, stations)), encoding="utf-8")
+        path.write_text(yaml.safe_dump(world), encoding="utf-8")
     trials = [(seed, method) for seed in seeds for method in methods]
     rows: List[dict] = []
     started = time.monotonic()
@@ -250,7 +288,8 @@ def main(argv: List[str]) -> int:
         ports.put(args.port + job)
     with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         futures = {pool.submit(run_trial, method, seed, args.out / "missions" / f"seed_{seed}.yaml",
-                               args.out, ports, args.timeout, args.sensors, args.max_rtf):
+                               args.out, ports, args.timeout, args.sensors, args.max_rtf,
+                               [f"base:={args.base}"]):
                    (seed, method)
                    for seed, method in trials}
         for future in concurrent.futures.as_completed(futures):
@@ -268,15 +307,19 @@ def main(argv: List[str]) -> int:
     table = summarize(rows)
     write_csv(args.out / "table3.csv", table)
     plot(args.out / "table3.png", table)
-    print(f"Table III: {len(trials)} trials in {time.monotonic() - started:.0f} s wall "
+    print(f"Table III, {args.base} base: {len(trials)} trials in "
+          f"{time.monotonic() - started:.0f} s wall "
           f"({args.jobs} at once, real-time factor "
           f"{'uncapped' if args.max_rtf == 0 else f'at most {args.max_rtf:g}'})")
     for t in table:
         print(f"  {t['method']:<10} success {t['success_pct']}% "
               f"[{t['wilson_low_pct']}, {t['wilson_high_pct']}] (paper {t['paper_success_pct']}), "
               f"completion {t['completion_pct']}% (paper {t['paper_completion_pct']}), "
-              f"time {t['success_time_s']} s, path {t['success_path_m']} m, "
-              f"stale visits {t['stale_target_visits']}, context {t['context']} "
+              f"time {t['success_time_s']} s (last delivery {t['success_delivery_time_s']} s), "
+              f"path {t['success_path_m']} m, "
+              f"stale visits {t['stale_target_visits']} arrivals + "
+              f"{t['stale_target_disproved']} disproved on the way "
+              f"(paper {t['paper_stale_target_visits'] or '-'}), context {t['context']} "
               f"(paper {t['paper_context']})")
     return 0 if all(r["report"] == "ok" for r in rows) else 1
 
