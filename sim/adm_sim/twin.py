@@ -101,6 +101,32 @@ def _quat_yaw(yaw: float) -> List[float]:
     return [0.0, 0.0, *yaw_quaternion(yaw)]
 
 
+SLIP_DISTANCE = 0.32  # m from the robot's centre: clear of its 0.2 m footprint and the can's radius
+SLIP_CLEARANCE = 0.02  # m between a landed can and a wall, pillar, bin or other can
+
+
+def landing_spot(robot: Tuple[float, float, float], config: TwinConfig,
+                 others: Sequence[Tuple[float, float]]) -> Tuple[float, float]:
+    """Where a slipped can lands: SLIP_DISTANCE to the robot's left, else to its right, else
+    behind it, the first spot clear of the walls, pillars, bins and the other cans by
+    SLIP_CLEARANCE; the left one when none is."""
+    x, y, yaw = robot
+    x0, y0, x1, y1 = config.arena
+    reach = CAN_RADIUS + SLIP_CLEARANCE
+    spots = [(x + SLIP_DISTANCE * math.cos(yaw + turn), y + SLIP_DISTANCE * math.sin(yaw + turn))
+             for turn in (math.pi / 2, -math.pi / 2, math.pi)]
+
+    def clear(px: float, py: float) -> bool:
+        return (x0 + reach <= px <= x1 - reach and y0 + reach <= py <= y1 - reach
+                and all(abs(px - ox) >= half + reach or abs(py - oy) >= half + reach
+                        for ox, oy, half in config.obstacles)
+                and all(math.dist((px, py), (bx, by)) >= BIN_HALF + 0.05 + reach
+                        for _, bx, by, _ in config.bins)
+                and all(math.dist((px, py), o) >= CAN_RADIUS + reach for o in others))
+
+    return next((spot for spot in spots if clear(*spot)), spots[0])
+
+
 class Twin:
     """One physics world. Time advances only through step()."""
 
@@ -319,15 +345,21 @@ class Twin:
                                            physicsClientId=self.client)
 
     def slip(self) -> Optional[str]:
-        """The held can slides out of the fingers (fault): it falls and is no longer held."""
+        """The held can slides out of the fingers (fault) and is no longer held. It lands
+        upright and at rest on the floor beside the robot (landing_spot): a can let go of at
+        carry height tumbles and rolls, and in one CI run it rolled 0.95 m to a wall, where no
+        grasp from above reaches it. Where it lands is not what the fault is for (a delivery
+        that fails and is heard); knock_over makes the lying cans."""
         name = self.held
         if name is None:
             return None
         self._release()
-        position, _ = self.can_pose(name)
-        pb.resetBasePositionAndOrientation(self.cans[name], [position[0], position[1] + 0.12,
-                                                             position[2]], _quat_yaw(0.0),
-                                           physicsClientId=self.client)
+        others = [tuple(self.can_pose(n)[0][:2]) for n in self.cans if n != name]
+        x, y = landing_spot(self.robot_pose(), self.config, others)
+        pb.resetBasePositionAndOrientation(self.cans[name], [x, y, CAN_HEIGHT / 2],
+                                           _quat_yaw(0.0), physicsClientId=self.client)
+        pb.resetBaseVelocity(self.cans[name], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0],
+                             physicsClientId=self.client)
         return name
 
     def set_drone(self, position: Sequence[float], yaw: float) -> None:

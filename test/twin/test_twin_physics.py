@@ -11,7 +11,7 @@ import pybullet as pb
 import pytest
 import yaml
 
-from adm_sim.twin import Camera, CanSpec, Twin, TwinConfig, steps_per_tick
+from adm_sim.twin import Camera, CanSpec, Twin, TwinConfig, landing_spot, steps_per_tick
 from adm_sim.twin_flight import DroneFlight
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -125,7 +125,27 @@ def test_a_grasp_holds_only_while_both_fingers_touch(twin):
     assert twin.slip() == "c1"
     run(twin, 1.5)
     assert twin.held is None
-    assert twin.can_pose("c1")[0][2] < 0.07  # fell to the floor
+    # Landed upright 0.32 m to the left of the robot, which stands at the origin facing +x.
+    assert twin.can_pose("c1")[0] == pytest.approx((0.0, 0.32, 0.06), abs=0.01)
+    assert not twin.can_lying("c1")
+
+
+def test_a_slipped_can_lands_beside_the_robot_on_the_first_clear_side():
+    config = TwinConfig(arena=(-0.5, -1.75, 3.0, 1.75), obstacles=[(1.0, 1.32, 0.1)],
+                        bins=[("bin_red", 2.7, 1.3, "red_can")])
+    # Facing +y at (0, 0): the left is (-0.32, 0), clear.
+    assert landing_spot((0.0, 0.0, math.pi / 2), config, []) == pytest.approx((-0.32, 0.0))
+    # At (1, 1) facing +x: the left (1, 1.32) is on the pillar; the right (1, 0.68) is clear.
+    assert landing_spot((1.0, 1.0, 0.0), config, []) == pytest.approx((1.0, 0.68))
+    # At (0, 1.5) facing +x: the left (0, 1.82) is past the wall, the right (0, 1.18) is by a
+    # can at (0.05, 1.2) (0.054 apart, under 0.033 + 0.053); behind, (-0.32, 1.5), is clear.
+    assert landing_spot((0.0, 1.5, 0.0), config, [(0.05, 1.2)]) == pytest.approx((-0.32, 1.5))
+    # At (2.7, 1.0) facing -y: the left (3.02, 1.0) is past the wall; the right (2.38, 1.0) is
+    # 0.44 from bin_red's centre, clear of its 0.253; it lands there.
+    assert landing_spot((2.7, 1.0, -math.pi / 2), config, []) == pytest.approx((2.38, 1.0))
+    # Boxed in on every side: the left, as before.
+    boxed = TwinConfig(arena=(-0.2, -0.2, 0.2, 0.2))
+    assert landing_spot((0.0, 0.0, 0.0), boxed, []) == pytest.approx((0.0, 0.32))
 
 
 def test_closing_on_nothing_holds_nothing(twin):
