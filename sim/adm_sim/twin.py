@@ -347,8 +347,8 @@ class Twin:
     def slip(self) -> Optional[str]:
         """The held can slides out of the fingers (fault) and is no longer held. It lands
         upright and at rest on the floor beside the robot (landing_spot): a can let go of at
-        carry height tumbles and rolls, and in one CI run it rolled 0.95 m to a wall, where no
-        grasp from above reaches it. Where it lands is not what the fault is for (a delivery
+        carry height tumbles and rolls, and in one CI run it rolled 0.95 m against a wall, where
+        three grasps from above failed. Where it lands is not what the fault is for (a delivery
         that fails and is heard); knock_over makes the lying cans."""
         name = self.held
         if name is None:
