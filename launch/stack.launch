@@ -62,6 +62,7 @@
     <rosparam command="load" file="$(find adm)/config/cameras/$(arg camera).yaml"/>
     <rosparam command="load" ns="seen_space" file="$(find adm)/config/seen_space.yaml"/>
     <param name="gripper_frame" value="$(arg gripper_frame)"/>
+    <param name="static_memory" value="$(arg static_memory)"/>
   </node>
   <!-- The Tello link, on the machine that runs the Tello driver: tello_driver publishes
        image_raw without a stamp, a frame or camera_info, so the intrinsics come from the

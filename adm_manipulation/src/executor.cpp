@@ -185,6 +185,21 @@ std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& d
   return best;
 }
 
+std::vector<BaseDetection> outsideStations(const std::vector<BaseDetection>& detections,
+                                           const Eigen::Vector2d& robot, double robot_yaw,
+                                           const memory::StaticMemory& statics,
+                                           double station_radius) {
+  const Eigen::Rotation2Dd to_map(robot_yaw);
+  std::vector<BaseDetection> kept;
+  for (const auto& d : detections) {
+    const Eigen::Vector2d in_map = robot + to_map * d.position;
+    if (!statics.insideStation(memory::Position(in_map.x(), in_map.y(), 0.0), station_radius)) {
+      kept.push_back(d);
+    }
+  }
+  return kept;
+}
+
 std::optional<Eigen::Vector2d> averagedTarget(const std::vector<std::vector<BaseDetection>>& frames,
                                               const std::string& class_name, double radius) {
   if (frames.empty()) return std::nullopt;

@@ -379,6 +379,33 @@ TEST(TargetOfClass, TakesTheNearestOfTheRequestedClassOnly) {
   EXPECT_FALSE(targetOfClass(seen, "green_can"));
 }
 
+TEST(OutsideStations, DropsWhatTheBaseSeesInsideAStationsFootprint) {
+  // The twin's bin_red: a 0.31 m square about (2.65, 1.3), yaw 0, and a point station at
+  // (0, -2) judged by a 0.15 m radius.
+  const memory::StaticMemory bins(
+      {"red_can"}, {{"bin_red", Eigen::Vector3d(2.65, 1.3, 0), 0.0, {"red_can"}, {0.31, 0.31}},
+                    {"spot", Eigen::Vector3d(0, -2, 0), 0.0, {"red_can"}}});
+  const std::vector<BaseDetection> seen = {
+      {"red_can", {0.45, 0.0}},   // the base at (2.2, 1.3) facing +x: (2.65, 1.30), the centre
+      {"red_can", {0.56, 0.14}},  // (2.76, 1.44): 0.11 and 0.14 off the centre, inside
+      {"red_can", {0.45, 0.2}},   // (2.65, 1.50): 0.20 off the centre across, outside
+      {"red_can", {0.3, 0.0}}};   // (2.50, 1.30): 0.15 before the centre, inside by 5 mm
+  const auto kept = outsideStations(seen, {2.2, 1.3}, 0.0, bins, 0.15);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].position, Eigen::Vector2d(0.45, 0.2));
+  // Facing +y from (2.65, 0.85), 0.45 ahead is the bin's centre again; 0.25 ahead is
+  // (2.65, 1.10), 0.2 before it, outside.
+  const auto turned = outsideStations({{"red_can", {0.45, 0.0}}, {"red_can", {0.25, 0.0}}},
+                                      {2.65, 0.85}, M_PI / 2, bins, 0.15);
+  ASSERT_EQ(turned.size(), 1u);
+  EXPECT_EQ(turned[0].position, Eigen::Vector2d(0.25, 0.0));
+  // The point station: (0.1, -1.9) is 0.141 from it, inside; (0.2, -2) is 0.2, outside.
+  const auto at_spot = outsideStations({{"red_can", {0.1, 0.1}}, {"red_can", {0.2, 0.0}}},
+                                       {0.0, -2.0}, 0.0, bins, 0.15);
+  ASSERT_EQ(at_spot.size(), 1u);
+  EXPECT_EQ(at_spot[0].position, Eigen::Vector2d(0.2, 0.0));
+}
+
 TEST(JointsReached, NeedsAFreshReadingOfEveryJointWithinTolerance) {
   const std::vector<std::string> names = {"joint1", "joint2"};
   const std::vector<double> goal = {0.0, -0.6};

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <geometry_msgs/PointStamped.h>
 #include <geometry_msgs/Pose2D.h>
@@ -18,8 +19,9 @@
 
 namespace adm::manipulation {
 
-RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-    : nh_(nh), tf_listener_(tf_buffer_) {
+RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh,
+                               memory::StaticMemory statics)
+    : nh_(nh), statics_(std::move(statics)), tf_listener_(tf_buffer_) {
   pnh.param("map_frame", map_frame_, map_frame_);
   pnh.param("base_frame", base_frame_, base_frame_);
   pnh.param("entity_standoff", entity_standoff_, entity_standoff_);
@@ -31,6 +33,14 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
   pnh.param("approach_timeout", approach_timeout_, approach_timeout_);
   pnh.param("approach_max_turn", approach_max_turn_, approach_max_turn_);
   pnh.param("container_radius", container_radius_, container_radius_);
+  // The radius memory judges a point station by: memory_server's own parameter, so that
+  // the executor never aims at what memory refuses as inside_station.
+  if (!nh_.getParam("memory_server/station_radius", station_radius_)) {
+    ROS_WARN_STREAM_NAMED("executor",
+                          "no memory_server/station_radius: a point station's "
+                          "footprint is taken as "
+                              << station_radius_ << " m");
+  }
   std::string base = "omnidirectional";
   pnh.param("base", base, base);
   try {
@@ -65,7 +75,20 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh)
                                 Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y),
                                 lyingAxisYaw(Eigen::Quaterniond(q.w, q.x, q.y, q.z))});
         }
+        // A can in a bin is never a target: the frame is placed in the map where it was taken.
+        Eigen::Vector2d robot;
+        double yaw = 0.0;
+        const std::size_t seen = detections.size();
+        const bool placed = robotPoseAt(msg->header.stamp, robot, yaw);
+        if (placed) detections = outsideStations(detections, robot, yaw, statics_, station_radius_);
         std::lock_guard<std::mutex> lock(mutex_);
+        in_station_dropped_ += seen - detections.size();
+        if (seen != detections.size()) {
+          ROS_INFO_STREAM_THROTTLE_NAMED(5.0, "executor",
+                                         "perception/targets: a detection inside a station is "
+                                         "no target ("
+                                             << in_station_dropped_ << " so far)");
+        }
         recent_detections_.emplace_back(msg->header.stamp, std::move(detections));
         while (!recent_detections_.empty() &&
                (msg->header.stamp - recent_detections_.front().first).toSec() >
@@ -106,6 +129,20 @@ bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {
     ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "executor", "no robot pose: " << e.what());
     return false;
   }
+}
+
+bool RosBackendBase::robotPoseAt(const ros::Time& stamp, Eigen::Vector2d& position, double& yaw) {
+  for (const ros::Time& when : {stamp, ros::Time(0)}) {
+    try {
+      const auto t = tf_buffer_.lookupTransform(map_frame_, base_frame_, when);
+      position = Eigen::Vector2d(t.transform.translation.x, t.transform.translation.y);
+      yaw = tf2::getYaw(t.transform.rotation);
+      return true;
+    } catch (const tf2::TransformException&) {
+      // Not for the frame's stamp (not yet, or too old): the latest pose, then none.
+    }
+  }
+  return false;
 }
 
 bool RosBackendBase::ready(std::string& why) {
@@ -217,7 +254,8 @@ SkillResult RosBackendBase::centreOnTarget(const SkillRequest& request,
 }
 
 // ---------------------------------------------------------------------------------------
-SimBackend::SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh) : RosBackendBase(nh, pnh) {
+SimBackend::SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh, memory::StaticMemory statics)
+    : RosBackendBase(nh, pnh, std::move(statics)) {
   goal_pub_ = nh_.advertise<geometry_msgs::Pose2D>("sim_world/goal", 1);
   stop_pub_ = nh_.advertise<std_msgs::Empty>("sim_world/stop", 1);
   grasp_client_ = nh_.serviceClient<std_srvs::Trigger>("sim_world/grasp");
@@ -304,8 +342,9 @@ SkillResult SimBackend::retractArm(const SkillRequest&, const Preempted&) {
 }
 
 // ---------------------------------------------------------------------------------------
-JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh)
-    : RosBackendBase(nh, pnh) {
+JetroverBackend::JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh,
+                                 memory::StaticMemory statics)
+    : RosBackendBase(nh, pnh, std::move(statics)) {
   std::string move_base = "move_base", arm_topic = "arm_controller/command",
               gripper_topic = "gripper_controller/command";
   pnh.param("move_base_action", move_base, move_base);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -23,12 +24,16 @@ namespace adm::manipulation {
 /// RGB-D centering on the perception target topic through cmd_vel.
 class RosBackendBase : public SkillBackend {
  public:
-  RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  /// `statics`: the stations, whose insides the approach and the grasp never aim at.
+  RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh, memory::StaticMemory statics);
   /// Ready once tf has the robot's pose (map -> base).
   bool ready(std::string& why) override;
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
+  /// The robot's pose when a frame was taken at `stamp` (the latest one when tf has none
+  /// for then); false when tf has none at all.
+  bool robotPoseAt(const ros::Time& stamp, Eigen::Vector2d& position, double& yaw);
   /// A collision-free standoff goal for the request's target (entity, station or pose), clear
   /// of the map and of the other containers memory knows on the floor.
   std::optional<planner::Pose2D> goalFor(const SkillRequest& request, Failure& why);
@@ -63,6 +68,12 @@ class RosBackendBase : public SkillBackend {
   double target_max_age_ = 0.5;
   double navigation_timeout_ = 60.0;
 
+  memory::StaticMemory statics_;
+  /// memory_server's ~station_radius (config/memory.yaml): a point station's footprint.
+  double station_radius_ = 0.15;
+  /// Detections dropped because they lay inside a station (outsideStations).
+  std::uint64_t in_station_dropped_ = 0;
+
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   std::mutex mutex_;  // guards the latest map and detections
@@ -82,7 +93,7 @@ class RosBackendBase : public SkillBackend {
 /// Executes against sim_world: goals on sim_world/goal, grasp and place through its services.
 class SimBackend : public RosBackendBase {
  public:
-  SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  SimBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh, memory::StaticMemory statics);
   SkillResult navigate(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult approach(const SkillRequest& request, const Preempted& preempted) override;
   SkillResult grasp(const SkillRequest& request, const Preempted& preempted) override;
@@ -109,7 +120,7 @@ struct GraspJoints {
 /// arm's joint-trajectory controller and gripper servo for grasp and place.
 class JetroverBackend : public RosBackendBase {
  public:
-  JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh);
+  JetroverBackend(ros::NodeHandle& nh, ros::NodeHandle& pnh, memory::StaticMemory statics);
   /// Ready once localized and every arm joint and the gripper servo have reported.
   bool ready(std::string& why) override;
   SkillResult navigate(const SkillRequest& request, const Preempted& preempted) override;

@@ -56,9 +56,9 @@ class SkillExecutorNode {
     }
     routes_ = skillRoutes(planner::loadSkillProfiles(skills_path));
     if (backend == "sim") {
-      backend_ = std::make_unique<SimBackend>(nh_, pnh);
+      backend_ = std::make_unique<SimBackend>(nh_, pnh, statics_);
     } else if (backend == "jetrover") {
-      backend_ = std::make_unique<JetroverBackend>(nh_, pnh);
+      backend_ = std::make_unique<JetroverBackend>(nh_, pnh, statics_);
     } else {
       throw memory::MemoryError("skill_executor: backend must be sim or jetrover, not " + backend);
     }

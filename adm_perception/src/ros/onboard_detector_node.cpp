@@ -31,6 +31,7 @@
 #include <thread>
 
 #include "adm/memory/ros/status.hpp"
+#include "adm/memory/static_memory.hpp"
 #include "adm/perception/detector.hpp"
 #include "adm/perception/seen_space.hpp"
 
@@ -91,6 +92,22 @@ class OnboardDetector {
     if (!pnh.getParam("classes", classes))
       throw std::runtime_error("parameter `classes` is missing");
     config_ = loadDetectorConfig(classes);
+    // The stations: what the camera sees inside one was delivered there (memory refuses it as
+    // inside_station), so it tells nothing of a record's spot beside the bin.
+    std::string static_path;
+    if (pnh.getParam("static_memory", static_path)) {
+      statics_ = memory::loadStaticMemory(static_path);
+    } else {
+      ROS_WARN(
+          "onboard_detector: no ~static_memory: a can seen in a bin holds off the absence "
+          "of a record beside it");
+    }
+    if (!nh_.getParam("memory_server/station_radius", station_radius_)) {
+      ROS_WARN_STREAM(
+          "onboard_detector: no memory_server/station_radius: a point station's "
+          "footprint is taken as "
+          << station_radius_ << " m");
+    }
     pnh.param("map_frame", map_frame_, map_frame_);
     pnh.param("base_frame", base_frame_, base_frame_);
     pnh.param("tf_timeout", tf_timeout_, tf_timeout_);
@@ -250,7 +267,11 @@ class OnboardDetector {
       const Eigen::Quaterniond in_base_orientation = containerOrientation(lying);
       on_floor.emplace_back(&d, in_base_orientation);
       const Eigen::Vector3d in_map = map_from_camera * d.position;
-      frame.seen.push_back({d.class_name, in_map});
+      if (statics_.insideStation(in_map, station_radius_)) {
+        count("sighted_in_station");  // still reported: memory counts it as inside_station
+      } else {
+        frame.seen.push_back({d.class_name, in_map});
+      }
       out.observations.push_back(observation(d.class_name, in_map, d.confidence, false, map_frame_,
                                              base_in_map * in_base_orientation,
                                              color->header.stamp));
@@ -490,6 +511,8 @@ class OnboardDetector {
 
   ros::NodeHandle nh_;
   DetectorConfig config_;
+  memory::StaticMemory statics_;
+  double station_radius_ = 0.15;  // memory_server's: a point station's footprint
   // The seen-space thread's own: nothing else touches them.
   SeenSpace seen_space_;
   double newest_frame_ = 0.0;  ///< s: the newest frame's stamp in seen_space_

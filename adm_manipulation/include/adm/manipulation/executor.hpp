@@ -160,6 +160,15 @@ std::optional<double> lyingAxisYaw(const Eigen::Quaterniond& orientation);
 std::optional<Eigen::Vector2d> targetOfClass(const std::vector<BaseDetection>& detections,
                                              const std::string& class_name);
 
+/// The detections that may be a container on the floor: those whose map position (the base
+/// at `robot`, `robot_yaw` in the map) lies outside every station's footprint. A can seen in a
+/// bin was delivered there, and memory refuses it by the same rule (inside_station,
+/// StaticMemory::insideStation): the approach and the grasp never take it for their target.
+std::vector<BaseDetection> outsideStations(const std::vector<BaseDetection>& detections,
+                                           const Eigen::Vector2d& robot, double robot_yaw,
+                                           const memory::StaticMemory& statics,
+                                           double station_radius);
+
 /// The grasp target from several frames of a standing robot: the mean of the detections of
 /// `class_name` within `radius` of the nearest one in the last frame, so that one frame's noise
 /// does not put the fingers off the can's axis. nullopt when the last frame has none.

@@ -13,6 +13,9 @@ namespace adm::memory {
 /// a class absent at a candidate's spot when
 ///  1. memory may still revise the candidate's record (neither grasped nor delivered),
 ///  2. nothing of its class was sighted within `match_radius` of the spot (in x and y), and
+///     a sighting inside a station does not count (onboard_detector leaves it out: memory
+///     refuses it as inside_station, so a can delivered to a bin holds off no absence beside
+///     the bin), and
 ///  3. a container standing there would have been seen whole.
 /// What "seen whole" means is the sensor's: the depth camera sees through the can's whole
 /// silhouette; the synthetic camera has the spot in its field of view and range; the
