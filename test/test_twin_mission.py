@@ -31,7 +31,7 @@ import statistics
 import sys
 import threading
 import unittest
-from typing import Dict, List, Tuple
+from typing import Dict, List, Optional, Tuple
 
 import rospy
 import rostest
@@ -63,6 +63,7 @@ class TwinMission(unittest.TestCase):
         self.detector_counters: Dict[str, str] = {}  # onboard_detector's newest diagnostics
         self.bridge_counters: Dict[str, str] = {}  # tello_bridge's newest
         self.fault = rospy.Publisher("twin/fault", String, queue_size=10)
+        self.slipped_at: Optional[float] = None  # when the slip was injected (sim time)
         rospy.Subscriber("planner/status", PlannerStatus, self.on_status)
         rospy.Subscriber("twin/truth", String, self.on_truth)
         rospy.Subscriber("skill_outcomes/executed", SkillOutcome, self.on_outcome, queue_size=100)
@@ -88,6 +89,7 @@ class TwinMission(unittest.TestCase):
                 self.fault.publish(String(data="unblock_arm"))
             return
         if grasps == 1:
+            self.slipped_at = rospy.get_time()
             self.fault.publish(String(data="slip"))
         elif grasps == 3:
             self.fault.publish(String(data="block_arm joint2"))
@@ -115,6 +117,12 @@ class TwinMission(unittest.TestCase):
                     report = (o.pose.header.stamp.to_sec(), o.source, o.class_name,
                               o.pose.pose.position.x, o.pose.pose.position.y)
                     (self.absences if o.absent else self.observations).append(report)
+
+    def truth_after(self, stamp: float) -> dict:
+        """The first truth published at or after `stamp` (the last one when none is)."""
+        with self.lock:
+            later = [t for t in self.truths if t["time"] >= stamp]
+            return later[0] if later else self.truths[-1]
 
     def wait(self, condition, timeout: float) -> bool:
         return wait_for_sim(condition, timeout)
@@ -205,7 +213,19 @@ class TwinMission(unittest.TestCase):
         if SCENARIO == "faults":
             lost = [o for o in outcomes if o.skill == "deliver"
                     and o.failure == SkillOutcome.LOST_IN_TRANSIT]
-            self.assertEqual(len(lost), 1, [o.reason for o in outcomes if not o.success])
+            # The slip is heard: the first delivery after it fails, lost in transit. A can may
+            # also be knocked out of the fingers against a bin (in CI at dfab538 the third can
+            # into bin_red was, and picked up again): each loss the executor reports must be
+            # one the physics' truth shows, the gripper empty just after it.
+            self.assertIsNotNone(self.slipped_at)
+            after_slip = [o for o in outcomes if o.skill == "deliver"
+                          and o.stamp.to_sec() >= self.slipped_at]
+            self.assertTrue(after_slip and after_slip[0].failure == SkillOutcome.LOST_IN_TRANSIT,
+                            [o.reason for o in after_slip[:1]])
+            for o in lost:
+                self.assertIsNone(self.truth_after(o.stamp.to_sec())["held"],
+                                  f"lost in transit at {o.stamp.to_sec():.1f} s, but the truth "
+                                  f"shows a can in the gripper: {o.reason}")
             # The kind says the arm failed; the reason, for a person, names the joint.
             blocked = [o for o in outcomes if o.failure == SkillOutcome.ARM_FAILED
                        and "joint2" in o.reason]
@@ -215,7 +235,8 @@ class TwinMission(unittest.TestCase):
             self.assertGreaterEqual(len(from_above), 1, [o.reason for o in outcomes
                                                          if o.skill == "grasp"])
             print(f"twin faults: slip -> {lost[0].reason}; blocked joint2 -> {blocked[0].reason}; "
-                  f"knocked over -> {from_above[0].reason}")
+                  f"knocked over -> {from_above[0].reason}; cans lost in transit: {len(lost)} "
+                  f"at {[round(o.stamp.to_sec(), 1) for o in lost]} s")
         else:
             if SCENARIO == "stock":
                 self.check_arm_bridge()
