@@ -19,8 +19,9 @@ import rospkg
 import rostest
 import tf2_ros
 from catkin.find_in_workspaces import find_in_workspaces
-from adm.msg import (EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, Observation,
-                     ObservationArray, PlanStep, SkillOutcome)
+from adm.msg import (EntityRecord, ExecuteSkillAction, ExecuteSkillGoal, MemorySnapshot,
+                     Observation, ObservationArray, PlanStep, SkillOutcome)
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import TransformStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid
@@ -34,6 +35,9 @@ CAN = (1.5, 0.4)
 # within the arm's reach for the grasp that closes on nothing.
 DECOY_IN_BASE = (0.28, 0.05)
 DRIVER = "/hiwonder_servo_controller"  # the stand-in's knobs
+# A red can standing in bin_red (config/static_memory.yaml: a point station at (3, 1), judged by
+# memory_server's station_radius, 0.15 m): delivered, never a target, even when nearest.
+IN_BIN = (3.0, 1.05)
 
 
 class FakeJetrover:
@@ -94,7 +98,9 @@ class FakeJetrover:
             dx, dy = CAN[0] - self.x, CAN[1] - self.y
             target = ObservationArray()
             target.header.stamp = now
+            bin_dx, bin_dy = IN_BIN[0] - self.x, IN_BIN[1] - self.y
             for cls, (bx, by) in (("red_can", (c * dx + s * dy, -s * dx + c * dy)),
+                                  ("red_can", (c * bin_dx + s * bin_dy, -s * bin_dx + c * bin_dy)),
                                   ("blue_can", DECOY_IN_BASE)):
                 o = Observation(class_name=cls, confidence=0.9, source="onboard")
                 o.pose.header.stamp, o.pose.header.frame_id = now, "base_link"
@@ -178,6 +184,9 @@ class JetroverBackend(unittest.TestCase):
         self.assertTrue(wait_for(lambda: len(memory.snapshot().records) == 2))
         other = max(r.id for r in memory.snapshot().records)
         rospy.set_param(f"{DRIVER}/gripper_stop", 0)  # nothing between the fingers
+        # Away from the bin first: at bin_red's standoff the decoy right in front would stand
+        # in the bin, and the executor never aims at a can in a bin.
+        run("navigate", other)
         client.send_goal(ExecuteSkillGoal(step=PlanStep(skill="grasp", entity_id=other)))
         client.wait_for_result(rospy.Duration(30))
         outcome = client.get_result().outcome
@@ -224,6 +233,56 @@ class JetroverBackend(unittest.TestCase):
         outcome = attempt("grasp")
         self.assertEqual(outcome.failure, SkillOutcome.UNAVAILABLE, outcome.reason)
         self.assertIn("no gripper servo state", outcome.reason)
+        rospy.set_param(f"{DRIVER}/silent", False)
+
+        # Beside bin_red, the can standing in it is the nearest red one in view: the approach
+        # never centres on it, but on the red can on the floor.
+        run("navigate", 0, "bin_red")
+        with robot.lock:
+            self.assertLess(math.hypot(IN_BIN[0] - robot.x, IN_BIN[1] - robot.y),
+                            math.hypot(CAN[0] - robot.x, CAN[1] - robot.y))
+        memory.publish([observation("red_can", CAN[0], CAN[1], confidence=0.9)])
+        self.assertTrue(wait_for(lambda: len(memory.snapshot().records) == 3))
+        third = max(r.id for r in memory.snapshot().records)
+        run("approach", third)
+        with robot.lock:
+            ahead = math.hypot(CAN[0] - robot.x, CAN[1] - robot.y)
+        self.assertAlmostEqual(ahead, rospy.get_param("skill_executor/grasp_distance"), delta=0.03)
+
+        # Malformed inputs are refused and counted by reason; the last good map still plans.
+        counters = {}
+
+        def on_diagnostics(msg: DiagnosticArray) -> None:
+            for status in msg.status:
+                if status.name == "skill_executor: inputs":
+                    counters.update({kv.key: int(kv.value) for kv in status.values})
+
+        rospy.Subscriber("/diagnostics", DiagnosticArray, on_diagnostics)
+        bad_map = OccupancyGrid()
+        bad_map.info.resolution, bad_map.info.width, bad_map.info.height = 0.05, 100, 100
+        bad_map.data = [0] * 99  # 99 cells for 100 x 100
+        robot.map.publish(bad_map)
+        targets = rospy.Publisher("perception/targets", ObservationArray, queue_size=10)
+        records = rospy.Publisher("memory/records", MemorySnapshot, queue_size=1)
+        self.assertTrue(wait_for(lambda: records.get_num_connections() > 0))
+        bad = ObservationArray()
+        bad.header.stamp = rospy.Time.now()
+        in_map = Observation(class_name="red_can", confidence=0.9, source="onboard")
+        in_map.pose.header.frame_id = "map"
+        in_map.pose.pose.orientation.w = 1.0
+        not_finite = Observation(class_name="red_can", confidence=0.9, source="onboard")
+        not_finite.pose.header.frame_id = "base_link"
+        not_finite.pose.pose.position.x = float("nan")
+        not_finite.pose.pose.orientation.w = 1.0
+        bad.observations = [in_map, not_finite]
+        targets.publish(bad)
+        records.publish(MemorySnapshot(records=[EntityRecord(id=99, status=250,
+                                                             class_name="red_can")]))
+        expected = ("rejected/bad_map", "rejected/target_frame", "rejected/target_not_finite",
+                    "rejected/record_status", "targets/in_station")
+        self.assertTrue(wait_for(lambda: all(counters.get(k, 0) >= 1 for k in expected), 10),
+                        counters)
+        run("navigate", third)  # the standoff is still checked on the last good map
 
 
 if __name__ == "__main__":

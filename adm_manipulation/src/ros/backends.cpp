@@ -53,69 +53,115 @@ RosBackendBase::RosBackendBase(ros::NodeHandle& nh, ros::NodeHandle& pnh,
   pnh.param("navigation_timeout", navigation_timeout_, navigation_timeout_);
   std::string target_topic = "perception/targets";
   pnh.param("target_topic", target_topic, target_topic);
-  map_sub_ = nh_.subscribe<nav_msgs::OccupancyGrid>(
-      "map", 1, [this](const nav_msgs::OccupancyGrid::ConstPtr& msg) {
-        auto grid = std::make_unique<OccupancyGrid>();
-        grid->resolution = msg->info.resolution;
-        grid->origin_x = msg->info.origin.position.x;
-        grid->origin_y = msg->info.origin.position.y;
-        grid->width = static_cast<int>(msg->info.width);
-        grid->height = static_cast<int>(msg->info.height);
-        grid->data.assign(msg->data.begin(), msg->data.end());
-        std::lock_guard<std::mutex> lock(mutex_);
-        map_ = std::move(grid);
-      });
-  target_sub_ = nh_.subscribe<adm::ObservationArray>(
-      target_topic, 10, [this](const adm::ObservationArray::ConstPtr& msg) {
-        std::vector<BaseDetection> detections;
-        for (const auto& o : msg->observations) {
-          if (o.absent || o.pose.header.frame_id != base_frame_) continue;
-          const auto& q = o.pose.pose.orientation;
-          detections.push_back({o.class_name,
-                                Eigen::Vector2d(o.pose.pose.position.x, o.pose.pose.position.y),
-                                lyingAxisYaw(Eigen::Quaterniond(q.w, q.x, q.y, q.z))});
-        }
-        // A can in a bin is never a target: the frame is placed in the map where it was taken.
-        Eigen::Vector2d robot;
-        double yaw = 0.0;
-        const std::size_t seen = detections.size();
-        const bool placed = robotPoseAt(msg->header.stamp, robot, yaw);
-        if (placed) detections = outsideStations(detections, robot, yaw, statics_, station_radius_);
-        std::lock_guard<std::mutex> lock(mutex_);
-        in_station_dropped_ += seen - detections.size();
-        if (seen != detections.size()) {
-          ROS_INFO_STREAM_THROTTLE_NAMED(5.0, "executor",
-                                         "perception/targets: a detection inside a station is "
-                                         "no target ("
-                                             << in_station_dropped_ << " so far)");
-        }
-        recent_detections_.emplace_back(msg->header.stamp, std::move(detections));
-        while (!recent_detections_.empty() &&
-               (msg->header.stamp - recent_detections_.front().first).toSec() >
-                   grasp_average_window_) {
-          recent_detections_.pop_front();
-        }
-      });
-  records_sub_ = nh_.subscribe<adm::MemorySnapshot>(
-      "memory/records", 1, [this](const adm::MemorySnapshot::ConstPtr& msg) {
-        std::vector<std::pair<memory::EntityId, Eigen::Vector2d>> on_the_floor;
-        for (const auto& r : msg->records) {
-          const auto record = messages::recordFromMessage(r);
-          if (!record) {
-            ROS_WARN_STREAM_THROTTLE_NAMED(10.0, "executor",
-                                           "memory/records: entity "
-                                               << r.id << " has an unknown status "
-                                               << static_cast<int>(r.status) << ": not avoided");
-            continue;
-          }
-          if (planner::isRetrievable(record->status) && r.num_candidates > 0) {
-            on_the_floor.emplace_back(record->id, record->position.head<2>());
-          }
-        }
-        std::lock_guard<std::mutex> lock(mutex_);
-        containers_ = std::move(on_the_floor);
-      });
+  map_sub_ = nh_.subscribe("map", 1, &RosBackendBase::onMap, this);
+  target_sub_ = nh_.subscribe(target_topic, 10, &RosBackendBase::onTargets, this);
+  records_sub_ = nh_.subscribe("memory/records", 1, &RosBackendBase::onRecords, this);
+  diagnostics_.setHardwareID("skill_executor");
+  diagnostics_.add("inputs", this, &RosBackendBase::fillInputDiagnostics);
+  diagnostics_timer_ = nh_.createTimer(ros::Duration(1.0),
+                                       [this](const ros::TimerEvent&) { diagnostics_.update(); });
   cmd_vel_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 10);
+}
+
+void RosBackendBase::reject(const std::string& reason, const std::string& what) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++counters_["rejected/" + reason];
+  }
+  ROS_WARN_STREAM_THROTTLE_NAMED(5.0, "executor", what << " (rejected/" << reason << ")");
+}
+
+void RosBackendBase::onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
+  const auto& info = msg->info;
+  if (!(std::isfinite(info.resolution) && info.resolution > 0.0F) || info.width == 0 ||
+      info.height == 0 || !std::isfinite(info.origin.position.x) ||
+      !std::isfinite(info.origin.position.y)) {
+    reject("bad_map", "map: no positive resolution, no cells or no finite origin; kept the last");
+    return;
+  }
+  if (msg->data.size() != static_cast<std::size_t>(info.width) * info.height) {
+    reject("bad_map", "map: " + std::to_string(msg->data.size()) + " cells for " +
+                          std::to_string(info.width) + " x " + std::to_string(info.height) +
+                          "; kept the last");
+    return;
+  }
+  auto grid = std::make_unique<OccupancyGrid>();
+  grid->resolution = info.resolution;
+  grid->origin_x = info.origin.position.x;
+  grid->origin_y = info.origin.position.y;
+  grid->width = static_cast<int>(info.width);
+  grid->height = static_cast<int>(info.height);
+  grid->data.assign(msg->data.begin(), msg->data.end());
+  std::lock_guard<std::mutex> lock(mutex_);
+  map_ = std::move(grid);
+}
+
+void RosBackendBase::onTargets(const adm::ObservationArray::ConstPtr& msg) {
+  std::vector<BaseDetection> detections;
+  for (const auto& o : msg->observations) {
+    if (o.absent) continue;  // an absence is no target
+    const auto& p = o.pose.pose.position;
+    const auto& q = o.pose.pose.orientation;
+    if (o.pose.header.frame_id != base_frame_) {
+      reject("target_frame", "perception/targets: a detection in '" + o.pose.header.frame_id +
+                                 "', not " + base_frame_);
+      continue;
+    }
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(q.w) || !std::isfinite(q.x) ||
+        !std::isfinite(q.y) || !std::isfinite(q.z)) {
+      reject("target_not_finite", "perception/targets: a detection with a non-finite pose");
+      continue;
+    }
+    detections.push_back({o.class_name, Eigen::Vector2d(p.x, p.y),
+                          lyingAxisYaw(Eigen::Quaterniond(q.w, q.x, q.y, q.z))});
+  }
+  // A can in a bin is never a target: the frame is placed in the map where it was taken.
+  Eigen::Vector2d robot;
+  double yaw = 0.0;
+  const std::size_t seen = detections.size();
+  if (robotPoseAt(msg->header.stamp, robot, yaw)) {
+    detections = outsideStations(detections, robot, yaw, statics_, station_radius_);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  counters_["targets/in_station"] += seen - detections.size();
+  recent_detections_.emplace_back(msg->header.stamp, std::move(detections));
+  while (!recent_detections_.empty() &&
+         (msg->header.stamp - recent_detections_.front().first).toSec() > grasp_average_window_) {
+    recent_detections_.pop_front();
+  }
+}
+
+void RosBackendBase::onRecords(const adm::MemorySnapshot::ConstPtr& msg) {
+  std::vector<std::pair<memory::EntityId, Eigen::Vector2d>> on_the_floor;
+  for (const auto& r : msg->records) {
+    const auto record = messages::recordFromMessage(r);
+    if (!record) {
+      reject("record_status", "memory/records: entity " + std::to_string(r.id) +
+                                  " has an unknown status " +
+                                  std::to_string(static_cast<int>(r.status)) + ": not avoided");
+      continue;
+    }
+    if (planner::isRetrievable(record->status) && r.num_candidates > 0) {
+      on_the_floor.emplace_back(record->id, record->position.head<2>());
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  containers_ = std::move(on_the_floor);
+}
+
+void RosBackendBase::fillInputDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::uint64_t rejected = 0;
+  for (const auto& [key, n] : counters_) {
+    status.add(key, n);
+    if (key.rfind("rejected/", 0) == 0) rejected += n;
+  }
+  if (rejected > 0) {
+    status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   std::to_string(rejected) + " inputs rejected (rejected/*)");
+  } else {
+    status.summary(diagnostic_msgs::DiagnosticStatus::OK, "every input taken");
+  }
 }
 
 bool RosBackendBase::robotPose(Eigen::Vector3d& position, double& yaw) {

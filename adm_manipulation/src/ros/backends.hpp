@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -9,6 +10,7 @@
 #include <actionlib/client/simple_action_client.h>
 #include <adm/MemorySnapshot.h>
 #include <adm/ObservationArray.h>
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <move_base_msgs/MoveBaseAction.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -31,6 +33,12 @@ class RosBackendBase : public SkillBackend {
 
  protected:
   bool robotPose(Eigen::Vector3d& position, double& yaw);
+  /// The inputs: each malformed one is refused, counted by `reason` and logged with `what`.
+  void reject(const std::string& reason, const std::string& what);
+  void onMap(const nav_msgs::OccupancyGrid::ConstPtr& msg);
+  void onTargets(const adm::ObservationArray::ConstPtr& msg);
+  void onRecords(const adm::MemorySnapshot::ConstPtr& msg);
+  void fillInputDiagnostics(diagnostic_updater::DiagnosticStatusWrapper& status);
   /// The robot's pose when a frame was taken at `stamp` (the latest one when tf has none
   /// for then); false when tf has none at all.
   bool robotPoseAt(const ros::Time& stamp, Eigen::Vector2d& position, double& yaw);
@@ -71,8 +79,11 @@ class RosBackendBase : public SkillBackend {
   memory::StaticMemory statics_;
   /// memory_server's ~station_radius (config/memory.yaml): a point station's footprint.
   double station_radius_ = 0.15;
-  /// Detections dropped because they lay inside a station (outsideStations).
-  std::uint64_t in_station_dropped_ = 0;
+  /// Inputs refused, by reason (rejected/*), and detections dropped because they lay inside a
+  /// station (targets/in_station): on /diagnostics as "skill_executor: inputs". Under mutex_.
+  std::map<std::string, std::uint64_t> counters_;
+  diagnostic_updater::Updater diagnostics_;
+  ros::Timer diagnostics_timer_;
 
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
