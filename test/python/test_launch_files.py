@@ -41,7 +41,7 @@ def allowed_differences(twin_arm: bool = True) -> Dict[str, str]:
         twin_executor = yaml.safe_load((ROOT / "config/twin/executor.yaml").read_text())
         allowed = {key: "the twin's arm is not Hiwonder's (config/twin/executor.yaml)"
                    for key in flat_keys(twin_executor, "/skill_executor")}
-    for node in ("memory_server", "planner", "skill_executor", "tello_bridge"):
+    for node in ("memory_server", "planner", "skill_executor", "tello_bridge", "onboard_detector"):
         allowed[f"/{node}/static_memory"] = "the twin's arena and bins"
     allowed["/memory_server/journal_path"] = "the robot keeps a journal across crashes"
     allowed["/memory_server/mission_id"] = "named after the journal"
